@@ -1,0 +1,150 @@
+# cheetah-rpc: the one build entry.  `make help` lists the targets.
+#
+# Each folder owns a `module.mk` fragment with its explicit source list; this file
+# holds the shared rules.  Fragments append to:
+#   LIB_SRCS     C++ sources of libcheetahrpc (compiled -fPIC, hidden visibility)
+#   SIM_SRCS     C++ sources of the ODE simulator library (build/lib/libcheetahsim.a)
+#   LEGBOARD_SRCS C sources of the leg-board firmware library (build/lib/liblegboard.a)
+#   APP_SRCS     C/C++ sources of the apps' shared support (build/lib/libcheetahapps.a)
+#   BINS         programs to build into build/bin
+#   TEST_BINS    test programs (GoogleTest) run by `make test`
+#   BENCH_CMDS   shell commands run by `make bench`
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+.SUFFIXES:
+
+BUILD   ?= build
+PREFIX  ?= /usr/local
+DESTDIR ?=
+VERSION := 0.1.0
+SOVER   := 0
+
+PKGS_CORE := eigen3 ipopt yaml-cpp
+PKGS_SIM  := ode
+PKGS_LCM  := lcm
+PKG_CFLAGS = $(shell pkg-config --cflags $(1) 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs $(1) 2>/dev/null)
+
+CXX      ?= g++
+CC       ?= gcc
+OPT      ?= -O2 -g
+WARN     := -Wall -Wextra
+CPPFLAGS := -MMD -MP -Ilib/include -Ilib/src -I. -I$(BUILD)/lcmtypes/cpp -I$(BUILD)/lcmtypes/c
+CXXFLAGS := -std=c++17 $(OPT) $(WARN) -fPIC $(EXTRA_CXXFLAGS)
+CFLAGS   := -std=c99 $(OPT) $(WARN) -fPIC $(EXTRA_CFLAGS)
+LDFLAGS  := $(EXTRA_LDFLAGS)
+
+LIB_SRCS :=
+SIM_SRCS :=
+LEGBOARD_SRCS :=
+APP_SRCS :=
+BINS :=
+TEST_BINS :=
+BENCH_CMDS :=
+
+# Link helpers used by fragments.  Internal C++ users link the static archive
+# (hidden symbols are reachable there); C API users link the shared library.
+LINK_INTERNAL = $(LIB_A) $(call PKG_LIBS,$(PKGS_CORE)) -lpthread
+LINK_SIM      = $(SIM_A) $(call PKG_LIBS,$(PKGS_SIM))
+LINK_LCM      = $(call PKG_LIBS,$(PKGS_LCM))
+GTEST_LIBS    = $(call PKG_LIBS,gtest_main) -lpthread
+# Recipe for a C++ program: objects and archives first, then the libraries.
+# Use as:  $(BUILD)/bin/foo: objs... archives... ; $(link_cxx) EXTRA_LIBS
+define link_cxx
+	@mkdir -p $(@D)
+	$(CXX) -o $@ $(filter %.o %.a,$^) $(LDFLAGS)
+endef
+
+# Archive names come before the fragments, which use them as prerequisites.
+LIB_SO      := $(BUILD)/lib/libcheetahrpc.so.$(VERSION)
+LIB_SONAME  := libcheetahrpc.so.$(SOVER)
+LIB_A       := $(BUILD)/lib/libcheetahrpc_internal.a
+SIM_A       := $(BUILD)/lib/libcheetahsim.a
+LEGBOARD_A  := $(BUILD)/lib/liblegboard.a
+APP_A       := $(BUILD)/lib/libcheetahapps.a
+
+# The fragments, in dependency order.  A fragment that does not exist yet is skipped.
+MODULES := lcmtypes lib/src/model lib/src/estimation lib/src/gait lib/src/legctl \
+           lib/src/heuristics lib/src/rpc lib/src/control lib/src/capi \
+           sim_ode legboard apps test
+-include $(addsuffix /module.mk,$(MODULES))
+
+LIB_OBJS      := $(patsubst %.cpp,$(BUILD)/obj/%.o,$(LIB_SRCS))
+SIM_OBJS      := $(patsubst %.cpp,$(BUILD)/obj/%.o,$(SIM_SRCS))
+LEGBOARD_OBJS := $(patsubst %.c,$(BUILD)/obj/%.o,$(LEGBOARD_SRCS))
+APP_OBJS      := $(patsubst %.c,$(BUILD)/obj/%.o,$(patsubst %.cpp,$(BUILD)/obj/%.o,$(APP_SRCS)))
+
+
+# Generated LCM headers come before anything that may include them.
+$(SIM_OBJS) $(APP_OBJS) $(LEGBOARD_OBJS): | $(LCM_STAMP)
+$(BUILD)/obj/test/%.o: | $(LCM_STAMP)
+
+# Library objects: hidden visibility, only CHEETAH_API symbols exported.
+$(LIB_OBJS): CXXFLAGS += -fvisibility=hidden -fvisibility-inlines-hidden -DCHEETAH_BUILDING_LIB $(call PKG_CFLAGS,$(PKGS_CORE))
+$(SIM_OBJS): CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM))
+# Tests and apps see every dependency's headers.
+$(BUILD)/obj/test/%.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM) $(PKGS_LCM) gtest)
+$(BUILD)/obj/apps/%.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM) $(PKGS_LCM))
+$(BUILD)/obj/apps/%.o: CFLAGS += $(call PKG_CFLAGS,$(PKGS_LCM))
+$(BUILD)/obj/sim_ode/%.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_LCM))
+
+$(BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+LIB_LINK_LIBS = $(call PKG_LIBS,$(PKGS_CORE)) -lpthread
+$(LIB_SO): $(LIB_OBJS)
+	@mkdir -p $(@D)
+	$(CXX) -shared -Wl,-soname,$(LIB_SONAME) -Wl,--no-undefined -o $@ $^ $(LDFLAGS) $(LIB_LINK_LIBS)
+	ln -sf libcheetahrpc.so.$(VERSION) $(BUILD)/lib/$(LIB_SONAME)
+	ln -sf $(LIB_SONAME) $(BUILD)/lib/libcheetahrpc.so
+$(LIB_A): $(LIB_OBJS)
+	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
+$(SIM_A): $(SIM_OBJS)
+	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
+$(LEGBOARD_A): $(LEGBOARD_OBJS)
+	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
+$(APP_A): $(APP_OBJS)
+	@mkdir -p $(@D); rm -f $@; ar rcs $@ $^
+
+$(BUILD)/lib/pkgconfig/cheetahrpc.pc: lib/cheetahrpc.pc.in Makefile
+	@mkdir -p $(@D)
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@REQUIRES@|$(PKGS_CORE)|g' $< > $@
+
+all: setup-check lcmtypes $(LIB_SO) $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(BINS) $(TEST_BINS)
+
+# setup: installs what is missing (a no-op when everything is there)
+setup-check:
+	@bash scripts/setup.sh --quiet
+
+test: all
+	@python3 scripts/run_tests.py --build $(BUILD) $(TEST_BINS)
+
+bench: all
+	@set -e; $(foreach c,$(BENCH_CMDS),echo "== $(c)"; $(c);)
+
+demo: all
+	@bash scripts/run_sim.sh --script config/operator/demo.yaml --summary
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/cheetahrpc
+	install -m 0755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf libcheetahrpc.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/$(LIB_SONAME)
+	ln -sf $(LIB_SONAME) $(DESTDIR)$(PREFIX)/lib/libcheetahrpc.so
+	install -m 0644 lib/include/cheetahrpc.h $(DESTDIR)$(PREFIX)/include/
+	install -m 0644 $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	cp -r config $(DESTDIR)$(PREFIX)/share/cheetahrpc/
+	$(if $(BINS),install -m 0755 $(BINS) $(DESTDIR)$(PREFIX)/bin/)
+
+clean:
+	rm -rf $(BUILD)
+
+help:
+	@echo "make [all] | test | bench | demo | experiments | lcmtypes | install PREFIX=... DESTDIR=... | clean"
+
+.PHONY: all setup-check test bench demo install clean help lcmtypes experiments
+
+-include $(LIB_OBJS:.o=.d) $(SIM_OBJS:.o=.d) $(LEGBOARD_OBJS:.o=.d) $(APP_OBJS:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/apps/*/*.d)
