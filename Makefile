@@ -80,7 +80,7 @@ $(SIM_OBJS) $(APP_OBJS) $(LEGBOARD_OBJS): | $(LCM_STAMP)
 $(BUILD)/obj/test/%.o: | $(LCM_STAMP)
 
 # Library objects: hidden visibility, only CHEETAH_API symbols exported.
-$(LIB_OBJS): CXXFLAGS += -fvisibility=hidden -fvisibility-inlines-hidden -DCHEETAH_BUILDING_LIB $(call PKG_CFLAGS,$(PKGS_CORE))
+$(BUILD)/obj/lib/%.o: CXXFLAGS += -fvisibility=hidden -fvisibility-inlines-hidden -DCHEETAH_BUILDING_LIB $(call PKG_CFLAGS,$(PKGS_CORE))
 $(SIM_OBJS): CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM))
 # Tests and apps see every dependency's headers.
 $(BUILD)/obj/test/%.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM) $(PKGS_LCM) gtest)

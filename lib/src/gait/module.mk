@@ -1,0 +1,2 @@
+# Gait table and phase scheduler (thesis 2.25-2.27, Table 6.1).
+LIB_SRCS += lib/src/gait/gait_table.cpp
