@@ -134,7 +134,9 @@ install: all
 	install -m 0755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf libcheetahrpc.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/$(LIB_SONAME)
 	ln -sf $(LIB_SONAME) $(DESTDIR)$(PREFIX)/lib/libcheetahrpc.so
+	install -d $(DESTDIR)$(PREFIX)/include/cheetahrpc
 	install -m 0644 lib/include/cheetahrpc.h $(DESTDIR)$(PREFIX)/include/
+	install -m 0644 lib/include/cheetahrpc/*.h $(DESTDIR)$(PREFIX)/include/cheetahrpc/
 	install -m 0644 $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
 	cp -r config $(DESTDIR)$(PREFIX)/share/cheetahrpc/
 	$(if $(BINS),install -m 0755 $(BINS) $(DESTDIR)$(PREFIX)/bin/)
