@@ -5,6 +5,7 @@
 //   b = Ry(q1) ((0, 0, -l_hip) + Ry(q2) (0, 0, -l_knee))
 #include "model/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cheetah {
@@ -50,6 +51,97 @@ Eigen::Matrix3d foot_jacobian(const LegParams& leg, const Eigen::Vector3d& q) {
                                       leg.l_hip * t.s1 + leg.l_knee * t.s12));
   J.col(2) = rot_x(t, Eigen::Vector3d(-leg.l_knee * t.c12, 0.0, leg.l_knee * t.s12));
   return J;
+}
+
+Eigen::Vector3d foot_jdot_qdot(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd) {
+  // p = Rx(q0) v(q1, q2); with qdd = 0:  pdd = Rx'' v qd0^2 + 2 Rx' vdot qd0 + Rx vddot.
+  const LegTrig t(q);
+  const double qd12 = qd[1] + qd[2];
+  const Eigen::Vector3d v = planar_foot(leg, t);
+  const Eigen::Vector3d v_dot(-leg.l_hip * t.c1 * qd[1] - leg.l_knee * t.c12 * qd12, 0.0,
+                              leg.l_hip * t.s1 * qd[1] + leg.l_knee * t.s12 * qd12);
+  const Eigen::Vector3d v_ddot(leg.l_hip * t.s1 * qd[1] * qd[1] + leg.l_knee * t.s12 * qd12 * qd12, 0.0,
+                               leg.l_hip * t.c1 * qd[1] * qd[1] + leg.l_knee * t.c12 * qd12 * qd12);
+  const Eigen::Vector3d v_yz(0.0, v[1], v[2]);
+  return -rot_x(t, v_yz) * (qd[0] * qd[0]) + 2.0 * qd[0] * rot_x_deriv(t, v_dot) + rot_x(t, v_ddot);
+}
+
+Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q) {
+  // Composite of the three links: M = sum_i m_i Jv_i^T Jv_i + Jw_i^T (R_i I_i R_i^T) Jw_i, the link Jacobians
+  // built from the joint axes (revolute joint j moves a point p at  axis_j x (p - o_j)).
+  const Eigen::Matrix3d R0 = Eigen::AngleAxisd(q[0], Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d R1 = R0 * Eigen::AngleAxisd(q[1], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d R2 = R1 * Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d axis0 = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d axis12 = R0.col(1);
+  const Eigen::Vector3d o0 = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d o1 = R0 * Eigen::Vector3d(0.0, leg.side * leg.l_abad, 0.0);
+  const Eigen::Vector3d o2 = o1 + R1 * Eigen::Vector3d(0.0, leg.side * leg.knee_y_offset, -leg.l_hip);
+  const Eigen::Vector3d axes[3] = {axis0, axis12, axis12};
+  const Eigen::Vector3d origins[3] = {o0, o1, o2};
+  const LinkInertia* links[3] = {&leg.abad, &leg.thigh, &leg.shank};
+  const Eigen::Matrix3d* rots[3] = {&R0, &R1, &R2};
+
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i) {  // link i is moved by joints 0..i
+    const Eigen::Vector3d p_com = origins[i] + *rots[i] * links[i]->com;
+    Eigen::Matrix3d Jv = Eigen::Matrix3d::Zero(), Jw = Eigen::Matrix3d::Zero();
+    for (int j = 0; j <= i; ++j) {
+      Jv.col(j) = axes[j].cross(p_com - origins[j]);
+      Jw.col(j) = axes[j];
+    }
+    const Eigen::Matrix3d I_world = *rots[i] * links[i]->inertia * rots[i]->transpose();
+    M += links[i]->mass * Jv.transpose() * Jv + Jw.transpose() * I_world * Jw;
+  }
+  // Rotors spin at N qd about the joint axis: kinetic energy 1/2 N^2 I_rotor qd^2 (gyroscopic coupling between
+  // a rotor and the joints upstream of it is neglected, as in the thesis' leg model).
+  for (int j = 0; j < 3; ++j) M(j, j) += leg.gear_ratio[j] * leg.gear_ratio[j] * leg.rotor_inertia[j];
+  return 0.5 * (M + M.transpose());
+}
+
+Eigen::Matrix3d foot_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q) {
+  const Eigen::Matrix3d J = foot_jacobian(leg, q);
+  const Eigen::Matrix3d M = leg_mass_matrix(leg, q);
+  const Eigen::Matrix3d Minv_Jt = M.ldlt().solve(J.transpose());
+  const Eigen::Matrix3d inv_lambda = J * Minv_Jt;
+  // Near a singular Jacobian (straight knee) inv_lambda loses rank and Lambda grows without bound; the LDLT of
+  // a semidefinite matrix still returns the best available inverse.
+  Eigen::Matrix3d lambda = inv_lambda.ldlt().solve(Eigen::Matrix3d::Identity());
+  return 0.5 * (lambda + lambda.transpose());
+}
+
+bool inverse_kinematics(const LegParams& leg, const Eigen::Vector3d& p_hip, Eigen::Vector3d* q_out) {
+  if (!q_out) return false;
+  if (!p_hip.allFinite()) {
+    *q_out = leg.q_stand;
+    return false;
+  }
+  bool reachable = true;
+  // 1. Abad: in the y-z plane the foot is Rx(q0) (side d, z_a) with z_a <= 0 (foot below the hip axis).
+  const double d = leg.side * (leg.l_abad + leg.knee_y_offset);
+  const double r_yz_sq = p_hip[1] * p_hip[1] + p_hip[2] * p_hip[2];
+  double z_a_sq = r_yz_sq - d * d;
+  if (z_a_sq < 0.0) {
+    reachable = false;  // closer to the abad axis than the lateral offset allows
+    z_a_sq = 0.0;
+  }
+  const double z_a = -std::sqrt(z_a_sq);
+  const double q0 = std::atan2(p_hip[2], p_hip[1]) - std::atan2(z_a, d);
+  // 2. Knee from the distance hip joint -> foot in the leg plane; knee-backward branch (q2 >= 0).
+  const double x_a = p_hip[0];
+  const double l1 = leg.l_hip, l2 = leg.l_knee;
+  const double dist_sq = x_a * x_a + z_a * z_a;
+  double c2 = (dist_sq - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  const double tol = 1e-12;
+  if (c2 > 1.0 + tol || c2 < -1.0 - tol) reachable = false;
+  c2 = std::clamp(c2, -1.0, 1.0);
+  const double q2 = std::acos(c2);
+  // 3. Hip: the vector (-x_a, -z_a) sits at angle q1 + atan2(l2 sin q2, l1 + l2 cos q2) (angle from -z toward +x).
+  // For an unreachable distance this points the clamped (straight or folded) leg at the target: the closest foot.
+  const double q1 = std::atan2(-x_a, -z_a) - std::atan2(l2 * std::sin(q2), l1 + l2 * c2);
+  auto wrap = [](double a) { return std::atan2(std::sin(a), std::cos(a)); };
+  *q_out = Eigen::Vector3d(wrap(q0), wrap(q1), q2);
+  return reachable;
 }
 
 }  // namespace cheetah

@@ -69,7 +69,10 @@ struct RobotModel {
 RobotModel load_robot_model(const std::string& path);
 // Same, from YAML text; `origin` names the source in error messages.
 RobotModel parse_robot_model(const std::string& yaml_text, const std::string& origin);
-// A copy with every length scaled by k and masses by k^3, inertias by k^5 (model-inaccuracy experiments).
+// A copy with every length scaled by k and masses by k^3, inertias by k^5 (model-inaccuracy experiments):
+// lumped and link masses, inertias, centres of mass, hip locations, link lengths, body and trunk sizes, nominal
+// height.  Actuator figures (joint and torque limits, gear ratios, rotor inertia, damping, friction) and the
+// joint angles (q_stand) are unchanged.  Throws ModelError unless k is a positive finite number.
 RobotModel scaled_robot_model(const RobotModel& model, double k);
 
 // ---- per-leg kinematics (kinematics.cpp) ----
@@ -85,8 +88,12 @@ Eigen::Vector3d foot_jdot_qdot(const LegParams& leg, const Eigen::Vector3d& q, c
 Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q);
 // Operational-space inertia at the foot, Lambda = (J M^-1 J^T)^-1 [kg].
 Eigen::Matrix3d foot_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q);
-// Inverse kinematics for a foot position in the hip frame; knee-backward branch (knee > 0 as in q_stand).
-// Returns false (and the closest reachable solution) when the target is out of reach.
+// Inverse kinematics for a foot position in the hip frame, analytic; knee-backward branch (knee >= 0 as in
+// q_stand) with the foot below the hip axis in the abad-rotated frame; angles wrapped to (-pi, pi].
+// Returns false when the target is out of reach (too far, too close, or inside the lateral offset around the
+// abad axis) and then writes the solution of the clamped problem: the leg stretched or folded towards the
+// target.  A non-finite target gives false and q_stand.  Joint limits are not applied (compare with
+// q_min / q_max).
 bool inverse_kinematics(const LegParams& leg, const Eigen::Vector3d& p_hip, Eigen::Vector3d* q_out);
 
 }  // namespace cheetah
