@@ -1,0 +1,113 @@
+#include "apps/common/cli_args.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace cheetah {
+namespace apps {
+
+std::optional<double> parse_finite_double(const std::string& text) {
+    if (text.empty()) return std::nullopt;
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+std::string lcm_url_problem(const std::string& url) {
+    static const char* const kProviders[] = {"udpm://", "memq://", "file://", "tcpq://"};
+    bool known = false;
+    for (const char* p : kProviders) known = known || url.rfind(p, 0) == 0;
+    if (!known) return "unknown LCM provider (use udpm://, memq://, file:// or tcpq://)";
+    if (url.rfind("udpm://", 0) == 0) {
+        const std::string rest = url.substr(7);
+        if (rest.empty() || rest[0] == '?') return "udpm URL needs an address, e.g. " + std::string(kDefaultLcmUrl);
+        const auto ttl = url.find("ttl=");
+        if (ttl != std::string::npos) {
+            const auto end = url.find('&', ttl);
+            const std::string t = url.substr(ttl + 4, end == std::string::npos ? std::string::npos : end - ttl - 4);
+            const auto v = parse_finite_double(t);
+            if (!v || *v != std::floor(*v) || *v < 0 || *v > 255) return "ttl must be an integer 0..255";
+        }
+    }
+    return "";
+}
+
+CliArgs::CliArgs(int argc, const char* const* argv) {
+    program_ = argc > 0 && argv[0] ? argv[0] : "";
+    const auto slash = program_.rfind('/');
+    if (slash != std::string::npos) program_ = program_.substr(slash + 1);
+    for (int i = 1; i < argc; ++i) args_.emplace_back(argv[i]);
+    used_.assign(args_.size(), false);
+}
+
+bool CliArgs::flag(const std::string& name) {
+    bool found = false;
+    for (size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i]) continue;
+        if (args_[i] == name) {
+            used_[i] = true;
+            found = true;
+        } else if (args_[i].rfind(name + "=", 0) == 0) {
+            throw CliError(name + " takes no value");
+        }
+    }
+    return found;
+}
+
+std::optional<std::string> CliArgs::value(const std::string& name) {
+    std::optional<std::string> out;
+    for (size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i]) continue;
+        if (args_[i] == name) {
+            if (i + 1 >= args_.size()) throw CliError(name + " needs a value");
+            used_[i] = used_[i + 1] = true;
+            out = args_[i + 1];
+            ++i;
+        } else if (args_[i].rfind(name + "=", 0) == 0) {
+            used_[i] = true;
+            out = args_[i].substr(name.size() + 1);
+        }
+    }
+    return out;
+}
+
+double CliArgs::number(const std::string& name, double fallback, double min, double max) {
+    const auto text = value(name);
+    if (!text) return fallback;
+    const auto v = parse_finite_double(*text);
+    if (!v) throw CliError(name + ": '" + *text + "' is not a finite number");
+    if (*v < min || *v > max) {
+        throw CliError(name + ": " + *text + " is outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    }
+    return *v;
+}
+
+long CliArgs::integer(const std::string& name, long fallback, long min, long max) {
+    const auto text = value(name);
+    if (!text) return fallback;
+    const auto v = parse_finite_double(*text);
+    if (!v || *v != std::floor(*v)) throw CliError(name + ": '" + *text + "' is not an integer");
+    if (*v < static_cast<double>(min) || *v > static_cast<double>(max)) {
+        throw CliError(name + ": " + *text + " is outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    }
+    return static_cast<long>(*v);
+}
+
+std::string CliArgs::lcm_url() {
+    const std::string url = value("--lcm-url").value_or(kDefaultLcmUrl);
+    const std::string problem = lcm_url_problem(url);
+    if (!problem.empty()) throw CliError("--lcm-url '" + url + "': " + problem);
+    return url;
+}
+
+void CliArgs::finish() const {
+    for (size_t i = 0; i < args_.size(); ++i) {
+        if (!used_[i]) throw CliError("unknown argument '" + args_[i] + "' (see --help)");
+    }
+}
+
+}  // namespace apps
+}  // namespace cheetah

@@ -1,0 +1,60 @@
+// Command-line parsing shared by the processes: `--name value`, `--name=value` and bare `--flag`, with the
+// common `--lcm-url URL`.  Values are checked at the door: a number that does not parse, is not finite, or is
+// outside its range throws CliError with a message naming the flag, which main prints as one line before
+// exiting non-zero.  `finish()` refuses any argument nobody asked for, so typos do not pass silently.
+//
+//   cheetah::apps::CliArgs args(argc, argv);
+//   const std::string url = args.lcm_url();
+//   const double rate_hz = args.number("--rate", 50.0, 1.0, 1000.0);
+//   const bool lockstep = args.flag("--lockstep");
+//   args.finish();
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cheetah {
+namespace apps {
+
+// LCM stays on this host unless a TTL above 0 is asked for.
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+class CliError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Returns an empty string when `url` is a usable LCM URL (udpm://, memq://, file://, tcpq://; a udpm ttl
+// must be an integer 0..255), otherwise the reason.
+std::string lcm_url_problem(const std::string& url);
+
+class CliArgs {
+public:
+    CliArgs(int argc, const char* const* argv);
+
+    const std::string& program() const { return program_; }
+    // True (and consumed) when the bare flag is present.  `--flag=x` is an error.
+    bool flag(const std::string& name);
+    // The value of `--name V` or `--name=V` (consumed), nullopt when absent; throws when the value is missing.
+    std::optional<std::string> value(const std::string& name);
+    // A finite number within [min, max]; `fallback` when absent.
+    double number(const std::string& name, double fallback, double min, double max);
+    long integer(const std::string& name, long fallback, long min, long max);
+    // `--lcm-url URL`, default kDefaultLcmUrl, validated with lcm_url_problem().
+    std::string lcm_url();
+    // Throws CliError naming the first argument that no call above consumed.
+    void finish() const;
+
+private:
+    std::string program_;
+    std::vector<std::string> args_;
+    std::vector<bool> used_;
+};
+
+// Parses a whole string as a finite double; nullopt otherwise (empty, trailing junk, nan, inf).
+std::optional<double> parse_finite_double(const std::string& text);
+
+}  // namespace apps
+}  // namespace cheetah
