@@ -211,7 +211,7 @@ RobotModel parse_robot_model(const std::string& yaml_text, const std::string& or
     L.dry_friction = friction;
     L.qd_max = qd_max;
     L.q_stand = q_stand;
-    L.q_stand[0] *= L.side;
+    L.q_stand[0] = L.side * q_stand[0] + 0.0;  // + 0.0: no negative zero for a mirrored 0
     m.legs.push_back(L);
   }
   return m;
