@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The SocketCAN tests, run inside the test guest (chrooted into the host root, so
+# the host's built programs, can-utils and python3 run unchanged; vcan0..vcan3 up).
+# Prints `PASS name`, `FAIL name: why`, `SKIP name: why` lines (also appended to
+# $VCAN_OUT/results.txt) and exits with the number of failures.
+#   VCAN_BUILD  absolute build folder with bin/ (programs that are not built are skipped)
+#   VCAN_OUT    the writable results share (default /tmp/vcan-out)
+set -uo pipefail
+out=${VCAN_OUT:-/tmp/vcan-out}
+build=${VCAN_BUILD:-$PWD/build}
+work=$(mktemp -d /tmp/vcan-work.XXXXXX)
+fails=0
+pids=()
+
+report() {  # report PASS|FAIL|SKIP name [why]
+  local line="$1 $2"
+  [[ $# -gt 2 && -n $3 ]] && line+=": $3"
+  echo "$line" | tee -a "$out/results.txt"
+  [[ $1 == FAIL ]] && fails=$((fails + 1))
+  return 0
+}
+check() {  # check name why-if-failed command...: PASS when the command succeeds
+  local name=$1 why=$2; shift 2
+  if "$@"; then report PASS "$name"; else report FAIL "$name" "$why"; fi
+}
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+  wait 2>/dev/null
+}
+trap cleanup EXIT
+
+# dump_until <bus> <log> <candump-filter> <seconds> <command...>: starts candump -L
+# for one frame matching the filter, re-runs the command until that frame is seen
+# (candump may not be bound yet the first time), returns 0 when it was seen.
+dump_until() {
+  local bus=$1 log=$2 filt=$3 secs=$4; shift 4
+  candump -L -n 1 "$bus,$filt" > "$log" 2>&1 &
+  local dpid=$! t=0
+  while kill -0 "$dpid" 2>/dev/null; do
+    if (( t >= secs * 5 )); then kill "$dpid" 2>/dev/null; wait "$dpid" 2>/dev/null; return 1; fi
+    "$@" >/dev/null 2>&1
+    sleep 0.2; t=$((t + 1))
+  done
+  wait "$dpid" 2>/dev/null
+  [[ -s $log ]]
+}
+
+# --- the kernel side: buses up -------------------------------------------------
+buses_ok=1
+for n in 0 1 2 3; do
+  f=/sys/class/net/vcan$n
+  if [[ ! -d $f ]] || [[ $(cat $f/type) != 280 ]] || (( ($(cat $f/flags) & 1) == 0 )); then buses_ok=0; fi
+done
+check vcan_buses_up "vcan0..vcan3 not all present, ARPHRD_CAN and up" test $buses_ok = 1
+
+# --- independent peers: can-utils and Python's AF_CAN --------------------------
+if dump_until vcan0 "$work/peer.log" 123:7FF 10 cansend vcan0 123#DEADBEEF &&
+   grep -Eq '^\([0-9.]+\) vcan0 123#DEADBEEF$' "$work/peer.log"; then
+  report PASS cansend_seen_by_candump
+else
+  report FAIL cansend_seen_by_candump "candump saw: $(head -c 200 "$work/peer.log")"
+fi
+timeout 120 python3 scripts/vcan/can_raw_check.py vcan1 vcan2 > "$work/af_can.log" 2>&1
+rc=$?
+n=0
+while IFS= read -r line; do
+  case $line in
+    "PASS "*) report PASS "${line#PASS }"; n=$((n + 1)) ;;
+    "FAIL "*) name=${line#FAIL }; report FAIL "${name%%:*}" "${name#*: }"; n=$((n + 1)) ;;
+    *) echo "  af_can| $line" ;;
+  esac
+done < "$work/af_can.log"
+(( n > 0 )) || report FAIL python_af_can "can_raw_check.py exited $rc with no result lines"
+
+# --- the project's programs ----------------------------------------------------
+. scripts/vcan/project-tests.sh
+
+echo "vcan-guest: $fails failed"
+exit "$fails"

@@ -1,0 +1,74 @@
+# The project's CAN programs on vcan (sourced by guest-tests.sh, which provides
+# report/check/dump_until, $build, $work and pids).  A program that is not built
+# gives SKIP lines naming it.
+legboard=$build/bin/cheetah-legboard
+can_check=$build/bin/cheetah-can-check
+decoder=scripts/can_decode.py
+lcm_url='udpm://239.255.76.67:7667?ttl=0'
+
+if [[ ! -x $legboard ]]; then
+  for t in legboard_enter_motor_mode legboard_replies_all_motors legboard_ignores_other_ids \
+           candump_log_decodes; do
+    report SKIP "$t" "${legboard#$PWD/} is not built"
+  done
+else
+  "$legboard" --leg FR --can socketcan:vcan0 --lcm-url "$lcm_url" > "$work/legboard.log" 2>&1 &
+  lb_pid=$!; pids+=("$lb_pid")
+  candump -L vcan0 > "$work/run.log" 2>&1 &
+  pids+=($!)
+  # Enter motor mode on motor 1: the board answers to the master id 0 with a
+  # reply whose first byte is the motor id.
+  if dump_until vcan0 "$work/enter.log" 000:7FF 20 cansend vcan0 001#FFFFFFFFFFFFFFFC &&
+     grep -Eq '^\([0-9.]+\) vcan0 000#01[0-9A-F]{10}$' "$work/enter.log"; then
+    report PASS legboard_enter_motor_mode
+  else
+    report FAIL legboard_enter_motor_mode \
+      "no 6-byte reply from id 1 (candump: $(head -c 120 "$work/enter.log"); legboard: $(tail -n 3 "$work/legboard.log" | tr '\n' ' '))"
+  fi
+  ok=1
+  for m in 2 3; do
+    if ! dump_until vcan0 "$work/enter$m.log" "000:7FF" 10 cansend vcan0 00$m#FFFFFFFFFFFFFFFC ||
+       ! grep -Eq "^\([0-9.]+\) vcan0 000#0$m[0-9A-F]{10}\$" "$work/enter$m.log"; then ok=0; fi
+  done
+  check legboard_replies_all_motors "motor 2 or 3 gave no reply" test $ok = 1
+  # A frame for an id the board does not own gets no reply.
+  before=$(grep -c ' vcan0 000#' "$work/run.log")
+  cansend vcan0 009#FFFFFFFFFFFFFFFC; sleep 1
+  after=$(grep -c ' vcan0 000#' "$work/run.log")
+  check legboard_ignores_other_ids "a frame to id 9 got $((after - before)) replies" test "$after" = "$before"
+fi
+
+if [[ ! -x $can_check ]]; then
+  report SKIP can_check "${can_check#$PWD/} is not built"
+elif [[ ! -x $legboard ]]; then
+  report SKIP can_check "${legboard#$PWD/} is not built (the driver self-test talks to it)"
+else
+  timeout 120 "$can_check" --can socketcan:vcan0 > "$work/can_check.log" 2>&1
+  rc=$?
+  n=0
+  while IFS= read -r line; do
+    line=${line%$'\r'}
+    case $line in
+      "PASS "*) report PASS "can_check/${line#PASS }"; n=$((n + 1)) ;;
+      "FAIL "*) report FAIL "can_check/${line#FAIL }"; n=$((n + 1)) ;;
+      *) echo "  can_check| $line" ;;
+    esac
+  done < "$work/can_check.log"
+  check can_check_exit "exit status $rc, $n result lines" test "$rc" = 0 -a "$n" -gt 0
+fi
+
+if [[ -x $legboard ]]; then
+  cansend vcan0 001#FFFFFFFFFFFFFFFD; sleep 0.5
+  if [[ ! -f $decoder ]]; then
+    report SKIP candump_log_decodes "$decoder is not written yet"
+  else
+    frames=$(grep -c ' vcan0 ' "$work/run.log")
+    cp "$work/run.log" "$out/candump-run.log" 2>/dev/null
+    if timeout 60 python3 "$decoder" "$work/run.log" > "$work/decode.log" 2>&1 && (( frames > 0 )); then
+      report PASS candump_log_decodes
+    else
+      report FAIL candump_log_decodes "$frames frames; decoder: $(tail -n 3 "$work/decode.log" | tr '\n' ' ')"
+    fi
+  fi
+  kill "$lb_pid" 2>/dev/null
+fi
