@@ -1,0 +1,4 @@
+# Locomotion heuristics (thesis Appendix C) and, until lib/src/rpc has its own fragment, the RPC real-time
+# machinery (lib/src/rpc/rpc_rt.mk lists the same files).
+LIB_SRCS += lib/src/heuristics/heuristics.cpp lib/src/heuristics/heuristic_params.cpp
+LIB_SRCS += lib/src/rpc/segmentation.cpp lib/src/rpc/rpc_config.cpp lib/src/rpc/problem_builder.cpp

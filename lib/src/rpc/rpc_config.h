@@ -1,0 +1,43 @@
+// Parameters of the RPC real-time machinery and of the NLP's regularization weights and constraints
+// (config/rpc/rpc.yaml).  Immutable after load.
+#pragma once
+
+#include <string>
+
+#include "rpc/rpc_problem.h"
+
+namespace cheetah::rpc {
+
+struct RpcConfig {
+  // Horizon (Algorithm 1).
+  double dt_nominal_s = 0.05;
+  int num_segments = 10;
+  // Weights W_k = diag(Q, R) (3.15).
+  RpcWeights weights;
+  // Constraint parameters (the robot's mass, inertia and hips come from its model file).
+  double mu = 0.5, f_z_min = 1.0, f_z_max = 150.0, tan_beta = 1.0, p_z_min = 0.12, p_z_max = 0.45;
+  // Solver limits.
+  int max_iterations = 100;
+  double max_cpu_time_s = 0.05;   // IPOPT's own limit
+  double max_solve_time_s = 0.05; // wall time after which a solution is dropped and the heuristics carry on
+  double tol = 1e-6;
+  // Prediction delay compensation (5.1-5.3): first-order filter on the measured solve time.
+  double solve_time_filter_alpha = 0.2;  // weight of the newest measurement
+  double solve_time_initial_s = 0.01;
+  // Asynchronous solution filter: first-order smoothing time constants across solutions.
+  double force_smoothing_tau_s = 0.01;
+  double footstep_smoothing_tau_s = 0.02;
+  // Stand <-> trot switch (push recovery, 6.3.3).
+  double step_trigger_speed_mps = 0.3;   // horizontal CoM speed that makes a standing robot step
+  double step_trigger_tilt_rad = 0.25;   // roll or pitch magnitude that makes it step
+  double settle_speed_mps = 0.1;         // back to stand when slower than this ...
+  double settle_tilt_rad = 0.08;         // ... and flatter than this ...
+  double settle_time_s = 0.5;            // ... for this long
+  std::string recovery_gait = "trot";
+};
+
+// Loads config/rpc/rpc.yaml.  Throws ModelError naming the file and the key on any missing or bad value.
+RpcConfig load_rpc_config(const std::string& path);
+RpcConfig parse_rpc_config(const std::string& yaml_text, const std::string& origin);
+
+}  // namespace cheetah::rpc

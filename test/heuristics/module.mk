@@ -1,0 +1,4 @@
+TEST_BINS += $(BUILD)/test/test_heuristics
+TEST_HEURISTICS_OBJS := $(BUILD)/obj/test/heuristics/test_heuristics.o
+$(BUILD)/test/test_heuristics: $(TEST_HEURISTICS_OBJS) $(LIB_A)
+	$(link_cxx) $(LINK_INTERNAL) $(GTEST_LIBS)
