@@ -40,10 +40,11 @@ static int sc_send(can_transport* t, const struct can_frame* f) {
 }
 
 static int sc_recv(can_transport* t, struct can_frame* f, int timeout_ms) {
+  const long long deadline = can_transport_deadline_ms(timeout_ms);
   for (;;) {
     struct pollfd p = {t->fd, POLLIN, 0};
     ssize_t n;
-    int pr = poll(&p, 1, timeout_ms);
+    int pr = poll(&p, 1, can_transport_remaining_ms(deadline));
     if (pr < 0) {
       if (errno == EINTR) return 0;
       can_transport_set_error(t, "%s: poll: %s", t->address, strerror(errno));
@@ -63,7 +64,6 @@ static int sc_recv(can_transport* t, struct can_frame* f, int timeout_ms) {
     if (f->can_id & CAN_ERR_FLAG) {
       t->stats.error_frames++;
       t->stats.last_error_class = f->can_id & CAN_ERR_MASK;
-      timeout_ms = 0;
       continue;
     }
     return 1;

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 void can_transport_options_default(can_transport_options* opt) {
   memset(opt, 0, sizeof *opt);
@@ -25,6 +26,21 @@ void can_transport_set_error(can_transport* t, const char* fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(t->error, sizeof t->error, fmt, ap);
   va_end(ap);
+}
+
+static long long now_ms(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (long long)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+long long can_transport_deadline_ms(int timeout_ms) { return timeout_ms < 0 ? -1 : now_ms() + timeout_ms; }
+
+int can_transport_remaining_ms(long long deadline_ms) {
+  long long left;
+  if (deadline_ms < 0) return -1;
+  left = deadline_ms - now_ms();
+  return left > 0 ? (int)left : 0;
 }
 
 int can_transport_open(const char* address, const can_transport_options* opt, can_transport** out,

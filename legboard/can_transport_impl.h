@@ -30,5 +30,9 @@ int can_mem_open(can_transport* t, const char* bus, char* err, size_t err_len);
 /* 1 when the id passes the software filter of the options. */
 int can_transport_id_accepted(const can_transport_options* opt, canid_t id);
 void can_transport_set_error(can_transport* t, const char* fmt, ...);
+/* Deadline helpers for receive loops that drop datagrams: a deadline from a timeout (<0: none), and the
+ * milliseconds left until it for poll(). */
+long long can_transport_deadline_ms(int timeout_ms);
+int can_transport_remaining_ms(long long deadline_ms);
 
 #endif

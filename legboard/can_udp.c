@@ -67,13 +67,14 @@ static int udp_send(can_transport* t, const struct can_frame* f) {
 
 static int udp_recv(can_transport* t, struct can_frame* f, int timeout_ms) {
   can_udp* u = (can_udp*)t->impl;
+  const long long deadline = can_transport_deadline_ms(timeout_ms);
   for (;;) {
     struct pollfd p = {t->fd, POLLIN, 0};
     struct sockaddr_in from;
     socklen_t from_len = sizeof from;
     unsigned char buf[sizeof(struct can_frame) + 1];
     ssize_t n;
-    int pr = poll(&p, 1, timeout_ms);
+    int pr = poll(&p, 1, can_transport_remaining_ms(deadline));
     if (pr < 0) {
       if (errno == EINTR) return 0;
       can_transport_set_error(t, "%s: poll: %s", t->address, strerror(errno));
@@ -86,7 +87,6 @@ static int udp_recv(can_transport* t, struct can_frame* f, int timeout_ms) {
       can_transport_set_error(t, "%s: recvfrom: %s", t->address, strerror(errno));
       return -1;
     }
-    timeout_ms = 0; /* anything dropped below: look for the next datagram without waiting again */
     if (!t->opt.receive_own && ntohs(from.sin_port) == u->tx_port &&
         from.sin_addr.s_addr == htonl(INADDR_LOOPBACK))
       continue;

@@ -85,7 +85,7 @@ void legboard_params_default(legboard_params* p) {
     m->thermal.derate_start_C = 100.0;
     m->thermal.fault_C = 125.0;
     m->thermal.fault_clear_C = 90.0;
-    m->thermal.derate_min_fraction = 0.3;
+    m->thermal.derate_min_fraction = 0.5;
   }
 }
 
@@ -280,6 +280,14 @@ int legboard_poll(legboard* b) {
   return rc < 0 ? -1 : handled;
 }
 
+/* Time since the last command advances before this tick's frames are read, so a command received in
+ * tick k zeroes at tick k + timeout/dt exactly when nothing follows it. */
+static void advance_watchdogs(legboard* b, double dt) {
+  int j;
+  for (j = 0; j < MC_MOTORS_PER_LEG; ++j)
+    if (b->motor[j].fsm.mode == MOTOR_MOTOR_MODE) b->motor[j].since_command_s += dt;
+}
+
 static void control(legboard* b, double dt) {
   const double alpha = motor_control_lowpass_alpha(b->params.tau_ff_cutoff_hz, dt);
   int j;
@@ -287,9 +295,9 @@ static void control(legboard* b, double dt) {
     legboard_motor* m = &b->motor[j];
     const double gear_act = m->p.gear_ratio / m->p.output_ratio;
     if (m->fsm.mode == MOTOR_MOTOR_MODE) {
-      m->since_command_s += dt;
       if (!m->watchdog_tripped && m->since_command_s >= b->params.watchdog_timeout_s - 1e-9) {
         memset(&m->cmd, 0, sizeof m->cmd); /* kp, kd, tau_ff, p_des, v_des; still in motor mode */
+        motor_control_reset(&m->ctl);
         m->watchdog_tripped = 1;
         b->st.watchdog_trips++;
       }
@@ -309,6 +317,7 @@ int legboard_step(legboard* b, double dt) {
   int handled, rc;
   if (!isfinite(dt) || dt < 0.0) dt = 0.0;
   sample(b);
+  advance_watchdogs(b, dt);
   rc = receive(b, &handled);
   control(b, dt);
   if (transmit(b) != 0) rc = -1;
