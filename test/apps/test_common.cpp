@@ -1,0 +1,258 @@
+// apps/common: argument parsing, the rate-limited log, the periodic loop's statistics (on a simulated
+// clock), message validation and the counting of bad messages by ValidatedSubscription.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "apps/common/cli_args.h"
+#include "apps/common/lcm_validate.h"
+#include "apps/common/periodic_loop.h"
+#include "apps/common/rate_limited_log.h"
+#include "apps/common/stop_signals.h"
+#include "apps/common/validated_subscription.h"
+
+using namespace cheetah;
+using namespace cheetah::apps;
+
+namespace {
+
+CliArgs make_args(std::vector<const char*> v) {
+    v.insert(v.begin(), "/usr/bin/prog");
+    return CliArgs(static_cast<int>(v.size()), v.data());
+}
+
+}  // namespace
+
+TEST(CliArgs, ValuesFlagsAndDefaultUrl) {
+    CliArgs a = make_args({"--rate", "200", "--lockstep", "--name=x"});
+    EXPECT_EQ(a.program(), "prog");
+    EXPECT_DOUBLE_EQ(a.number("--rate", 50, 1, 1000), 200.0);
+    EXPECT_TRUE(a.flag("--lockstep"));
+    EXPECT_FALSE(a.flag("--absent"));
+    EXPECT_EQ(a.value("--name").value(), "x");
+    EXPECT_EQ(a.lcm_url(), kDefaultLcmUrl);
+    EXPECT_NO_THROW(a.finish());
+}
+
+TEST(CliArgs, RefusesBadNumbersMissingValuesAndStrays) {
+    EXPECT_THROW(make_args({"--rate", "nan"}).number("--rate", 1, 0, 10), CliError);
+    EXPECT_THROW(make_args({"--rate", "5x"}).number("--rate", 1, 0, 10), CliError);
+    EXPECT_THROW(make_args({"--rate", "11"}).number("--rate", 1, 0, 10), CliError);
+    EXPECT_THROW(make_args({"--rate", "1.5"}).integer("--rate", 1, 0, 10), CliError);
+    EXPECT_THROW(make_args({"--rate"}).value("--rate"), CliError);
+    EXPECT_THROW(make_args({"--lockstep=1"}).flag("--lockstep"), CliError);
+    CliArgs a = make_args({"--typo"});
+    try {
+        a.finish();
+        FAIL() << "stray argument accepted";
+    } catch (const CliError& e) {
+        EXPECT_NE(std::string(e.what()).find("--typo"), std::string::npos);
+    }
+}
+
+TEST(CliArgs, LcmUrlChecked) {
+    EXPECT_EQ(lcm_url_problem("udpm://239.255.76.67:7667?ttl=1"), "");
+    EXPECT_EQ(lcm_url_problem("memq://"), "");
+    EXPECT_NE(lcm_url_problem("http://x"), "");
+    EXPECT_NE(lcm_url_problem("udpm://239.255.76.67:7667?ttl=300"), "");
+    EXPECT_NE(lcm_url_problem("udpm://239.255.76.67:7667?ttl=abc"), "");
+    EXPECT_THROW(make_args({"--lcm-url", "bogus://"}).lcm_url(), CliError);
+}
+
+TEST(RateLimitedLog, OneLinePerIntervalAndCountsTheRest) {
+    char buf[4096] = {0};
+    std::FILE* out = fmemopen(buf, sizeof(buf), "w");
+    ASSERT_NE(out, nullptr);
+    RateLimitedLog log("ctrl", 1.0, out);
+    EXPECT_TRUE(log.log_at(0, "bad %d", 1));
+    for (int i = 0; i < 5; ++i) EXPECT_FALSE(log.log_at(100000000LL * (i + 1), "bad %d", i + 2));  // within 1 s
+    EXPECT_TRUE(log.log_at(1000000000LL, "bad %d", 7));
+    std::fflush(out);
+    EXPECT_EQ(log.printed_total(), 2);
+    EXPECT_EQ(log.suppressed_total(), 5);
+    const std::string text(buf);
+    EXPECT_NE(text.find("ctrl: bad 1\n"), std::string::npos);
+    EXPECT_NE(text.find("ctrl: bad 7 (+5 suppressed)\n"), std::string::npos);
+    std::fclose(out);
+}
+
+namespace {
+// Simulated time: sleeping jumps to the deadline plus a configurable wake-up delay; work advances `now`.
+class FakeClock : public LoopClock {
+public:
+    int64_t now = 1000000000LL;
+    int64_t wake_delay_ns = 0;
+    int sleeps = 0;
+    int64_t now_ns() override { return now; }
+    void sleep_until_ns(int64_t deadline) override {
+        ++sleeps;
+        if (deadline > now) now = deadline;
+        now += wake_delay_ns;
+    }
+};
+}  // namespace
+
+TEST(PeriodicLoop, KeepsAnAbsoluteGridWithoutDrift) {
+    FakeClock clock;
+    PeriodicLoop loop(1000000, &clock);  // 1 kHz
+    const int64_t start = clock.now;
+    loop.wait_next();
+    for (int i = 0; i < 1000; ++i) {
+        clock.now += 300000;  // 0.3 ms of work
+        loop.wait_next();
+    }
+    // Deadlines stay on start + k * period: work time does not accumulate.
+    EXPECT_EQ(loop.current_deadline_ns(), start + 1000 * 1000000LL);
+    const LoopIntervalStats s = loop.take_interval_stats();
+    EXPECT_EQ(s.ticks, 1001);
+    EXPECT_NEAR(s.period_us_mean, 1000.0, 1e-9);
+    EXPECT_NEAR(s.jitter_us_max, 0.0, 1e-9);
+    EXPECT_EQ(s.deadline_misses, 0);
+    EXPECT_EQ(loop.take_interval_stats().ticks, 0);  // a new interval starts empty
+}
+
+TEST(PeriodicLoop, CountsJitterMissesAndSkipsLostTicks) {
+    FakeClock clock;
+    clock.wake_delay_ns = 20000;  // the scheduler wakes us 20 us late
+    PeriodicLoop loop(1000000, &clock);
+    loop.wait_next();
+    clock.now += 100000;
+    loop.wait_next();
+    clock.now += 1500000;  // overrun: 1.5 periods of work -> one miss, next tick at once, grid kept
+    loop.wait_next();
+    EXPECT_EQ(loop.deadline_misses_total(), 1);
+    EXPECT_EQ(loop.ticks_skipped_total(), 0);
+    clock.now += 3500000;  // now 3.02 ms past the next deadline: the ticks due at +3, +4, +5 ms are dropped
+    loop.wait_next();
+    EXPECT_EQ(loop.deadline_misses_total(), 2);
+    EXPECT_EQ(loop.ticks_skipped_total(), 3);
+    clock.now += 100000;
+    const int64_t before = clock.now;
+    loop.wait_next();  // back on the grid: sleeps to the next multiple of the period
+    EXPECT_GT(clock.now, before);
+    EXPECT_EQ((loop.current_deadline_ns() - 1000000000LL) % 1000000, 0);
+    const LoopIntervalStats s = loop.take_interval_stats();
+    EXPECT_EQ(s.deadline_misses, 2);
+    EXPECT_NEAR(s.lateness_us_max, 520.0, 1e-6);  // the overrun tick ran at once, 0.52 ms after its deadline
+    EXPECT_NEAR(s.jitter_us_max, 2500.0, 1e-6);   // the 3.5 ms period
+    EXPECT_EQ(s.ticks, 6);
+    EXPECT_THROW(PeriodicLoop(0), std::invalid_argument);
+}
+
+TEST(PeriodicLoop, RealClockSleepsToAbsoluteDeadlines) {
+    // Not a timing assertion: only that ten 2 ms ticks take at least 18 ms of monotonic time.
+    PeriodicLoop loop(2000000);
+    MonotonicLoopClock clock;
+    loop.wait_next();
+    const int64_t t0 = clock.now_ns();
+    for (int i = 0; i < 10; ++i) loop.wait_next();
+    EXPECT_GE(clock.now_ns() - t0, 18000000);
+    EXPECT_EQ(loop.ticks_total(), 11);
+}
+
+TEST(MessageValidation, RefusesNonFiniteAndOutOfRange) {
+    imu_t imu{};
+    imu.quat_WB[0] = 1.0;
+    imu.accel_B[2] = 9.81;
+    EXPECT_EQ(message_problem(imu), nullptr);
+    imu.gyro_B[1] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_NE(message_problem(imu), nullptr);
+    imu.gyro_B[1] = 0;
+    imu.quat_WB[0] = 0.5;
+    EXPECT_NE(message_problem(imu), nullptr);
+
+    operator_command_t cmd{};
+    cmd.gait = "trot";
+    cmd.mode = operator_command_t::MODE_LOCOMOTION;
+    EXPECT_EQ(message_problem(cmd), nullptr);
+    cmd.gait = "moonwalk";
+    EXPECT_NE(message_problem(cmd), nullptr);
+    cmd.gait = "trot";
+    cmd.mode = 9;
+    EXPECT_NE(message_problem(cmd), nullptr);
+    cmd.mode = 3;
+    cmd.v_des_B[0] = std::numeric_limits<double>::infinity();
+    EXPECT_NE(message_problem(cmd), nullptr);
+
+    motor_torque_t tau{};
+    EXPECT_EQ(message_problem(tau), nullptr);
+    tau.tau[2] = 1e6;
+    EXPECT_NE(message_problem(tau), nullptr);
+
+    rpc_plan_t plan{};
+    plan.n = 2;
+    EXPECT_NE(message_problem(plan), nullptr);  // arrays missing
+    plan.dt = {0.02, 0.02};
+    plan.x.assign(2, std::vector<double>(12, 0.0));
+    plan.r_W = plan.x;
+    plan.f_W = plan.x;
+    plan.contact.assign(2, std::vector<int8_t>(4, 1));
+    EXPECT_EQ(message_problem(plan), nullptr);
+    plan.f_W[1][5] = std::nan("");
+    EXPECT_NE(message_problem(plan), nullptr);
+
+    contact_estimate_t c{};
+    EXPECT_EQ(message_problem(c), nullptr);
+    c.p_contact[3] = 1.5;
+    EXPECT_NE(message_problem(c), nullptr);
+
+    legboard_status_t lb{};
+    EXPECT_EQ(message_problem(lb), nullptr);
+    lb.leg = 4;
+    EXPECT_NE(message_problem(lb), nullptr);
+}
+
+TEST(ValidatedSubscription, CountsGarbageAndInvalidMessagesAndPassesGoodOnes) {
+    lcm::LCM lcm("memq://");
+    ASSERT_TRUE(lcm.good());
+    char buf[4096] = {0};
+    std::FILE* out = fmemopen(buf, sizeof(buf), "w");
+    RateLimitedLog log("test", 10.0, out);
+    int handled = 0;
+    double last_gyro_z = 0.0;
+    ValidatedSubscription<imu_t> sub(lcm, "SIM_IMU", [&](const imu_t& m) { ++handled; last_gyro_z = m.gyro_B[2]; }, &log);
+
+    imu_t good{};
+    good.quat_WB[0] = 1.0;
+    good.gyro_B[2] = 0.25;
+    lcm.publish("SIM_IMU", &good);
+    const char garbage[] = "definitely not an imu_t";
+    lcm.publish("SIM_IMU", garbage, sizeof(garbage));
+    motor_torque_t wrong_type{};
+    lcm.publish("SIM_IMU", &wrong_type);  // other fingerprint
+    imu_t nan_msg = good;
+    nan_msg.accel_B[0] = std::nan("");
+    lcm.publish("SIM_IMU", &nan_msg);
+    std::vector<uint8_t> truncated(good.getEncodedSize());
+    good.encode(truncated.data(), 0, static_cast<int>(truncated.size()));
+    truncated.resize(truncated.size() - 3);
+    lcm.publish("SIM_IMU", truncated.data(), static_cast<unsigned>(truncated.size()));
+    good.gyro_B[2] = 0.5;
+    lcm.publish("SIM_IMU", &good);
+    while (lcm.handleTimeout(0) > 0) {
+    }
+    const MessageCounters& c = sub.counters();
+    EXPECT_EQ(c.received, 6);
+    EXPECT_EQ(c.accepted, 2);
+    EXPECT_EQ(c.bad_decode, 3);
+    EXPECT_EQ(c.bad_value, 1);
+    EXPECT_EQ(c.bad_total(), 4);
+    EXPECT_EQ(handled, 2);
+    EXPECT_DOUBLE_EQ(last_gyro_z, 0.5);
+    EXPECT_EQ(log.printed_total(), 1);  // four bad messages, one line within the interval
+    EXPECT_EQ(log.suppressed_total(), 3);
+    std::fclose(out);
+}
+
+TEST(StopSignals, SignalBecomesALatchedRequest) {
+    StopSignals stop;
+    EXPECT_FALSE(stop.requested());
+    ASSERT_EQ(pthread_kill(pthread_self(), SIGTERM), 0);  // blocked: lands in the signalfd
+    EXPECT_TRUE(stop.requested());
+    EXPECT_EQ(stop.signal_number(), SIGTERM);
+    EXPECT_TRUE(stop.requested());
+}
