@@ -1,5 +1,5 @@
 # apps/common and the operator's logic.
 TEST_BINS += $(BUILD)/test/test_apps
 TEST_APPS_OBJS := $(BUILD)/obj/test/apps/test_common.o $(BUILD)/obj/test/apps/test_operator.o
-$(BUILD)/test/test_apps: $(TEST_APPS_OBJS) $(APP_A)
+$(BUILD)/test/test_apps: $(TEST_APPS_OBJS) $(OPERATOR_OBJS) $(APP_COMMON_OBJS)
 	$(link_cxx) $(LINK_LCM) $(call PKG_LIBS,yaml-cpp) $(GTEST_LIBS)

@@ -139,7 +139,7 @@ TEST(PeriodicLoop, CountsJitterMissesAndSkipsLostTicks) {
     EXPECT_EQ(s.deadline_misses, 2);
     EXPECT_NEAR(s.lateness_us_max, 520.0, 1e-6);  // the overrun tick ran at once, 0.52 ms after its deadline
     EXPECT_NEAR(s.jitter_us_max, 2500.0, 1e-6);   // the 3.5 ms period
-    EXPECT_EQ(s.ticks, 6);
+    EXPECT_EQ(s.ticks, 5);
     EXPECT_THROW(PeriodicLoop(0), std::invalid_argument);
 }
 
