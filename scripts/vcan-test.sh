@@ -69,10 +69,15 @@ bash scripts/vcan/build-initramfs.sh "$kdir" "$run/initramfs.cpio" ||
   printf 'VCAN_REPO=%q\n' "$repo"
   printf 'VCAN_BUILD=%q\n' "$build"
   printf 'VCAN_SCRIPT=%q\n' "$script"
-  printf 'VCAN_OUT=/tmp/vcan-out\n'
+  printf 'VCAN_OUT=/dev/shm/vcan-out\n'
   printf 'export VCAN_REPO VCAN_BUILD VCAN_SCRIPT VCAN_OUT\n'
 } > "$run/out/guest.env"
 : > "$run/out/results.txt"
+
+# A scratch tmpfs on the guest's /tmp would hide a repository or build folder
+# that lives under this machine's /tmp.
+tmpfs=1
+for p in "$repo" "$build" "$script"; do [[ $p/ == /tmp/* ]] && tmpfs=0; done
 
 boot() {  # boot <accel> <mode> <timeout> <console-log>: QEMU's exit status
   local acc=$1 mode=$2 tmo=$3 log=$4 smp=2 extra=()
@@ -80,7 +85,7 @@ boot() {  # boot <accel> <mode> <timeout> <console-log>: QEMU's exit status
   timeout --kill-after=5 "$tmo" "$qemu" "${extra[@]}" -m 768 -smp "$smp" \
     -nodefaults -display none -no-user-config -serial stdio -monitor none -no-reboot \
     -kernel "$kdir/vmlinux" -initrd "$run/initramfs.cpio" \
-    -append "console=ttyS0 quiet panic=-1 oops=panic mitigations=off tsc=reliable vcan.mode=$mode" \
+    -append "console=ttyS0 quiet panic=-1 oops=panic mitigations=off tsc=reliable vcan.mode=$mode vcan.tmpfs=$tmpfs" \
     -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
     -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
     -virtfs "local,path=$run/out,mount_tag=results,security_model=none" \
@@ -144,6 +149,7 @@ elif (( qrc % 2 == 1 )); then
     echo "FAIL vcan_guest: guest setup failed with code $code ($(grep 'vcan-guest:' "$run/console.txt" | tail -n 2 | tr '\n' ' '))"
     status=1
   elif (( code != 0 )); then
+    echo "vcan: the guest script exited with status $code"
     status=1
   fi
   [[ -s $run/out/results.txt ]] || ! grep -q 'guest-tests.sh' <<<"$script" ||

@@ -4,18 +4,21 @@
 # Prints `PASS name`, `FAIL name: why`, `SKIP name: why` lines (also appended to
 # $VCAN_OUT/results.txt) and exits with the number of failures.
 #   VCAN_BUILD  absolute build folder with bin/ (programs that are not built are skipped)
-#   VCAN_OUT    the writable results share (default /tmp/vcan-out)
+#   VCAN_OUT    the writable results share (default /dev/shm/vcan-out)
 set -uo pipefail
-out=${VCAN_OUT:-/tmp/vcan-out}
+out=${VCAN_OUT:-/dev/shm/vcan-out}
 build=${VCAN_BUILD:-$PWD/build}
-work=$(mktemp -d /tmp/vcan-work.XXXXXX)
+work=$(mktemp -d "${TMPDIR:-/tmp}/vcan-work.XXXXXX")
 fails=0
 pids=()
 
+uptime_s() { local up rest; read -r up rest < /proc/uptime; echo "$up"; }
 report() {  # report PASS|FAIL|SKIP name [why]
   local line="$1 $2"
   [[ $# -gt 2 && -n $3 ]] && line+=": $3"
-  echo "$line" | tee -a "$out/results.txt"
+  local up rest; read -r up rest < /proc/uptime
+  echo "$line" >> "$out/results.txt"
+  echo "$line   (guest uptime $up s)"
   [[ $1 == FAIL ]] && fails=$((fails + 1))
   return 0
 }
@@ -47,10 +50,12 @@ dump_until() {
 }
 
 # --- the kernel side: buses up -------------------------------------------------
+echo "vcan-guest: tests start at uptime $(uptime_s) s"
 buses_ok=1
 for n in 0 1 2 3; do
-  f=/sys/class/net/vcan$n
-  if [[ ! -d $f ]] || [[ $(cat $f/type) != 280 ]] || (( ($(cat $f/flags) & 1) == 0 )); then buses_ok=0; fi
+  f=/sys/class/net/vcan$n type=0 flags=0
+  [[ -r $f/type ]] && read -r type < "$f/type" && read -r flags < "$f/flags"
+  (( type == 280 && (flags & 1) == 1 )) || buses_ok=0   # ARPHRD_CAN, IFF_UP
 done
 check vcan_buses_up "vcan0..vcan3 not all present, ARPHRD_CAN and up" test $buses_ok = 1
 
