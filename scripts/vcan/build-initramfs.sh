@@ -8,9 +8,10 @@ kdir=$1 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
 busybox=${CHEETAH_BUSYBOX:-/bin/busybox}
 [[ -x $busybox ]] || { echo "build-initramfs: $busybox missing (install busybox-static)" >&2; exit 1; }
-file -L "$busybox" 2>/dev/null | grep -q 'statically linked' ||
-  ldd "$busybox" 2>&1 | grep -q 'not a dynamic' ||
-  { echo "build-initramfs: $busybox is not statically linked (install busybox-static)" >&2; exit 1; }
+# ldd succeeds only for a dynamically linked program, which the initramfs could not run.
+if ldd "$busybox" >/dev/null 2>&1; then
+  echo "build-initramfs: $busybox is dynamically linked (install busybox-static)" >&2; exit 1
+fi
 command -v cpio >/dev/null || { echo "build-initramfs: cpio missing" >&2; exit 1; }
 
 stage=$(mktemp -d)

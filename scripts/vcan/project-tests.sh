@@ -14,6 +14,15 @@ if [[ ! -x $legboard ]]; then
 else
   "$legboard" --leg FR --can socketcan:vcan0 --lcm-url "$lcm_url" > "$work/legboard.log" 2>&1 &
   lb_pid=$!; pids+=("$lb_pid")
+  # It prints READY once its boards are on the bus (the frames below are re-sent
+  # until answered anyway).
+  for ((i = 0; i < 100; i++)); do
+    grep -q '^READY' "$work/legboard.log" 2>/dev/null && break
+    kill -0 "$lb_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -0 "$lb_pid" 2>/dev/null ||
+    echo "vcan-guest: cheetah-legboard ended: $(tail -n 3 "$work/legboard.log" | tr '\n' ' ')"
   candump -L vcan0 > "$work/run.log" 2>&1 &
   pids+=($!)
   # Enter motor mode on motor 1: the board answers to the master id 0 with a
@@ -23,7 +32,7 @@ else
     report PASS legboard_enter_motor_mode
   else
     report FAIL legboard_enter_motor_mode \
-      "no 6-byte reply from id 1 (candump: $(head -c 120 "$work/enter.log"); legboard: $(tail -n 3 "$work/legboard.log" | tr '\n' ' '))"
+      "no 6-byte reply to id 0 with first byte 01 (candump: $(head -c 120 "$work/enter.log"); legboard: $(tail -n 3 "$work/legboard.log" | tr '\n' ' '))"
   fi
   ok=1
   for m in 2 3; do
@@ -43,7 +52,8 @@ if [[ ! -x $can_check ]]; then
 elif [[ ! -x $legboard ]]; then
   report SKIP can_check "${legboard#$PWD/} is not built (the driver self-test talks to it)"
 else
-  timeout 120 "$can_check" --can socketcan:vcan0 > "$work/can_check.log" 2>&1
+  # Reply timeouts with slack for software emulation (the default is 200 ms).
+  timeout 120 "$can_check" --can socketcan:vcan0 --timeout-ms 2000 > "$work/can_check.log" 2>&1
   rc=$?
   n=0
   while IFS= read -r line; do
