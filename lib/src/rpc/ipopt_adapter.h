@@ -1,0 +1,38 @@
+// The only place that sees IPOPT: runs an RpcNlp through Ipopt::IpoptApplication and a TNLP that are both
+// created once and reused (IPOPT itself still sizes its internal vectors on each OptimizeTNLP call).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rpc/rpc_solver.h"
+
+namespace cheetah::rpc {
+
+class RpcNlp;
+
+struct IpoptRunResult {
+  int status = -100;      // Ipopt::ApplicationReturnStatus
+  int iterations = 0;
+  double cost = 0.0;
+  bool derivative_error = false;  // the derivative checker printed a mismatch
+};
+
+class IpoptRunner {
+ public:
+  explicit IpoptRunner(const RpcSolverOptions& options);
+  ~IpoptRunner();
+  // Solves from x_init.  With reuse_multipliers, the bound and constraint multipliers of the previous run
+  // (same sizes) start IPOPT's warm start.  Returns false with a message on an internal error.
+  bool run(const RpcNlp& nlp, const double* x_init, bool reuse_multipliers, IpoptRunResult* result,
+           std::string* error);
+  // Primal solution of the last run (size n).
+  const std::vector<double>& x() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cheetah::rpc
