@@ -1,0 +1,297 @@
+#!/usr/bin/env bash
+# run_sim.sh: the multi-process simulation.  Starts cheetah-sim, the leg boards, cheetah-ctrl and the
+# operator in that order, waits for each one's READY line, keeps their logs in a run folder, stops all of
+# them by PID at the end, on error or on Ctrl-C, and prints a summary of the run.
+#
+# usage: scripts/run_sim.sh [options]
+#   --script FILE        operator script (YAML timeline); the run ends when the script does
+#   --keyboard           drive from this terminal (the operator runs in the foreground; q quits)
+#   --duration S         stop after S seconds of wall time (needed without --script/--keyboard)
+#   --lockstep           the simulator waits for the leg boards every step; the script follows sim time
+#   --log                record every channel with lcm-logger into the run folder (run.lcmlog)
+#   --lcm-url URL        default udpm://239.255.76.67:7667?ttl=0 (this host only)
+#   --can MODE           fallback (default) or socketcan: the leg boards' and controller's CAN transport
+#   --legboards N        1: one `cheetah-legboard --leg all` (default); 4: one process per leg
+#   --json               print one JSON object (the summary) on stdout, messages on stderr
+#   --summary            print the human-readable summary (the default without --json)
+#   --run-dir DIR        where logs go (default runs/<timestamp>)
+#   --build DIR          build folder with bin/ and lcmtypes/ (default: $BUILD or build)
+#   --ready-timeout S    how long each process has to print READY (default 30)
+#   --sim-args "..."     extra arguments for cheetah-sim (likewise --legboard-args, --ctrl-args,
+#                        --operator-args)
+# Exit status: 0 all processes exited cleanly and the robot did not fall; 1 start-up failure;
+# 2 bad usage; 3 a process failed or exited early; 4 the robot fell.
+set -u
+set -o pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+PROG="run_sim.sh"
+
+BUILD_DIR="${BUILD:-build}"
+LCM_URL="udpm://239.255.76.67:7667?ttl=0"
+SCRIPT=""
+KEYBOARD=0
+DURATION=""
+LOCKSTEP=0
+LOG=0
+CAN="fallback"
+LEGBOARDS=1
+JSON=0
+RUN_DIR=""
+READY_TIMEOUT=30
+STOP_TIMEOUT="${RUN_SIM_STOP_TIMEOUT:-5}"   # seconds a process gets between SIGTERM and SIGKILL
+SIM_ARGS=""
+LEGBOARD_ARGS=""
+CTRL_ARGS=""
+OPERATOR_ARGS=""
+
+say() { echo "$PROG: $*" >&2; }
+usage_error() { say "$*"; say "see the head of scripts/run_sim.sh for the options"; exit 2; }
+is_number() { [[ "$1" =~ ^[0-9]+([.][0-9]+)?$ ]]; }
+
+need_value() { [[ $# -ge 2 && -n "$2" ]] || usage_error "$1 needs a value"; }
+while [[ $# -gt 0 ]]; do
+    case "$1" in
+        --script) need_value "$@"; SCRIPT="$2"; shift 2 ;;
+        --keyboard) KEYBOARD=1; shift ;;
+        --duration) need_value "$@"; DURATION="$2"; shift 2 ;;
+        --lockstep) LOCKSTEP=1; shift ;;
+        --log) LOG=1; shift ;;
+        --lcm-url) need_value "$@"; LCM_URL="$2"; shift 2 ;;
+        --can) need_value "$@"; CAN="$2"; shift 2 ;;
+        --legboards) need_value "$@"; LEGBOARDS="$2"; shift 2 ;;
+        --json) JSON=1; shift ;;
+        --summary) shift ;;
+        --run-dir) need_value "$@"; RUN_DIR="$2"; shift 2 ;;
+        --build) need_value "$@"; BUILD_DIR="$2"; shift 2 ;;
+        --ready-timeout) need_value "$@"; READY_TIMEOUT="$2"; shift 2 ;;
+        --sim-args) need_value "$@"; SIM_ARGS="$2"; shift 2 ;;
+        --legboard-args) need_value "$@"; LEGBOARD_ARGS="$2"; shift 2 ;;
+        --ctrl-args) need_value "$@"; CTRL_ARGS="$2"; shift 2 ;;
+        --operator-args) need_value "$@"; OPERATOR_ARGS="$2"; shift 2 ;;
+        -h|--help) sed -n '2,/^set -u/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
+        *) usage_error "unknown option '$1'" ;;
+    esac
+done
+
+[[ -n "$SCRIPT" && $KEYBOARD -eq 1 ]] && usage_error "--script and --keyboard exclude each other"
+[[ -z "$SCRIPT" && $KEYBOARD -eq 0 && -z "$DURATION" ]] && usage_error "give --script FILE, --keyboard or --duration S"
+[[ -n "$SCRIPT" && ! -f "$SCRIPT" ]] && usage_error "--script: no file $SCRIPT"
+[[ -n "$DURATION" ]] && { is_number "$DURATION" && [[ "$DURATION" != "0" ]] || usage_error "--duration: '$DURATION' is not a positive number of seconds"; }
+is_number "$READY_TIMEOUT" || usage_error "--ready-timeout: '$READY_TIMEOUT' is not a number of seconds"
+[[ "$CAN" == "fallback" || "$CAN" == "socketcan" ]] || usage_error "--can: '$CAN' is not fallback or socketcan"
+[[ "$LEGBOARDS" == "1" || "$LEGBOARDS" == "4" ]] || usage_error "--legboards: '$LEGBOARDS' is not 1 or 4"
+case "$LCM_URL" in udpm://*|memq://*|tcpq://*) ;; *) usage_error "--lcm-url: '$LCM_URL' is not an LCM URL (udpm://...)" ;; esac
+if [[ $KEYBOARD -eq 1 && ! -t 0 ]]; then usage_error "--keyboard needs a terminal on stdin"; fi
+
+BIN="$BUILD_DIR/bin"
+SIM="$BIN/cheetah-sim"
+LEGBOARD="$BIN/cheetah-legboard"
+CTRL="$BIN/cheetah-ctrl"
+OPERATOR="$BIN/cheetah-operator"
+missing=0
+for exe in "$SIM" "$LEGBOARD" "$CTRL" "$OPERATOR"; do
+    if [[ ! -x "$exe" ]]; then
+        say "$(basename "$exe") is missing: no executable $exe (build it with: make BUILD=$BUILD_DIR)"
+        missing=1
+    fi
+done
+[[ $missing -eq 0 ]] || exit 1
+if [[ $LOG -eq 1 ]] && ! command -v lcm-logger >/dev/null; then say "--log needs lcm-logger on PATH"; exit 1; fi
+
+if [[ -z "$RUN_DIR" ]]; then RUN_DIR="runs/$(date +%Y%m%d-%H%M%S)-$$"; fi
+mkdir -p "$RUN_DIR" || { say "cannot create the run folder $RUN_DIR"; exit 1; }
+RUN_DIR="$(cd "$RUN_DIR" && pwd)"
+PYTHON="${PYTHON:-python3}"
+export PYTHONPATH="$ROOT/$BUILD_DIR/lcmtypes/python:$ROOT/scripts${PYTHONPATH:+:$PYTHONPATH}"
+[[ "$BUILD_DIR" = /* ]] && export PYTHONPATH="$BUILD_DIR/lcmtypes/python:$PYTHONPATH"
+echo "$0 $*" > "$RUN_DIR/command.txt"
+
+# --- process table: names in start order, PIDs, exit statuses ----------------------------------------
+declare -a NAMES=()
+declare -A PID=() RC=() EARLY=()
+INTERRUPTED=0
+CLEANED=0
+
+running() {  # a child that has not exited (zombies count as exited)
+    local pid="$1" state
+    [[ -r /proc/$pid/stat ]] || return 1
+    state="$(sed -E 's/^[0-9]+ \(.*\) ([A-Za-z]).*/\1/' "/proc/$pid/stat" 2>/dev/null)" || return 1
+    [[ "$state" != "Z" && "$state" != "X" ]]
+}
+
+reap() {  # collects the exit status of a child that has exited
+    local name="$1"
+    if [[ -z "${RC[$name]+x}" ]]; then
+        wait "${PID[$name]}" 2>/dev/null
+        RC[$name]=$?
+    fi
+}
+
+stop_one() {
+    local name="$1" pid="${PID[$1]}" waited=0
+    [[ -n "${RC[$name]+x}" ]] && return
+    if running "$pid"; then
+        kill -TERM "$pid" 2>/dev/null
+        while running "$pid" && (( waited < STOP_TIMEOUT * 20 )); do sleep 0.05; waited=$((waited + 1)); done
+        if running "$pid"; then
+            say "$name did not exit within ${STOP_TIMEOUT} s of SIGTERM; killing it"
+            kill -KILL "$pid" 2>/dev/null
+        fi
+    fi
+    reap "$name"
+}
+
+stop_all() {  # reverse start order: the operator first (it sends its final stop), the listeners last
+    local i
+    for (( i=${#NAMES[@]}-1; i>=0; i-- )); do stop_one "${NAMES[$i]}"; done
+}
+
+cleanup() {
+    [[ $CLEANED -eq 1 ]] && return
+    CLEANED=1
+    stop_all
+    if [[ ${#NAMES[@]} -gt 0 ]]; then
+        for name in "${NAMES[@]}"; do echo "$name ${PID[$name]} ${RC[$name]:-?}"; done > "$RUN_DIR/processes.txt"
+    fi
+}
+trap cleanup EXIT
+trap 'INTERRUPTED=1' INT TERM HUP
+
+start() {  # start NAME COMMAND...: in the background, output to the run folder
+    local name="$1"; shift
+    "$@" > "$RUN_DIR/$name.log" 2>&1 < /dev/null &
+    PID[$name]=$!
+    NAMES+=("$name")
+}
+
+wait_ready() {
+    local name="$1" log="$RUN_DIR/$1.log" ticks=0 limit
+    limit=$(awk -v t="$READY_TIMEOUT" 'BEGIN { printf "%d", t * 20 }')
+    while ! grep -q '^READY' "$log" 2>/dev/null; do
+        if ! running "${PID[$name]}"; then
+            reap "$name"
+            say "$name exited before it was ready (status ${RC[$name]}); the end of $log:"
+            tail -n 5 "$log" | sed 's/^/    /' >&2
+            exit 1
+        fi
+        if (( ticks >= limit )); then
+            say "$name did not print READY within ${READY_TIMEOUT} s (log: $log)"
+            tail -n 5 "$log" | sed 's/^/    /' >&2
+            exit 1
+        fi
+        if [[ $INTERRUPTED -eq 1 ]]; then say "interrupted while starting $name"; exit 1; fi
+        sleep 0.05
+        ticks=$((ticks + 1))
+    done
+    say "$name ready (pid ${PID[$name]})"
+}
+
+# --- start ---------------------------------------------------------------------------------------------
+say "run folder $RUN_DIR"
+if [[ $LOG -eq 1 ]]; then
+    start lcm-logger lcm-logger -q -f --lcm-url="$LCM_URL" "$RUN_DIR/run.lcmlog"
+    sleep 0.3
+    running "${PID[lcm-logger]}" || { reap lcm-logger; say "lcm-logger failed to start (see $RUN_DIR/lcm-logger.log)"; exit 1; }
+else
+    start run_summary "$PYTHON" "$ROOT/scripts/run_summary.py" listen --lcm-url "$LCM_URL" --build "$BUILD_DIR" \
+        --out "$RUN_DIR/metrics.json"
+    wait_ready run_summary
+fi
+
+LOCKSTEP_ARG=()
+[[ $LOCKSTEP -eq 1 ]] && LOCKSTEP_ARG=(--lockstep)
+# shellcheck disable=SC2086  # the *_ARGS strings are word-split on purpose
+start cheetah-sim "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
+wait_ready cheetah-sim
+if [[ "$LEGBOARDS" == "1" ]]; then
+    start cheetah-legboard "$LEGBOARD" --leg all --can "$CAN" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+    wait_ready cheetah-legboard
+else
+    for leg in FR FL BR BL; do
+        start "cheetah-legboard-$leg" "$LEGBOARD" --leg "$leg" --can "$CAN" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+    done
+    for leg in FR FL BR BL; do wait_ready "cheetah-legboard-$leg"; done
+fi
+start cheetah-ctrl "$CTRL" --can "$CAN" --lcm-url "$LCM_URL" $CTRL_ARGS
+wait_ready cheetah-ctrl
+
+T_START=$(date +%s.%N)
+elapsed_over() {  # true once the wall time since start exceeds $1 seconds
+    awk -v a="$T_START" -v b="$(date +%s.%N)" -v d="$1" 'BEGIN { exit !((b - a) >= d) }'
+}
+
+OPERATOR_NAME=""
+if [[ -n "$SCRIPT" ]]; then
+    SIM_TIME_ARG=()
+    [[ $LOCKSTEP -eq 1 ]] && SIM_TIME_ARG=(--sim-time)
+    OPERATOR_NAME=cheetah-operator
+    start cheetah-operator "$OPERATOR" --script "$SCRIPT" --lcm-url "$LCM_URL" "${SIM_TIME_ARG[@]}" $OPERATOR_ARGS
+    wait_ready cheetah-operator
+fi
+
+# --- run -----------------------------------------------------------------------------------------------
+check_others() {  # any process other than the operator gone early ends the run
+    local name
+    for name in "${NAMES[@]}"; do
+        [[ "$name" == "$OPERATOR_NAME" || -n "${RC[$name]+x}" ]] && continue
+        if ! running "${PID[$name]}"; then
+            reap "$name"
+            EARLY[$name]=1
+            say "$name exited during the run (status ${RC[$name]}); stopping the others. The end of its log:"
+            tail -n 5 "$RUN_DIR/$name.log" | sed 's/^/    /' >&2
+            return 1
+        fi
+    done
+    return 0
+}
+
+if [[ $KEYBOARD -eq 1 ]]; then
+    say "keyboard operator in this terminal; q quits (logs in $RUN_DIR)"
+    # shellcheck disable=SC2086
+    "$OPERATOR" --keyboard --lcm-url "$LCM_URL" $OPERATOR_ARGS 2> "$RUN_DIR/cheetah-operator.log"
+    RC[cheetah-operator]=$?
+    check_others
+else
+    END_REASON=""
+    while [[ -z "$END_REASON" ]]; do
+        if [[ $INTERRUPTED -eq 1 ]]; then END_REASON="interrupted"; break; fi
+        check_others || { END_REASON="process failure"; break; }
+        if [[ -n "$OPERATOR_NAME" ]] && ! running "${PID[$OPERATOR_NAME]}"; then
+            reap "$OPERATOR_NAME"
+            END_REASON="end of script"
+            break
+        fi
+        if [[ -n "$DURATION" ]] && elapsed_over "$DURATION"; then END_REASON="duration reached"; break; fi
+        sleep 0.1
+    done
+    say "run ended: $END_REASON"
+fi
+
+# --- stop and summarise --------------------------------------------------------------------------------
+cleanup
+METRICS="$RUN_DIR/metrics.json"
+if [[ $LOG -eq 1 ]]; then
+    "$PYTHON" "$ROOT/scripts/run_summary.py" log "$RUN_DIR/run.lcmlog" --build "$BUILD_DIR" --out "$METRICS" \
+        || { say "could not summarise $RUN_DIR/run.lcmlog"; exit 1; }
+fi
+[[ -f "$METRICS" ]] || { say "no metrics were written ($METRICS); see $RUN_DIR/run_summary.log"; exit 1; }
+
+REPORT_ARGS=()
+for name in "${NAMES[@]}"; do
+    [[ "$name" == "run_summary" || "$name" == "lcm-logger" ]] && continue
+    rc="${RC[$name]:-255}"
+    # A process that left early failed the run even if it said 0.
+    [[ -n "${EARLY[$name]+x}" && "$rc" == "0" ]] && rc=254
+    REPORT_ARGS+=(--process "$name=$rc")
+done
+[[ $KEYBOARD -eq 1 ]] && REPORT_ARGS+=(--process "cheetah-operator=${RC[cheetah-operator]}")
+JSON_ARG=()
+[[ $JSON -eq 1 ]] && JSON_ARG=(--json)
+"$PYTHON" "$ROOT/scripts/run_summary.py" report "$METRICS" "${REPORT_ARGS[@]}" "${JSON_ARG[@]}" | tee "$RUN_DIR/summary.txt"
+report_rc=${PIPESTATUS[0]}
+say "logs in $RUN_DIR"
+if [[ $report_rc -ne 0 ]]; then exit 3; fi
+if grep -q '"fell": true' "$METRICS"; then exit 4; fi
+exit 0

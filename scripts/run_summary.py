@@ -1,0 +1,259 @@
+#!/usr/bin/env python3
+"""Summary of a multi-process run, from the simulator truth, the operator command and the controller status.
+
+  run_summary.py listen [--lcm-url URL] --out metrics.json     # during the run, until SIGINT/SIGTERM
+  run_summary.py log FILE --out metrics.json                   # from an lcm-logger log, afterwards
+  run_summary.py report metrics.json [--process name=rc ...] [--json]
+
+Metrics (keys of the JSON):
+  fell                 trunk tilt above --max-tilt (rad), or the CoM below --fall-height after it had been
+                       above --stand-height (so starting on the ground is not a fall); null without SIM_TRUTH
+  distance_m           horizontal path length of the CoM; displacement_m: start to end, straight
+  vx_rmse              RMS of (forward body velocity - commanded vx) over samples in locomotion mode, each
+                       truth sample paired with the last operator command received before it;
+                       vx_rmse_steady: only where the commanded vx had not changed for --settle-s seconds
+  yaw_rate_rmse        the same for the yaw rate
+  rpc_rate_hz_median   median of CONTROLLER_STATUS rpc_rate_hz while in locomotion (all reports if never)
+  solve_ms_median      median RPC_PLAN solve_time_ms; deadline_misses: the controller's total
+  nan_messages         messages with a NaN or infinite field; bad_messages: bytes that did not decode
+  operator_seq_gaps    missing operator sequence numbers; counts: messages per channel
+  processes_ok         (report) every process exited with status 0
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cheetah_lcm  # noqa: E402
+
+SUMMARY_CHANNELS = ("SIM_TRUTH", "OPERATOR_CMD", "CONTROLLER_STATUS", "RPC_PLAN")
+MODE_LOCOMOTION = 3
+
+
+def yaw_of(q):
+    w, x, y, z = q
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def tilt_of(q):
+    """Angle between the body z axis and the world z axis [rad]."""
+    w, x, y, z = q
+    n = math.sqrt(w * w + x * x + y * y + z * z) or 1.0
+    w, x, y, z = w / n, x / n, y / n, z / n
+    zz = 1.0 - 2.0 * (x * x + y * y)
+    return math.acos(max(-1.0, min(1.0, zz)))
+
+
+class RunCollector:
+    def __init__(self, fall_height=0.12, stand_height=0.2, max_tilt=1.0, settle_s=1.0):
+        self.fall_height, self.stand_height, self.max_tilt, self.settle_s = fall_height, stand_height, max_tilt, settle_s
+        self.counts, self.bad, self.nan = {}, 0, 0
+        self.nan_channels = set()
+        self.cmd, self.cmd_vx_since = None, None
+        self.last_seq, self.seq_gaps, self.seq_restarts = None, 0, 0
+        self.was_up, self.fell, self.fall_reason = False, False, ""
+        self.first_p, self.last_p, self.path = None, None, 0.0
+        self.truth_t0, self.truth_t1, self.rtf = None, None, []
+        self.ex, self.ex_steady, self.eyaw = [], [], []
+        self.rpc_rate_loco, self.rpc_rate_all, self.solve_ms = [], [], []
+        self.status = None
+        self.deadline_misses = 0
+
+    def feed(self, channel, data, t_s):
+        msg = cheetah_lcm.decode(channel, data)
+        if msg is None:
+            if channel in cheetah_lcm.channel_types():
+                self.bad += 1
+            return
+        self.counts[channel] = self.counts.get(channel, 0) + 1
+        if cheetah_lcm.non_finite(msg):
+            self.nan += 1
+            self.nan_channels.add(channel)
+            return
+        handler = getattr(self, "_on_" + channel.lower(), None)
+        if handler:
+            handler(msg, t_s)
+
+    def _on_operator_cmd(self, m, t_s):
+        if self.last_seq is not None:
+            if m.seq > self.last_seq + 1:
+                self.seq_gaps += m.seq - self.last_seq - 1
+            elif m.seq <= self.last_seq:
+                self.seq_restarts += 1
+        self.last_seq = m.seq
+        if self.cmd is None or abs(self.cmd.v_des_B[0] - m.v_des_B[0]) > 1e-9 or self.cmd.mode != m.mode:
+            self.cmd_vx_since = t_s
+        self.cmd = m
+
+    def _on_sim_truth(self, m, t_s):
+        p, q = m.p_W, m.quat_WB
+        if self.first_p is None:
+            self.first_p, self.truth_t0 = p, m.utime
+        if self.last_p is not None:
+            self.path += math.hypot(p[0] - self.last_p[0], p[1] - self.last_p[1])
+        self.last_p, self.truth_t1 = p, m.utime
+        self.rtf.append(m.real_time_factor)
+        if p[2] >= self.stand_height:
+            self.was_up = True
+        tilt = tilt_of(q)
+        if not self.fell and tilt > self.max_tilt:
+            self.fell, self.fall_reason = True, "tilt %.2f rad at sim %.2f s" % (tilt, m.utime * 1e-6)
+        if not self.fell and self.was_up and p[2] < self.fall_height:
+            self.fell, self.fall_reason = True, "CoM at %.3f m at sim %.2f s" % (p[2], m.utime * 1e-6)
+        c = self.cmd
+        if c is not None and c.mode == MODE_LOCOMOTION and not c.estop:
+            yaw = yaw_of(q)
+            v_fwd = math.cos(yaw) * m.v_W[0] + math.sin(yaw) * m.v_W[1]
+            e = v_fwd - c.v_des_B[0]
+            self.ex.append(e)
+            if t_s - self.cmd_vx_since >= self.settle_s:
+                self.ex_steady.append(e)
+            self.eyaw.append(m.omega_B[2] - c.yaw_rate_des)
+
+    def _on_controller_status(self, m, t_s):
+        self.status = m
+        self.rpc_rate_all.append(m.rpc_rate_hz)
+        if m.mode == MODE_LOCOMOTION:
+            self.rpc_rate_loco.append(m.rpc_rate_hz)
+        self.deadline_misses = max(self.deadline_misses, m.deadline_misses)
+
+    def _on_rpc_plan(self, m, t_s):
+        self.solve_ms.append(m.solve_time_ms)
+
+    def metrics(self):
+        rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v)) if v else None  # noqa: E731
+        med = lambda v: statistics.median(v) if v else None  # noqa: E731
+        have_truth = self.first_p is not None
+        s = self.status
+        return {
+            "fell": self.fell if have_truth else None,
+            "fall_reason": self.fall_reason,
+            "distance_m": self.path if have_truth else None,
+            "displacement_m": math.hypot(self.last_p[0] - self.first_p[0], self.last_p[1] - self.first_p[1])
+            if have_truth else None,
+            "sim_time_s": (self.truth_t1 - self.truth_t0) * 1e-6 if have_truth else None,
+            "real_time_factor_median": med(self.rtf),
+            "vx_rmse": rms(self.ex),
+            "vx_rmse_steady": rms(self.ex_steady),
+            "yaw_rate_rmse": rms(self.eyaw),
+            "tracking_samples": len(self.ex),
+            "rpc_rate_hz_median": med(self.rpc_rate_loco or self.rpc_rate_all),
+            "solve_ms_median": med(self.solve_ms),
+            "deadline_misses": self.deadline_misses if s is not None else None,
+            "fallback_fraction_last": s.fallback_fraction if s is not None else None,
+            "can_timeouts": s.can_timeouts if s is not None else None,
+            "controller_bad_messages": s.bad_messages if s is not None else None,
+            "controller_message": s.message if s is not None else None,
+            "nan_messages": self.nan,
+            "nan_channels": sorted(self.nan_channels),
+            "bad_messages": self.bad,
+            "operator_seq_gaps": self.seq_gaps,
+            "operator_seq_restarts": self.seq_restarts,
+            "counts": dict(sorted(self.counts.items())),
+        }
+
+
+def add_collector_args(ap):
+    ap.add_argument("--fall-height", type=float, default=0.12)
+    ap.add_argument("--stand-height", type=float, default=0.2)
+    ap.add_argument("--max-tilt", type=float, default=1.0)
+    ap.add_argument("--settle-s", type=float, default=1.0)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--build", help="build folder with lcmtypes/python")
+
+
+def make_collector(a):
+    for name in ("fall_height", "stand_height", "max_tilt", "settle_s"):
+        if not math.isfinite(getattr(a, name)):
+            sys.exit("run_summary: --%s must be finite" % name.replace("_", "-"))
+    return RunCollector(a.fall_height, a.stand_height, a.max_tilt, a.settle_s)
+
+
+def write_json(path, obj):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(obj, f, indent=1)
+    os.replace(tmp, path)
+
+
+def fmt(v, spec):
+    return "n/a" if v is None else format(v, spec)
+
+
+def report(metrics, processes, as_json):
+    out = dict(metrics)
+    out["processes"] = processes
+    out["processes_ok"] = bool(processes) and all(rc == 0 for rc in processes.values())
+    if as_json:
+        print(json.dumps(out, sort_keys=True))
+        return out
+    fell = "n/a (no SIM_TRUTH)" if out["fell"] is None else ("YES: " + out["fall_reason"] if out["fell"] else "no")
+    print("run summary")
+    print("  fell:               %s" % fell)
+    print("  distance:           %s m (displacement %s m) over %s s sim time" % (
+        fmt(out["distance_m"], ".2f"), fmt(out["displacement_m"], ".2f"), fmt(out["sim_time_s"], ".1f")))
+    print("  vx tracking RMSE:   %s m/s (steady %s m/s, %d samples), yaw rate RMSE %s rad/s" % (
+        fmt(out["vx_rmse"], ".3f"), fmt(out["vx_rmse_steady"], ".3f"), out["tracking_samples"],
+        fmt(out["yaw_rate_rmse"], ".3f")))
+    print("  RPC solve rate:     %s Hz median, solve %s ms median" % (
+        fmt(out["rpc_rate_hz_median"], ".1f"), fmt(out["solve_ms_median"], ".1f")))
+    print("  deadline misses:    %s" % fmt(out["deadline_misses"], "d"))
+    print("  NaN messages:       %d%s, undecodable %d, operator seq gaps %d" % (
+        out["nan_messages"], " on " + ",".join(out["nan_channels"]) if out["nan_channels"] else "",
+        out["bad_messages"], out["operator_seq_gaps"]))
+    print("  processes:          %s -> %s" % (
+        " ".join("%s=%d" % kv for kv in processes.items()) or "none", "ok" if out["processes_ok"] else "NOT OK"))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    li = sub.add_parser("listen")
+    li.add_argument("--lcm-url", default=cheetah_lcm.DEFAULT_LCM_URL)
+    li.add_argument("--duration", type=float)
+    add_collector_args(li)
+    lo = sub.add_parser("log")
+    lo.add_argument("log")
+    add_collector_args(lo)
+    re_ = sub.add_parser("report")
+    re_.add_argument("metrics")
+    re_.add_argument("--process", action="append", default=[], metavar="NAME=RC")
+    re_.add_argument("--json", action="store_true")
+    a = ap.parse_args()
+
+    if a.cmd == "report":
+        try:
+            with open(a.metrics) as f:
+                metrics = json.load(f)
+        except (OSError, ValueError) as e:
+            sys.exit("run_summary: cannot read %s: %s" % (a.metrics, e))
+        processes = {}
+        for item in a.process:
+            name, _, rc = item.partition("=")
+            try:
+                processes[name] = int(rc)
+            except ValueError:
+                sys.exit("run_summary: --process %s: expected NAME=exit-status" % item)
+        out = report(metrics, processes, a.json)
+        return 0 if out["processes_ok"] else 1
+
+    cheetah_lcm.use_build(a.build)
+    collector = make_collector(a)
+    if a.cmd == "log":
+        if not os.path.isfile(a.log):
+            sys.exit("run_summary: no log file %s" % a.log)
+        for channel, data, t_s in cheetah_lcm.read_log(a.log):
+            collector.feed(channel, data, t_s)
+    else:
+        cheetah_lcm.listen(a.lcm_url, SUMMARY_CHANNELS, collector.feed, duration_s=a.duration,
+                           ready_line="READY run_summary listening on %s" % a.lcm_url)
+    write_json(a.out, collector.metrics())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
