@@ -1,5 +1,6 @@
 TEST_BINS += $(BUILD)/test/test_rpc_rt
 TEST_RPC_RT_OBJS := $(BUILD)/obj/test/rpc_rt/test_segmentation.o $(BUILD)/obj/test/rpc_rt/test_problem_builder.o \
-                    $(BUILD)/obj/test/rpc_rt/test_rt_machinery.o
+                    $(BUILD)/obj/test/rpc_rt/test_rt_machinery.o \
+                    $(BUILD)/obj/test/rpc_rt/test_solver_thread.o
 $(BUILD)/test/test_rpc_rt: $(TEST_RPC_RT_OBJS) $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL) $(GTEST_LIBS)
