@@ -26,9 +26,10 @@ else
 fi
 
 # (b) install, pkg-config, and a strict C99 program against the installed library.  `-o all`: install copies
-# the tree `make test` has just built instead of rebuilding it (quick, and independent of work in progress).
+# the tree `make test` has just built instead of rebuilding it; `BINS=`: this checks the library, headers,
+# pkg-config file and robot files, not the programs.
 PREFIX=$TMP/prefix
-if make -s -o all install PREFIX="$PREFIX" BUILD="$BUILD" >"$TMP/install.log" 2>&1; then
+if make -s -o all install PREFIX="$PREFIX" BUILD="$BUILD" BINS= >"$TMP/install.log" 2>&1; then
   pass install
 else
   fail install "$(tail -3 "$TMP/install.log" | tr '\n' ' ')"
