@@ -1,0 +1,106 @@
+#include "estimation/position_velocity_kf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace cheetah {
+
+PositionVelocityKF::PositionVelocityKF(const RobotModel& model, const PositionVelocityKFParams& params)
+    : model_(model), params_(params) {
+  if (model.num_legs() != kLegs)
+    throw std::invalid_argument("PositionVelocityKF: needs a four-legged model, '" + model.name + "' has " +
+                                std::to_string(model.num_legs()));
+  // Rows per leg i: 3 relative position (3i..), 3 velocity (12 + 3i..), 1 height (24 + i).
+  H_.setZero();
+  for (int i = 0; i < kLegs; ++i) {
+    H_.block<3, 3>(3 * i, 6 + 3 * i) = Eigen::Matrix3d::Identity();
+    H_.block<3, 3>(3 * i, 0) = -Eigen::Matrix3d::Identity();
+    H_.block<3, 3>(12 + 3 * i, 3) = -Eigen::Matrix3d::Identity();
+    H_(24 + i, 6 + 3 * i + 2) = 1.0;
+  }
+  reset(Eigen::Vector3d(0.0, 0.0, model.nominal_body_height), Eigen::Vector3d::Zero());
+}
+
+void PositionVelocityKF::reset(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W) {
+  x_.setZero();
+  x_.segment<3>(0) = p_W;
+  x_.segment<3>(3) = v_W;
+  P_.setZero();
+  const double sp = params_.initial_position_sigma, sv = params_.initial_velocity_sigma;
+  P_.diagonal().segment<3>(0).setConstant(sp * sp);
+  P_.diagonal().segment<3>(3).setConstant(sv * sv);
+  P_.diagonal().segment<3 * kLegs>(6).setConstant(sp * sp);
+  feet_initialized_ = false;
+}
+
+bool PositionVelocityKF::update(double dt, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& omega_B,
+                                const Eigen::Vector3d& accel_B, const double* q, const double* qd,
+                                const double* trust) {
+  if (!(dt > 0.0) || !std::isfinite(dt) || !R_WB.allFinite() || !omega_B.allFinite() || !accel_B.allFinite())
+    return false;
+  for (int k = 0; k < 3 * kLegs; ++k)
+    if (!std::isfinite(q[k]) || !std::isfinite(qd[k])) return false;
+  for (int i = 0; i < kLegs; ++i)
+    if (!std::isfinite(trust[i])) return false;
+
+  // Kinematic measurements.
+  Eigen::Matrix<double, kMeas, 1> z;
+  Eigen::Matrix<double, kMeas, 1> r_diag;
+  double inflate[kLegs];
+  for (int i = 0; i < kLegs; ++i) {
+    const LegParams& leg = model_.legs[i];
+    const Eigen::Vector3d qi(q[3 * i], q[3 * i + 1], q[3 * i + 2]);
+    const Eigen::Vector3d qdi(qd[3 * i], qd[3 * i + 1], qd[3 * i + 2]);
+    const Eigen::Vector3d p_B = foot_position_body(leg, qi);
+    const Eigen::Vector3d v_rel_B = omega_B.cross(p_B) + foot_jacobian(leg, qi) * qdi;
+    z.segment<3>(3 * i) = R_WB * p_B;
+    z.segment<3>(12 + 3 * i) = R_WB * v_rel_B;
+    z(24 + i) = params_.ground_height + leg.foot_radius;
+    inflate[i] = 1.0 + (1.0 - std::clamp(trust[i], 0.0, 1.0)) * params_.swing_noise_scale;
+    r_diag.segment<3>(3 * i).setConstant(params_.foot_position_noise * params_.foot_position_noise * inflate[i]);
+    r_diag.segment<3>(12 + 3 * i)
+        .setConstant(params_.foot_velocity_noise * params_.foot_velocity_noise * inflate[i]);
+    r_diag(24 + i) = params_.foot_height_noise * params_.foot_height_noise * inflate[i];
+  }
+  if (!feet_initialized_) {
+    for (int i = 0; i < kLegs; ++i) x_.segment<3>(6 + 3 * i) = x_.segment<3>(0) + z.segment<3>(3 * i);
+    feet_initialized_ = true;
+  }
+
+  const StateVec x_before = x_;
+  const StateMat P_before = P_;
+  // Predict (2.14-2.16).
+  const Eigen::Vector3d u = R_WB * accel_B + Eigen::Vector3d(0.0, 0.0, -params_.gravity);
+  x_.segment<3>(0) += dt * x_.segment<3>(3) + 0.5 * dt * dt * u;
+  x_.segment<3>(3) += dt * u;
+  // P = A P A^T with A = [I dt I 0; 0 I 0; 0 0 I], done blockwise.
+  P_.block<3, kStates>(0, 0) += dt * P_.block<3, kStates>(3, 0);
+  P_.block<kStates, 3>(0, 0) += dt * P_.block<kStates, 3>(0, 3);
+  const double qa = params_.accel_noise * dt;
+  P_.diagonal().segment<3>(0).array() +=
+      params_.position_process_noise * params_.position_process_noise * dt + 0.25 * qa * qa * dt * dt;
+  P_.diagonal().segment<3>(3).array() += qa * qa;
+  for (int i = 0; i < kLegs; ++i)
+    P_.diagonal().segment<3>(6 + 3 * i).array() +=
+        params_.foot_process_noise * params_.foot_process_noise * dt * inflate[i];
+
+  // Correct (2.17-2.19).
+  const Eigen::Matrix<double, kMeas, 1> y = z - H_ * x_;
+  PHt_.noalias() = P_ * H_.transpose();
+  S_.noalias() = H_ * PHt_;
+  S_.diagonal() += r_diag;
+  ldlt_.compute(S_);
+  if (ldlt_.info() != Eigen::Success) {
+    x_ = x_before;
+    P_ = P_before;
+    return false;
+  }
+  x_.noalias() += PHt_ * ldlt_.solve(y);
+  // P = P - P H^T S^-1 H P
+  P_.noalias() -= PHt_ * ldlt_.solve(PHt_.transpose());
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  return true;
+}
+
+}  // namespace cheetah
