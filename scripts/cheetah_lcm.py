@@ -91,8 +91,16 @@ def non_finite(msg):
     return any(bad(getattr(msg, name)) for name in msg.__slots__)
 
 
+LOG_SYNC_WORD = b"\xed\xa1\xda\x01"  # starts every event of an LCM log file
+
+
 def read_log(path):
+    """Raises ValueError when the file is not an LCM log (an empty file is an empty log)."""
     import lcm
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head and head != LOG_SYNC_WORD:
+        raise ValueError("not an LCM log file (no event sync word at the start)")
     log = lcm.EventLog(path, "r")
     try:
         for event in log:

@@ -246,8 +246,11 @@ def main():
     if a.cmd == "log":
         if not os.path.isfile(a.log):
             sys.exit("run_summary: no log file %s" % a.log)
-        for channel, data, t_s in cheetah_lcm.read_log(a.log):
-            collector.feed(channel, data, t_s)
+        try:
+            for channel, data, t_s in cheetah_lcm.read_log(a.log):
+                collector.feed(channel, data, t_s)
+        except (IOError, ValueError) as e:
+            sys.exit("run_summary: %s: %s" % (a.log, e))
     else:
         cheetah_lcm.listen(a.lcm_url, SUMMARY_CHANNELS, collector.feed, duration_s=a.duration,
                            ready_line="READY run_summary listening on %s" % a.lcm_url)
