@@ -10,7 +10,10 @@
 #   --lockstep           the simulator waits for the leg boards every step; the script follows sim time
 #   --log                record every channel with lcm-logger into the run folder (run.lcmlog)
 #   --lcm-url URL        default udpm://239.255.76.67:7667?ttl=0 (this host only)
-#   --can MODE           fallback (default) or socketcan: the leg boards' and controller's CAN transport
+#   --can MODE           the CAN transport between the controller and the leg boards: fallback (default:
+#                        UDP loopback buses udp:can0..can3, works on any kernel), socketcan (vcan0..vcan3,
+#                        see docs/vcan.md), or a first-bus address such as socketcan:can0 or udp:can4@17610
+#                        (legs FR, FL, BR, BL take it and the next three numbers)
 #   --legboards N        1: one `cheetah-legboard --leg all` (default); 4: one process per leg
 #   --json               print one JSON object (the summary) on stdout, messages on stderr
 #   --summary            print the human-readable summary (the default without --json)
@@ -80,7 +83,19 @@ done
 [[ -n "$SCRIPT" && ! -f "$SCRIPT" ]] && usage_error "--script: no file $SCRIPT"
 [[ -n "$DURATION" ]] && { is_number "$DURATION" && [[ "$DURATION" != "0" ]] || usage_error "--duration: '$DURATION' is not a positive number of seconds"; }
 is_number "$READY_TIMEOUT" || usage_error "--ready-timeout: '$READY_TIMEOUT' is not a number of seconds"
-[[ "$CAN" == "fallback" || "$CAN" == "socketcan" ]] || usage_error "--can: '$CAN' is not fallback or socketcan"
+case "$CAN" in
+    fallback) CAN_ADDR="udp:can0" ;;
+    socketcan) CAN_ADDR="socketcan:vcan0" ;;
+    socketcan:*[0-9]|udp:*[0-9]|udp:*[0-9]@[0-9]*) CAN_ADDR="$CAN" ;;
+    *) usage_error "--can: '$CAN' is not fallback, socketcan, socketcan:<if>N or udp:<bus>N" ;;
+esac
+# The address of leg i (0 FR, 1 FL, 2 BR, 3 BL): the first bus's trailing number plus i.
+leg_can_addr() {
+    local i="$1" base="$CAN_ADDR" port=""
+    if [[ "$base" == *@* ]]; then port="@$(( ${base##*@} + i ))"; base="${base%@*}"; fi
+    [[ "$base" =~ ^(.*[^0-9])([0-9]+)$ ]]
+    echo "${BASH_REMATCH[1]}$(( BASH_REMATCH[2] + i ))$port"
+}
 [[ "$LEGBOARDS" == "1" || "$LEGBOARDS" == "4" ]] || usage_error "--legboards: '$LEGBOARDS' is not 1 or 4"
 case "$LCM_URL" in udpm://*|memq://*|tcpq://*) ;; *) usage_error "--lcm-url: '$LCM_URL' is not an LCM URL (udpm://...)" ;; esac
 if [[ $KEYBOARD -eq 1 && ! -t 0 ]]; then usage_error "--keyboard needs a terminal on stdin"; fi
@@ -206,15 +221,17 @@ LOCKSTEP_ARG=()
 start cheetah-sim "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
 wait_ready cheetah-sim
 if [[ "$LEGBOARDS" == "1" ]]; then
-    start cheetah-legboard "$LEGBOARD" --leg all --can "$CAN" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+    start cheetah-legboard "$LEGBOARD" --leg all --can "$CAN_ADDR" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
     wait_ready cheetah-legboard
 else
+    i=0
     for leg in FR FL BR BL; do
-        start "cheetah-legboard-$leg" "$LEGBOARD" --leg "$leg" --can "$CAN" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+        start "cheetah-legboard-$leg" "$LEGBOARD" --leg "$leg" --can "$(leg_can_addr $i)" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+        i=$((i + 1))
     done
     for leg in FR FL BR BL; do wait_ready "cheetah-legboard-$leg"; done
 fi
-start cheetah-ctrl "$CTRL" --can "$CAN" --lcm-url "$LCM_URL" $CTRL_ARGS
+start cheetah-ctrl "$CTRL" --can "$CAN_ADDR" --lcm-url "$LCM_URL" $CTRL_ARGS
 wait_ready cheetah-ctrl
 
 T_START=$(date +%s.%N)

@@ -50,7 +50,7 @@ check ok_tracking_and_status 'awk -v r=$(json $TMP/ok.out "[\"vx_rmse_steady\"]"
 check ok_start_order 'sed -n "s/^run_sim.sh: \([a-z_-]*\) ready.*/\1 ready/p" $TMP/ok.err | tr "\n" " " | grep -q "run_summary ready cheetah-sim ready cheetah-legboard ready cheetah-ctrl ready cheetah-operator ready"' "$TMP/ok.err"
 check ok_logs_kept 'for f in cheetah-sim cheetah-legboard cheetah-ctrl cheetah-operator; do grep -q "^READY" $TMP/run_ok/$f.log || exit 1; done'
 check ok_operator_sent_final_stand 'grep -q "sent stop-and-stand" $TMP/run_ok/cheetah-operator.log'
-check ok_flags_passed 'grep -q "^legboard --leg all --can fallback --lcm-url" $TMP/args.log && grep -q "^ctrl --can fallback" $TMP/args.log'
+check ok_flags_passed 'grep -q "^legboard --leg all --can udp:can0 --lcm-url" $TMP/args.log && grep -q "^ctrl --can udp:can0" $TMP/args.log'
 check ok_nothing_left nothing_left
 
 # 2. A missing binary is named before anything starts.
@@ -94,10 +94,11 @@ check fall_detected '[[ $(cat $TMP/fall.rc) == 4 ]] && json $TMP/fall.out "[\"fe
 
 # 8. Four leg-board processes, lockstep, lcm-logger recording: the summary comes from the log.
 : > "$TMP/args.log"
-run log --script "$TMP/short.yaml" --json --log --legboards 4 --lockstep
+run log --script "$TMP/short.yaml" --json --log --legboards 4 --lockstep --can udp:bus8@17620
 check log_run_ok '[[ $(cat $TMP/log.rc) == 0 ]]' "$TMP/log.err"
 check log_recorded '[[ -s $TMP/run_log/run.lcmlog ]] && [[ $(json $TMP/log.out "[\"counts\"][\"SIM_TRUTH\"]") -gt 100 ]]' "$TMP/log.out"
-check four_legboards '[[ $(grep -c "^legboard --leg \(FR\|FL\|BR\|BL\) " $TMP/args.log) == 4 ]]' "$TMP/args.log"
+check four_legboards 'grep -q "^legboard --leg FR --can udp:bus8@17620 " $TMP/args.log && grep -q "^legboard --leg BL --can udp:bus11@17623 " $TMP/args.log && [[ $(grep -c "^legboard --leg" $TMP/args.log) == 4 ]]' "$TMP/args.log"
+check can_address_to_ctrl 'grep -q "^ctrl --can udp:bus8@17620 " $TMP/args.log' "$TMP/args.log"
 check lockstep_passed 'grep -q "^sim --lcm-url .* --lockstep" $TMP/args.log' "$TMP/args.log"
 check log_nothing_left nothing_left
 
@@ -106,3 +107,5 @@ run usage --duration abc
 check bad_duration_refused '[[ $(cat $TMP/usage.rc) == 2 ]] && grep -q "duration" $TMP/usage.err' "$TMP/usage.err"
 run usage2 --script /nonexistent.yaml
 check missing_script_refused '[[ $(cat $TMP/usage2.rc) == 2 ]]' "$TMP/usage2.err"
+run usage3 --duration 1 --can carrier-pigeon
+check bad_can_refused '[[ $(cat $TMP/usage3.rc) == 2 ]] && grep -q "carrier-pigeon" $TMP/usage3.err' "$TMP/usage3.err"
