@@ -8,7 +8,7 @@ lcm_url='udpm://239.255.76.67:7667?ttl=0'
 
 if [[ ! -x $legboard ]]; then
   for t in legboard_enter_motor_mode legboard_replies_all_motors legboard_ignores_other_ids \
-           candump_log_decodes; do
+           candump_log_decodes legboard_all_legs_four_buses; do
     report SKIP "$t" "${legboard#$PWD/} is not built"
   done
 else
@@ -80,5 +80,20 @@ if [[ -x $legboard ]]; then
       report FAIL candump_log_decodes "$frames frames; decoder: $(tail -n 3 "$work/decode.log" | tr '\n' ' ')"
     fi
   fi
-  kill "$lb_pid" 2>/dev/null
+  kill "$lb_pid" 2>/dev/null; wait "$lb_pid" 2>/dev/null
+
+  # All four legs in one process: `--can socketcan:vcan0` expands to vcan0..vcan3,
+  # one board per bus; each answers on its own bus only.
+  "$legboard" --leg all --can socketcan:vcan0 --lcm-url "$lcm_url" > "$work/legboard_all.log" 2>&1 &
+  all_pid=$!; pids+=("$all_pid")
+  ok=1 why=""
+  for n in 0 1 2 3; do
+    if ! dump_until "vcan$n" "$work/all$n.log" 000:7FF 10 cansend "vcan$n" 001#FFFFFFFFFFFFFFFC ||
+       ! grep -Eq "^\([0-9.]+\) vcan$n 000#01[0-9A-F]{10}\$" "$work/all$n.log"; then
+      ok=0 why+="no reply on vcan$n; "
+    fi
+  done
+  kill -0 "$all_pid" 2>/dev/null || why+="cheetah-legboard ended: $(tail -n 2 "$work/legboard_all.log" | tr '\n' ' ')"
+  check legboard_all_legs_four_buses "$why" test $ok = 1
+  kill "$all_pid" 2>/dev/null; wait "$all_pid" 2>/dev/null
 fi
