@@ -46,7 +46,10 @@ KeyEffect apply_key(int key, const OperatorConfig& config, OperatorCommand* cmd)
         case 'x': case 'X': cmd->vx_mps = cmd->vy_mps = cmd->yaw_rate_radps = 0.0; break;
         case 'u': case 'U': if (!cmd->estop) cmd->mode = Mode::stand_up; break;
         case 'h': case 'H':
-            if (!cmd->estop) *cmd = stop_and_stand(*cmd), cmd->mode = Mode::stand;
+            if (!cmd->estop) {
+                *cmd = stop_and_stand(*cmd);
+                cmd->mode = Mode::stand;
+            }
             break;
         case 'p': case 'P': if (!cmd->estop) cmd->mode = Mode::passive; break;
         case ' ':

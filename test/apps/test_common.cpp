@@ -8,10 +8,14 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <unistd.h>
+
 #include "apps/common/cli_args.h"
+#include "apps/common/instance_lock.h"
 #include "apps/common/lcm_validate.h"
 #include "apps/common/periodic_loop.h"
 #include "apps/common/rate_limited_log.h"
+#include "apps/common/realtime.h"
 #include "apps/common/stop_signals.h"
 #include "apps/common/validated_subscription.h"
 
@@ -255,4 +259,39 @@ TEST(StopSignals, SignalBecomesALatchedRequest) {
     EXPECT_TRUE(stop.requested());
     EXPECT_EQ(stop.signal_number(), SIGTERM);
     EXPECT_TRUE(stop.requested());
+}
+
+TEST(InstanceLock, SecondHolderRefusedUntilTheFirstIsGone) {
+    const std::string url = "udpm://239.255.76.67:7667?ttl=0&test=" + std::to_string(getpid());
+    {
+        InstanceLock first("test-ctrl", url);
+        ASSERT_TRUE(first.acquired()) << first.problem();
+        InstanceLock second("test-ctrl", url);
+        EXPECT_FALSE(second.acquired());
+        EXPECT_NE(second.problem().find("already running"), std::string::npos);
+        InstanceLock other_url("test-ctrl", url + "x");  // another LCM network: independent
+        EXPECT_TRUE(other_url.acquired());
+    }
+    InstanceLock again("test-ctrl", url);  // released with its owner
+    EXPECT_TRUE(again.acquired());
+}
+
+TEST(Realtime, GrantedOrExplained) {
+    const RealtimeResult bad = try_realtime(1000, false);
+    EXPECT_FALSE(bad.fifo);
+    EXPECT_NE(bad.note.find("outside"), std::string::npos) << bad.note;
+    const RealtimeResult r = try_realtime(5, false);
+    ASSERT_FALSE(r.note.empty());
+    int policy = -1;
+    sched_param param{};
+    ASSERT_EQ(pthread_getschedparam(pthread_self(), &policy, &param), 0);
+    if (r.fifo) {
+        EXPECT_EQ(policy, SCHED_FIFO);
+        EXPECT_EQ(param.sched_priority, 5);
+        sched_param normal{};
+        pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);  // leave the test thread as it was
+    } else {
+        EXPECT_NE(policy, SCHED_FIFO);
+        EXPECT_TRUE(r.note.find("not permitted") != std::string::npos || r.note.find("refused") != std::string::npos) << r.note;
+    }
 }

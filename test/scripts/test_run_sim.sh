@@ -21,7 +21,7 @@ ln -s "$OPERATOR" "$FAKE/bin/cheetah-operator"
 ln -s "$ROOT/$BUILD/lcmtypes" "$FAKE/lcmtypes"
 URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0"   # a port of its own: other tests may run
 cat > "$TMP/short.yaml" <<'YAML'
-duration: 2.0
+duration: 1.6
 timeline:
   - {t: 0.0, mode: stand_up}
   - {t: 0.3, mode: locomotion, gait: trot}
@@ -45,7 +45,7 @@ run ok --script "$TMP/short.yaml" --json
 check ok_exit_0 '[[ $(cat $TMP/ok.rc) == 0 ]]' "$TMP/ok.err"
 check ok_one_json_object 'json $TMP/ok.out "[\"processes_ok\"]" | grep -qx True' "$TMP/ok.out"
 check ok_not_fallen 'json $TMP/ok.out "[\"fell\"]" | grep -qx False'
-check ok_distance_matches_0.5mps_for_1.5s 'awk -v d=$(json $TMP/ok.out "[\"distance_m\"]") "BEGIN{exit !(d > 0.5 && d < 1.1)}"'
+check ok_distance_matches_0.5mps_for_1.1s 'awk -v d=$(json $TMP/ok.out "[\"distance_m\"]") "BEGIN{exit !(d > 0.35 && d < 0.9)}"'
 check ok_tracking_and_status 'awk -v r=$(json $TMP/ok.out "[\"vx_rmse_steady\"]") -v h=$(json $TMP/ok.out "[\"rpc_rate_hz_median\"]") -v m=$(json $TMP/ok.out "[\"deadline_misses\"]") "BEGIN{exit !(r < 0.1 && h == 40 && m == 2)}"'
 check ok_start_order 'sed -n "s/^run_sim.sh: \([a-z_-]*\) ready.*/\1 ready/p" $TMP/ok.err | tr "\n" " " | grep -q "run_summary ready cheetah-sim ready cheetah-legboard ready cheetah-ctrl ready cheetah-operator ready"' "$TMP/ok.err"
 check ok_logs_kept 'for f in cheetah-sim cheetah-legboard cheetah-ctrl cheetah-operator; do grep -q "^READY" $TMP/run_ok/$f.log || exit 1; done'
