@@ -86,12 +86,26 @@ if [[ -x $legboard ]]; then
   # one board per bus; each answers on its own bus only.
   "$legboard" --leg all --can socketcan:vcan0 --lcm-url "$lcm_url" > "$work/legboard_all.log" 2>&1 &
   all_pid=$!; pids+=("$all_pid")
+  # One candump per bus, all at once; frames are re-sent to the buses not yet answered.
+  declare -A dpid=()
+  for n in 0 1 2 3; do
+    candump -L -n 1 "vcan$n,000:7FF" > "$work/all$n.log" 2>&1 &
+    dpid[$n]=$!; pids+=($!)
+  done
+  for ((t = 0; t < 75; t++)); do
+    left=0
+    for n in 0 1 2 3; do
+      if kill -0 "${dpid[$n]}" 2>/dev/null; then
+        left=1; cansend "vcan$n" 001#FFFFFFFFFFFFFFFC
+      fi
+    done
+    (( left )) || break
+    sleep 0.2
+  done
   ok=1 why=""
   for n in 0 1 2 3; do
-    if ! dump_until "vcan$n" "$work/all$n.log" 000:7FF 10 cansend "vcan$n" 001#FFFFFFFFFFFFFFFC ||
-       ! grep -Eq "^\([0-9.]+\) vcan$n 000#01[0-9A-F]{10}\$" "$work/all$n.log"; then
-      ok=0 why+="no reply on vcan$n; "
-    fi
+    kill "${dpid[$n]}" 2>/dev/null
+    grep -Eq "^\([0-9.]+\) vcan$n 000#01[0-9A-F]{10}\$" "$work/all$n.log" || { ok=0 why+="no reply on vcan$n; "; }
   done
   kill -0 "$all_pid" 2>/dev/null || why+="cheetah-legboard ended: $(tail -n 2 "$work/legboard_all.log" | tr '\n' ' ')"
   check legboard_all_legs_four_buses "$why" test $ok = 1
