@@ -75,6 +75,9 @@ void mc_pack_command(uint32_t id, const mc_command* c, const mc_ranges* r, mc_fr
   out->data[5] = (uint8_t)(kd >> 4);
   out->data[6] = (uint8_t)(((kd & 0xF) << 4) | (t >> 8));
   out->data[7] = (uint8_t)(t & 0xFF);
+  /* Seven FF bytes mark a special frame.  A command at the top of every range would look like one, so
+   * it is sent with kd one count below its maximum (the receiving firmware would drop it otherwise). */
+  if (mc_classify_special(out) != MC_NOT_SPECIAL) out->data[6] = (uint8_t)(out->data[6] - 0x10);
 }
 
 int mc_unpack_command(const mc_frame* f, const mc_ranges* r, mc_command* out) {

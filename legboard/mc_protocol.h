@@ -103,7 +103,9 @@ typedef enum mc_special {
   MC_SPECIAL_UNKNOWN = 0x100 /* FF x7 followed by a byte that is none of the above */
 } mc_special;
 
-/* Command frame to motor `id`.  Values are clamped to the ranges before packing. */
+/* Command frame to motor `id`.  Values are clamped to the ranges before packing.  A command whose first
+ * seven bytes would all be FF (every field at its maximum) is sent with kd one count lower, so it can
+ * never be taken for a special frame. */
 void mc_pack_command(uint32_t id, const mc_command* cmd, const mc_ranges* r, mc_frame* out);
 /* Returns 0, or -1 when the frame is not a DLC-8 frame. */
 int mc_unpack_command(const mc_frame* f, const mc_ranges* r, mc_command* out);

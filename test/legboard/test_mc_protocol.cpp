@@ -139,6 +139,20 @@ TEST(McProtocol, CommandByteLayout) {
   for (int i = 0; i < 6; ++i) EXPECT_EQ(f.data[i], expect_rep[i]) << "byte " << i;
 }
 
+TEST(McProtocol, CommandAtTheTopOfEveryRangeIsNeverASpecialFrame) {
+  const mc_ranges r = ranges(MC_FIRMWARE_V2);
+  const mc_command c{r.p_max, r.v_max, r.kp_max, r.kd_max, r.t_max};
+  mc_frame f;
+  mc_pack_command(1, &c, &r, &f);
+  EXPECT_EQ(mc_classify_special(&f), MC_NOT_SPECIAL);
+  mc_command back;
+  mc_unpack_command(&f, &r, &back);
+  EXPECT_FLOAT_EQ(back.kp, r.kp_max);
+  EXPECT_NEAR(back.kd, r.kd_max, 1.001f * mc_quantum(r.kd_min, r.kd_max, MC_KD_BITS));
+  EXPECT_LT(back.kd, r.kd_max);
+  EXPECT_FLOAT_EQ(back.t_ff, r.t_max);
+}
+
 TEST(McProtocol, SpecialFrames) {
   mc_frame f;
   mc_pack_special(3, MC_SPECIAL_ENTER_MOTOR, &f);

@@ -1,0 +1,258 @@
+// Conformance check of the motors on one bus (see can_check.h).
+#include "apps/hw_bridge/can_check.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace cheetah::hw {
+
+namespace {
+
+constexpr int kSettleAttempts = 5;
+
+void sleep_ms(int ms) {
+  struct timespec ts{ms / 1000, (ms % 1000) * 1000000L};
+  while (nanosleep(&ts, &ts) != 0) {
+  }
+}
+
+class Checker {
+ public:
+  Checker(can_transport* bus, const CanCheckOptions& opt, std::FILE* out) : bus_(bus), opt_(opt), out_(out) {
+    mc_ranges_for_firmware(opt.firmware, &r_);
+  }
+
+  int run() {
+    check("enter_motor_mode", [&] { return special_all(MC_SPECIAL_ENTER_MOTOR); });
+    check("shaft_state", [&] { return read_shaft(); });
+    check("command_sweep", [&] { return sweep(); });
+    check("other_ids_ignored", [&] { return others_ignored(); });
+    check("malformed_ignored", [&] { return malformed_ignored(); });
+    check("watchdog_zeroes_command", [&] { return watchdog(); });
+    check("exit_motor_mode", [&] { return special_all(MC_SPECIAL_EXIT_MOTOR); });
+    check("rest_ignores_commands", [&] { return rest_ignores(); });
+    std::fprintf(out_, "%d checks, %d failed\n", checks_, failures_);
+    return failures_;
+  }
+
+ private:
+  template <class F>
+  void check(const char* name, F&& f) {
+    why_.clear();
+    ++checks_;
+    const bool ok = f();
+    if (ok) {
+      std::fprintf(out_, "PASS %s\n", name);
+    } else {
+      ++failures_;
+      std::fprintf(out_, "FAIL %s: %s\n", name, why_.c_str());
+    }
+    std::fflush(out_);
+  }
+
+  bool fail(const std::string& why) {
+    if (why_.empty()) why_ = why;
+    return false;
+  }
+
+  bool send(const mc_frame& f) {
+    struct can_frame cf;
+    can_frame_from_mc(&f, &cf);
+    if (can_transport_send(bus_, &cf) != 0) return fail(std::string("send: ") + can_transport_last_error(bus_));
+    return true;
+  }
+
+  // Next frame on the bus (any id), or false on timeout.
+  bool next(mc_frame* f, int timeout_ms) {
+    struct can_frame cf;
+    const int rc = can_transport_recv(bus_, &cf, timeout_ms);
+    if (rc < 0) return fail(std::string("receive: ") + can_transport_last_error(bus_));
+    if (rc == 0) return false;
+    can_frame_to_mc(&cf, f);
+    return true;
+  }
+
+  // Exactly one reply from motor `id`, of the right length.
+  bool reply_from(uint32_t id, mc_reply* rep) {
+    mc_frame f;
+    if (!next(&f, opt_.timeout_ms)) return fail("no reply from motor " + std::to_string(id));
+    if (f.id != MC_ID_MASTER) return fail("frame with id " + std::to_string(f.id) + " where a reply was due");
+    if (f.dlc != opt_.reply_dlc)
+      return fail("reply DLC " + std::to_string(f.dlc) + ", expected " + std::to_string(opt_.reply_dlc));
+    if (mc_unpack_reply(&f, &r_, rep) != 0) return fail("undecodable reply");
+    if (rep->motor_id != id)
+      return fail("reply names motor " + std::to_string(rep->motor_id) + ", expected " + std::to_string(id));
+    return true;
+  }
+
+  bool no_frame(int timeout_ms, const char* what) {
+    mc_frame f;
+    if (next(&f, timeout_ms)) return fail(std::string("unexpected frame (id ") + std::to_string(f.id) + ") after " + what);
+    return why_.empty();
+  }
+
+  bool special_all(uint8_t code) {
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_frame f;
+      mc_pack_special(id, code, &f);
+      mc_reply rep;
+      if (!send(f) || !reply_from(id, &rep)) return false;
+    }
+    return true;
+  }
+
+  bool read_shaft() {
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_frame f;
+      mc_pack_special(id, MC_SPECIAL_SET_ZERO, &f);  // ignored in motor mode, but answered
+      mc_reply rep;
+      if (!send(f) || !reply_from(id, &rep)) return false;
+      p0_[id - 1] = rep.p;
+      v0_[id - 1] = rep.v;
+      if (std::fabs(rep.t) > tq()) return fail("motor " + std::to_string(id) + " applies torque with no command");
+    }
+    return true;
+  }
+
+  double tq() const { return mc_quantum(r_.t_min, r_.t_max, MC_T_BITS); }
+
+  // Deterministic sweep: small gains in range, saturating gains and clamped (out-of-range) values.
+  mc_command sweep_command(int k) const {
+    const double s = std::sin(1.7 * k + 0.3), c = std::cos(0.9 * k + 1.1);
+    mc_command m;
+    switch (k % 4) {
+      case 0:  // moderate impedance around the still shaft
+        m = mc_command{static_cast<float>(0.5 * s), static_cast<float>(2.0 * c), static_cast<float>(5.0 + 4.0 * (1 + s)),
+                       static_cast<float>(0.2 + 0.1 * (1 + c)), static_cast<float>(3.0 * c)};
+        break;
+      case 1:  // pure feed-forward over the whole torque range
+        m = mc_command{0.0f, 0.0f, 0.0f, 0.0f, static_cast<float>(r_.t_max * s)};
+        break;
+      case 2:  // velocity damping
+        m = mc_command{0.0f, static_cast<float>(r_.v_max * 0.2 * c), 0.0f, static_cast<float>(2.5 * (1 + s)), 0.0f};
+        break;
+      default:  // beyond every range: the motor must clamp at its torque limit
+        m = mc_command{static_cast<float>(40.0 * (s >= 0 ? 1 : -1)), static_cast<float>(200.0 * c), 900.0f, 9.0f,
+                       static_cast<float>(50.0 * s)};
+        break;
+    }
+    return m;
+  }
+
+  bool sweep() {
+    int checked = 0;
+    for (int k = 0; k < opt_.sweep_per_motor; ++k) {
+      for (uint32_t id = 1; id <= 3; ++id) {
+        const int j = static_cast<int>(id) - 1;
+        const mc_command want = sweep_command(k + 7 * j);
+        mc_frame f;
+        mc_pack_command(id, &want, &r_, &f);
+        mc_command sent;
+        mc_unpack_command(&f, &r_, &sent);  // what the motor sees after quantization and clamping
+        const double p = p0_[j], v = v0_[j];
+        double tau = sent.kp * (sent.p_des - p) + sent.kd * (sent.v_des - v) + sent.t_ff;
+        const double lim = std::min(opt_.torque_limit_frame[j], static_cast<double>(r_.t_max));
+        tau = std::clamp(tau, -lim, lim);
+        const double tol = 2.0 * tq() + sent.kp * mc_quantum(r_.p_min, r_.p_max, MC_P_BITS) +
+                           sent.kd * mc_quantum(r_.v_min, r_.v_max, MC_V_BITS) + 1e-4 * std::fabs(sent.t_ff);
+        // The reply carries the torque of the motor's last control tick.  Repeat the command (inside the
+        // watchdog time) until a tick has run on it; a late, loaded board needs more than one settle time.
+        mc_reply rep;
+        if (!send(f) || !reply_from(id, &rep)) return false;
+        bool match = false;
+        for (int attempt = 0; attempt < kSettleAttempts && !match; ++attempt) {
+          sleep_ms(opt_.settle_ms);
+          if (!send(f) || !reply_from(id, &rep)) return false;
+          match = std::fabs(rep.t - tau) <= tol;
+        }
+        if (!match) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "motor %u sweep %d: torque %.4f, expected %.4f +- %.4f", id, k, rep.t, tau, tol);
+          return fail(buf);
+        }
+        if (std::fabs(rep.p - p) > mc_quantum(r_.p_min, r_.p_max, MC_P_BITS) ||
+            std::fabs(rep.v - v) > mc_quantum(r_.v_min, r_.v_max, MC_V_BITS))
+          return fail("motor " + std::to_string(id) + " position/velocity moved during the sweep");
+        ++checked;
+      }
+    }
+    std::fprintf(out_, "# %d sweep replies checked\n", checked);
+    return true;
+  }
+
+  bool others_ignored() {
+    const mc_command c{0.0f, 0.0f, 1.0f, 0.1f, 0.0f};
+    for (uint32_t id : {0u, 4u, 5u, 0x7Fu}) {
+      mc_frame f;
+      mc_pack_command(id, &c, &r_, &f);
+      if (!send(f)) return false;
+    }
+    return no_frame(opt_.timeout_ms / 2, "frames for other ids");
+  }
+
+  bool malformed_ignored() {
+    mc_frame f;
+    const mc_command c{0.0f, 0.0f, 1.0f, 0.1f, 0.0f};
+    mc_pack_command(1, &c, &r_, &f);
+    f.dlc = 4;
+    if (!send(f)) return false;
+    mc_pack_special(2, 0xA0, &f);
+    if (!send(f)) return false;
+    return no_frame(opt_.timeout_ms / 2, "malformed frames");
+  }
+
+  bool watchdog() {
+    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, 5.0f};
+    mc_frame f;
+    mc_reply rep;
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_pack_command(id, &c, &r_, &f);
+      if (!send(f) || !reply_from(id, &rep)) return false;
+    }
+    sleep_ms(static_cast<int>(opt_.watchdog_wait_s * 1000));
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_pack_special(id, MC_SPECIAL_SET_ZERO, &f);
+      if (!send(f) || !reply_from(id, &rep)) return false;
+      if (std::fabs(rep.t) > tq())
+        return fail("motor " + std::to_string(id) + " still applies " + std::to_string(rep.t) + " N m after silence");
+    }
+    return true;
+  }
+
+  bool rest_ignores() {
+    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, 5.0f};
+    mc_frame f;
+    mc_reply rep;
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_pack_command(id, &c, &r_, &f);
+      if (!send(f) || !reply_from(id, &rep)) return false;
+    }
+    sleep_ms(opt_.settle_ms);
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_pack_command(id, &c, &r_, &f);
+      if (!send(f) || !reply_from(id, &rep)) return false;
+      if (std::fabs(rep.t) > tq()) return fail("motor " + std::to_string(id) + " acts on a command at rest");
+    }
+    return true;
+  }
+
+  can_transport* bus_;
+  CanCheckOptions opt_;
+  std::FILE* out_;
+  mc_ranges r_{};
+  std::array<double, 3> p0_{}, v0_{};
+  std::string why_;
+  int checks_ = 0, failures_ = 0;
+};
+
+}  // namespace
+
+int run_can_check(can_transport* bus, const CanCheckOptions& opt, std::FILE* out) {
+  return Checker(bus, opt, out).run();
+}
+
+}  // namespace cheetah::hw

@@ -1,0 +1,31 @@
+// Host-side conformance check of the motors on one CAN bus: enters motor mode, sweeps commands over ids
+// 1..3 and checks that every reply decodes to what a Mini Cheetah motor controller must answer.  Prints
+// `PASS name` / `FAIL name: why` lines.  Assumes still shafts (a board without a simulator, or a motor on
+// the bench held still) and a cold motor (no thermal derating).
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+extern "C" {
+#include "legboard/can_transport.h"
+#include "legboard/mc_protocol.h"
+}
+
+namespace cheetah::hw {
+
+struct CanCheckOptions {
+  mc_firmware firmware = MC_FIRMWARE_V2;
+  int reply_dlc = MC_REPLY_DLC;
+  std::array<double, 3> torque_limit_frame{17.0, 17.0, 26.0 / (9.33 / 6.0)};  // actuator-output side [N m]
+  int timeout_ms = 200;       // per reply
+  int settle_ms = 10;         // between a command and its repeat (feed-forward filter settles)
+  int sweep_per_motor = 12;
+  double watchdog_wait_s = 0.06;
+};
+
+// Runs every check on `bus`; returns the number of failed checks (0: all passed).
+int run_can_check(can_transport* bus, const CanCheckOptions& opt, std::FILE* out);
+
+}  // namespace cheetah::hw

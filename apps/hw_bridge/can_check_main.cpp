@@ -1,0 +1,52 @@
+// cheetah-can-check: conformance check of the three motors on one CAN bus.
+//   cheetah-can-check --can socketcan:vcan0|udp:<bus> [--firmware v1|v2] [--reply-dlc 6|7]
+//                     [--robot FILE] [--leg FR] [--timeout-ms N] [--sweep N]
+// Prints PASS/FAIL lines; exits 0 when every check passed, 1 when one failed, 2 on bad usage.
+#include <cstdio>
+
+#include "apps/common/cli_args.h"
+#include "apps/hw_bridge/actuator_config.h"
+#include "apps/hw_bridge/can_check.h"
+#include "model/robot_model.h"
+
+int main(int argc, char** argv) {
+  using cheetah::apps::CliError;
+  cheetah::hw::CanCheckOptions opt;
+  std::string address;
+  try {
+    cheetah::apps::CliArgs args(argc, argv);
+    const auto can = args.value("--can");
+    if (!can) throw CliError("--can socketcan:<ifname> | udp:<bus> is required");
+    address = *can;
+    if (const auto fw = args.value("--firmware"))
+      if (mc_firmware_parse(fw->c_str(), &opt.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
+    opt.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
+    opt.timeout_ms = static_cast<int>(args.integer("--timeout-ms", opt.timeout_ms, 1, 60000));
+    opt.sweep_per_motor = static_cast<int>(args.integer("--sweep", opt.sweep_per_motor, 1, 10000));
+    const std::string robot = args.value("--robot").value_or("config/robots/mini_cheetah.yaml");
+    const std::string leg_name = args.value("--leg").value_or("FR");
+    const int leg = cheetah::hw::leg_index_from_name(leg_name);
+    if (leg < 0) throw CliError("--leg " + leg_name + ": expected FR, FL, BR or BL");
+    args.finish();
+    cheetah::RobotModel model;
+    try {
+      model = cheetah::load_robot_model(robot);
+    } catch (const std::exception& e) {
+      throw CliError("--robot: " + std::string(e.what()));
+    }
+    const legboard_params p = cheetah::hw::legboard_params_for_leg(model.legs.at(leg), leg, cheetah::hw::ActuatorOptions{});
+    for (int j = 0; j < 3; ++j) opt.torque_limit_frame[j] = p.motor[j].tau_max_joint_Nm / p.motor[j].output_ratio;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cheetah-can-check: %s\n", e.what());
+    return 2;
+  }
+  can_transport* bus = nullptr;
+  char err[256];
+  if (can_transport_open(address.c_str(), nullptr, &bus, err, sizeof err) != 0) {
+    std::fprintf(stderr, "cheetah-can-check: %s\n", err);
+    return 2;
+  }
+  const int failed = cheetah::hw::run_can_check(bus, opt, stdout);
+  can_transport_close(bus);
+  return failed == 0 ? 0 : 1;
+}

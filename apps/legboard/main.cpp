@@ -1,0 +1,68 @@
+// cheetah-legboard: firmware-like leg boards on CAN, fed by the simulator over LCM.
+//   cheetah-legboard --leg FR|FL|BR|BL|all --can socketcan:can0|udp:<bus> [--robot FILE] [--lcm-url URL|none]
+//                    [--firmware v1|v2] [--reply-dlc 6|7]
+#include <cstdio>
+#include <string>
+
+#include "apps/common/cli_args.h"
+#include "apps/common/stop_signals.h"
+#include "apps/hw_bridge/actuator_config.h"
+#include "apps/legboard/legboard_node.h"
+
+namespace {
+
+cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
+  using cheetah::apps::CliError;
+  cheetah::apps::CliArgs args(argc, argv);
+  cheetah::legboard_app::NodeOptions o;
+  const auto leg = args.value("--leg");
+  const auto can = args.value("--can");
+  if (!leg) throw CliError("--leg FR|FL|BR|BL|all is required");
+  if (!can) throw CliError("--can socketcan:<ifname> | udp:<bus> is required");
+  if (*leg == "all") {
+    o.legs = {0, 1, 2, 3};
+  } else {
+    const int i = cheetah::hw::leg_index_from_name(*leg);
+    if (i < 0) throw CliError("--leg " + *leg + ": expected FR, FL, BR, BL or all");
+    o.legs = {i};
+  }
+  try {
+    o.can = cheetah::legboard_app::expand_bus_addresses(*can, static_cast<int>(o.legs.size()));
+  } catch (const std::exception& e) {
+    throw CliError(e.what());
+  }
+  if (const auto r = args.value("--robot")) o.robot_file = *r;
+  if (const auto fw = args.value("--firmware")) {
+    if (mc_firmware_parse(fw->c_str(), &o.actuators.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
+  }
+  o.actuators.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
+  const auto url = args.value("--lcm-url");
+  if (url && *url == "none") {
+    o.lcm_url.clear();
+  } else if (url) {
+    const std::string problem = cheetah::apps::lcm_url_problem(*url);
+    if (!problem.empty()) throw CliError("--lcm-url " + *url + ": " + problem);
+    o.lcm_url = *url;
+  } else {
+    o.lcm_url = cheetah::apps::kDefaultLcmUrl;
+    o.lcm_optional = true;
+  }
+  args.finish();
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    cheetah::apps::StopSignals stop;
+    const auto opt = parse(argc, argv);
+    cheetah::legboard_app::Node node(opt);
+    std::printf("READY %s\n", node.describe().c_str());
+    std::fflush(stdout);
+    return node.run(stop.fd());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cheetah-legboard: %s\n", e.what());
+    return 2;
+  }
+}
