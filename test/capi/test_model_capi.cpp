@@ -144,6 +144,9 @@ TEST(CApiModel, BadArgumentsAreRefusedWithMessage) {
   EXPECT_EQ(cheetah_model_foot_jdot_qdot(h.m, 0, q, nan_q, out), CHEETAH_ERR_NOT_FINITE);
   EXPECT_EQ(cheetah_model_leg_mass_matrix(h.m, 0, nan_q, out), CHEETAH_ERR_NOT_FINITE);
   EXPECT_EQ(cheetah_model_foot_op_space_inertia(h.m, 0, nan_q, out), CHEETAH_ERR_NOT_FINITE);
+  const double straight[3] = {0.0, 0.2, 0.0};
+  EXPECT_EQ(cheetah_model_foot_op_space_inertia(h.m, 0, straight, out), CHEETAH_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(cheetah_model_last_error(h.m)).find("singular"), std::string::npos);
   int reachable = 7;
   EXPECT_EQ(cheetah_model_inverse_kinematics(h.m, 0, nan_q, out, &reachable), CHEETAH_ERR_NOT_FINITE);
   EXPECT_EQ(reachable, 7);

@@ -208,6 +208,17 @@ TEST_P(KinematicsTest, OperationalSpaceInertia) {
     }
 }
 
+TEST_P(KinematicsTest, OperationalSpaceInertiaFlagsStraightKnee) {
+  for (const auto& leg : model.legs) {
+    bool singular = false;
+    const Eigen::Matrix3d L = foot_op_space_inertia(leg, Eigen::Vector3d(0.1, -0.3, 0.0), &singular);
+    EXPECT_TRUE(singular);
+    EXPECT_TRUE(L.allFinite());
+    foot_op_space_inertia(leg, leg.q_stand, &singular);
+    EXPECT_FALSE(singular);
+  }
+}
+
 TEST_P(KinematicsTest, InverseKinematicsRoundTrip) {
   int checked = 0;
   for (const auto& leg : model.legs)

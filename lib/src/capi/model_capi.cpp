@@ -226,8 +226,10 @@ CHEETAH_API cheetah_status cheetah_model_foot_op_space_inertia(cheetah_model* mo
     const cheetah::LegParams& L = leg_of(model, leg);
     const Eigen::Vector3d qv = vec3_in(q, "q");
     require_not_null(out_Lambda, "out_Lambda");
-    const Eigen::Matrix3d lambda = cheetah::foot_op_space_inertia(L, qv);
-    require(lambda.allFinite(), CHEETAH_ERR_INVALID_ARGUMENT, "singular leg configuration (straight knee)");
+    bool singular = false;
+    const Eigen::Matrix3d lambda = cheetah::foot_op_space_inertia(L, qv, &singular);
+    require(!singular && lambda.allFinite(), CHEETAH_ERR_INVALID_ARGUMENT,
+            "singular leg configuration (straight knee): the operational-space inertia is unbounded");
     mat3_out(lambda, out_Lambda);
   });
 }

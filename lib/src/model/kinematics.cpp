@@ -99,15 +99,20 @@ Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q) 
   return 0.5 * (M + M.transpose());
 }
 
-Eigen::Matrix3d foot_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q) {
+Eigen::Matrix3d foot_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q, bool* singular) {
   const Eigen::Matrix3d J = foot_jacobian(leg, q);
   const Eigen::Matrix3d M = leg_mass_matrix(leg, q);
   const Eigen::Matrix3d Minv_Jt = M.ldlt().solve(J.transpose());
-  const Eigen::Matrix3d inv_lambda = J * Minv_Jt;
-  // Near a singular Jacobian (straight knee) inv_lambda loses rank and Lambda grows without bound; the LDLT of
-  // a semidefinite matrix still returns the best available inverse.
-  Eigen::Matrix3d lambda = inv_lambda.ldlt().solve(Eigen::Matrix3d::Identity());
-  return 0.5 * (lambda + lambda.transpose());
+  Eigen::Matrix3d inv_lambda = J * Minv_Jt;
+  inv_lambda = 0.5 * (inv_lambda + inv_lambda.transpose());
+  // J M^-1 J^T is positive semidefinite; it loses rank where J does (straight knee), and Lambda is unbounded
+  // along the lost direction.  Invert through the eigen-decomposition with the eigenvalues floored.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inv_lambda);
+  const Eigen::Vector3d ev = es.eigenvalues();
+  const double floor = kOpSpaceRankTolerance * ev.maxCoeff();
+  if (singular) *singular = !(ev.minCoeff() > floor);
+  const Eigen::Vector3d inv_ev = ev.cwiseMax(floor).cwiseInverse();
+  return es.eigenvectors() * inv_ev.asDiagonal() * es.eigenvectors().transpose();
 }
 
 bool inverse_kinematics(const LegParams& leg, const Eigen::Vector3d& p_hip, Eigen::Vector3d* q_out) {

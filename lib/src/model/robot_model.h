@@ -86,8 +86,11 @@ Eigen::Matrix3d foot_jacobian(const LegParams& leg, const Eigen::Vector3d& q);
 Eigen::Vector3d foot_jdot_qdot(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd);
 // Joint-space inertia of the leg alone (links plus reflected rotor inertia N^2 I_rotor), fixed trunk.
 Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q);
-// Operational-space inertia at the foot, Lambda = (J M^-1 J^T)^-1 [kg].
-Eigen::Matrix3d foot_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q);
+// Operational-space inertia at the foot, Lambda = (J M^-1 J^T)^-1 [kg].  Where J M^-1 J^T has an eigenvalue
+// below kOpSpaceRankTolerance times its largest (straight knee: Lambda unbounded) *singular is set (when not
+// NULL) and that eigenvalue is floored there, so the result stays finite but large.
+constexpr double kOpSpaceRankTolerance = 1e-9;
+Eigen::Matrix3d foot_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q, bool* singular = nullptr);
 // Inverse kinematics for a foot position in the hip frame, analytic; knee-backward branch (knee >= 0 as in
 // q_stand) with the foot below the hip axis in the abad-rotated frame; angles wrapped to (-pi, pi].
 // Returns false when the target is out of reach (too far, too close, or inside the lateral offset around the
