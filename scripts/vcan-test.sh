@@ -51,8 +51,8 @@ cd "$repo"
 [[ $script = /* ]] || script=$repo/$script
 [[ -f $script ]] || { echo "vcan-test: no such script $script" >&2; exit 2; }
 
-qemu=$(command -v qemu-system-x86_64 || true)
-[[ -n $qemu ]] || skip "qemu-system-x86_64 is not installed (Debian package qemu-system-x86)"
+qemu=${VCAN_QEMU:-$(command -v qemu-system-x86_64 || true)}
+[[ -n $qemu && -x $qemu ]] || skip "qemu-system-x86_64 is not installed (Debian package qemu-system-x86)"
 [[ $(uname -m) = x86_64 ]] || skip "the guest kernel is amd64 and this machine is $(uname -m)"
 [[ -x /bin/busybox ]] || skip "/bin/busybox is missing (Debian package busybox-static)"
 

@@ -53,7 +53,7 @@ done
 
 mkdir -p "$dir"
 work=$(mktemp -d "$dir/.work.XXXXXX")
-trap 'rm -rf "$work"' EXIT
+trap 'rm -rf "$work"; rmdir "$dir" 2>/dev/null || true' EXIT
 
 log "downloading $pkg (about 70 MB, once)"
 if ! (cd "$work" && apt-get download "$pkg" >&2); then
@@ -117,3 +117,4 @@ mv "$work/vmlinux" "$dir/vmlinux"
 echo "$pkg $version" > "$dir/package"
 log "cached $pkg $version in $dir ($(wc -l < "$dir/modules.order") modules)"
 echo "$dir"
+exit 0
