@@ -1,2 +1,10 @@
 # ODE physics: the simulator library (libcheetahsim.a) and the cheetah-sim process.
-SIM_SRCS += sim_ode/scenario.cpp sim_ode/simulator.cpp sim_ode/joint_pd.cpp
+SIM_SRCS += sim_ode/scenario.cpp sim_ode/simulator.cpp sim_ode/joint_pd.cpp sim_ode/stand_test.cpp \
+            sim_ode/sim_process.cpp
+BINS += $(BUILD)/bin/cheetah-sim
+$(BUILD)/obj/sim_ode/cheetah_sim_main.o: | $(LCM_STAMP)
+$(BUILD)/obj/sim_ode/cheetah_sim_main.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM) $(PKGS_LCM))
+$(BUILD)/bin/cheetah-sim: $(BUILD)/obj/sim_ode/cheetah_sim_main.o $(SIM_A) $(LIB_A)
+	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(LINK_LCM)
+BENCH_CMDS += $(BUILD)/bin/cheetah-sim --bench
+-include $(BUILD)/obj/sim_ode/cheetah_sim_main.d

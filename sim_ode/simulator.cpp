@@ -2,8 +2,9 @@
 //
 // Modelling choices (details and numbers in docs/physics.md):
 //  - Reflected rotor inertia N^2 I_rotor is added to the child link's inertia about the joint axis.
-//  - Coulomb joint friction is an ODE hinge motor with zero target speed and FMax = dry_friction; viscous
-//    damping is an explicit torque -b qd.
+//  - Coulomb joint friction is an explicit regularised torque -F tanh(qd / w_s) by default (an ODE hinge motor
+//    with zero target speed and FMax = F, exact stiction, is the option kConstraint: it makes dWorldStep ~4x
+//    slower); viscous damping is an explicit torque -b qd.
 //  - Contacts: ODE soft constraints with ERP/CFM from a per-material stiffness and damping; friction pyramid
 //    (Approx1) whose first direction is aligned with the slip velocity.
 //  - Only the trunk box and the foot spheres collide (the legs' links do not).
@@ -204,6 +205,7 @@ Simulator::Simulator(const RobotModel& model, const Scenario& scenario, uint64_t
     : model_(model), scenario_(scenario), options_(options), seed_(seed) {
   if (!(options_.dt_s > 0.0 && options_.dt_s <= 0.01))
     throw SimError("simulator: time step must be in (0, 0.01] s");
+  if (!(options_.friction_speed_rad_s > 0.0)) throw SimError("simulator: friction_speed_rad_s must be > 0");
   if (options_.quickstep_iterations < 1) throw SimError("simulator: quickstep_iterations must be >= 1");
   if (model_.num_legs() != 4 && options_.with_legs)
     throw SimError("simulator: the robot '" + model_.name + "' has " + std::to_string(model_.num_legs()) +
@@ -343,8 +345,10 @@ void Simulator::build() {
       const double lim = M_PI - 1e-3;  // ODE stops must lie inside (-pi, pi)
       dJointSetHingeParam(h, dParamLoStop, std::max(leg.q_min[j], -lim));
       dJointSetHingeParam(h, dParamHiStop, std::min(leg.q_max[j], lim));
-      dJointSetHingeParam(h, dParamVel, 0.0);
-      dJointSetHingeParam(h, dParamFMax, leg.dry_friction[j]);
+      if (options_.joint_friction == JointFriction::kConstraint) {
+        dJointSetHingeParam(h, dParamVel, 0.0);
+        dJointSetHingeParam(h, dParamFMax, leg.dry_friction[j]);
+      }
       w.hinges[3 * l + j] = h;
       w.links[l][j] = body;
       parent = body;
@@ -601,7 +605,10 @@ StepStatus Simulator::step(const double tau[12]) {
       ++clamped_torques_;
     }
     truth_.tau_applied[i] = t;
-    t -= leg.damping[i % 3] * dJointGetHingeAngleRate(w.hinges[i]);
+    const double qd = dJointGetHingeAngleRate(w.hinges[i]);
+    t -= leg.damping[i % 3] * qd;
+    if (options_.joint_friction == JointFriction::kRegularized)
+      t -= leg.dry_friction[i % 3] * std::tanh(qd / options_.friction_speed_rad_s);
     dJointAddHingeTorque(w.hinges[i], t);
   }
   for (int k = 0; k < w.num_forces;) {

@@ -38,10 +38,17 @@ enum class StepSolver {
   kQuickStep,  // dWorldQuickStep: projected Gauss-Seidel with a fixed iteration count
 };
 
+enum class JointFriction {
+  kRegularized,  // explicit -F tanh(qd / friction_speed_rad_s): cheap, creeps below the friction torque
+  kConstraint,   // ODE hinge motor with zero speed and FMax = F: exact stiction, ~4x slower with dWorldStep
+};
+
 struct SimOptions {
   double dt_s = 0.001;                 // physics step
   StepSolver solver = StepSolver::kDantzig;
   int quickstep_iterations = 50;
+  JointFriction joint_friction = JointFriction::kRegularized;
+  double friction_speed_rad_s = 0.1;   // regularisation speed of the Coulomb joint friction
   bool fixed_base = false;             // trunk welded to the world at its initial pose (leg tests)
   double fixed_base_height_m = 0.6;    // trunk height above the ground when fixed_base
   bool with_legs = true;               // false: the trunk alone (physics checks)

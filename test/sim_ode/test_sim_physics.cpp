@@ -267,6 +267,7 @@ TEST(SimPhysics, FixedBaseLegAccelerationMatchesJointSpaceInertiaWithReflectedRo
   SimOptions opt;
   opt.fixed_base = true;
   opt.gravity = false;
+  opt.joint_friction = JointFriction::kConstraint;  // exact Coulomb: a constant F while sliding
   Simulator sim(mini_cheetah(), Scenario{}, 1, opt);
   const LegParams& leg = mini_cheetah().legs[1];
   const std::array<double, 12> q0 = sim.sensors().q;

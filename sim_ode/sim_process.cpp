@@ -1,0 +1,271 @@
+#include "sim_ode/sim_process.h"
+
+#include <lcm/lcm-cpp.hpp>
+#include <poll.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "cheetah/imu_t.hpp"
+#include "cheetah/motor_state_t.hpp"
+#include "cheetah/motor_torque_t.hpp"
+#include "cheetah/sim_control_t.hpp"
+#include "cheetah/sim_truth_t.hpp"
+
+namespace cheetah {
+namespace sim {
+namespace {
+
+const char* const kLegNames[4] = {"FR", "FL", "BR", "BL"};
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+struct SimProcess::Impl {
+  Simulator& sim;
+  ProcessOptions opt;
+  ProcessStats stats;
+  lcm::LCM lcm;
+  std::string leg_state_channel[4], leg_torque_channel[4];
+  double tau[12] = {0};
+  bool answered[4] = {false, false, false, false};
+  bool ever_answered[4] = {false, false, false, false};
+  bool paused = false, quit = false, reset_requested = false;
+  int64_t truth_every = 10;
+  Clock::time_point rtf_wall0 = Clock::now();
+  double rtf_sim0 = 0.0;
+
+  Impl(Simulator& s, const ProcessOptions& o) : sim(s), opt(o), lcm(o.lcm_url) {
+    if (!lcm.good()) throw SimError("cannot start LCM on '" + o.lcm_url + "'");
+    for (int l = 0; l < 4; ++l) {
+      leg_state_channel[l] = std::string("SIM_LEG_") + kLegNames[l];
+      leg_torque_channel[l] = std::string("LEG_TORQUE_") + kLegNames[l];
+      lcm.subscribe(leg_torque_channel[l], &Impl::on_torque, this);
+    }
+    lcm.subscribe("SIM_CONTROL", &Impl::on_control, this);
+    truth_every = std::max<int64_t>(1, std::llround(1.0 / (opt.truth_rate_hz * sim.dt_s())));
+  }
+
+  void on_torque(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    int leg = -1;
+    for (int l = 0; l < 4; ++l)
+      if (channel == leg_torque_channel[l]) leg = l;
+    motor_torque_t m{};
+    if (leg < 0 || m.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+      ++stats.malformed;
+      return;
+    }
+    for (double t : m.tau)
+      if (!std::isfinite(t)) {
+        ++stats.malformed;
+        return;
+      }
+    if (opt.lockstep && m.step != sim.step_count()) {
+      ++stats.stale;
+      return;
+    }
+    for (int j = 0; j < 3; ++j) {
+      const double lim = sim.model().legs[leg].tau_max[j];
+      if (std::abs(m.tau[j]) > lim) ++stats.clamped;
+      tau[3 * leg + j] = std::max(-lim, std::min(lim, m.tau[j]));
+    }
+    answered[leg] = true;
+    ever_answered[leg] = true;
+  }
+
+  void on_control(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    sim_control_t c{};
+    if (c.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+      ++stats.malformed;
+      return;
+    }
+    switch (c.command) {
+      case sim_control_t::CMD_PAUSE: paused = true; break;
+      case sim_control_t::CMD_RESUME: paused = false; break;
+      case sim_control_t::CMD_RESET: reset_requested = true; break;
+      case sim_control_t::CMD_QUIT: quit = true; break;
+      case sim_control_t::CMD_PUSH: {
+        const Eigen::Vector3d J(c.impulse_W[0], c.impulse_W[1], c.impulse_W[2]);
+        const Eigen::Vector3d p(c.point_B[0], c.point_B[1], c.point_B[2]);
+        if (!J.allFinite() || !p.allFinite() || J.norm() > 1e3 || p.norm() > 2.0) {
+          ++stats.malformed;
+          return;
+        }
+        try {
+          sim.apply_trunk_impulse(J, p);
+        } catch (const SimError& e) {
+          std::fprintf(stderr, "cheetah-sim: push ignored: %s\n", e.what());
+        }
+        break;
+      }
+      default: ++stats.malformed;
+    }
+  }
+
+  // Handles LCM traffic until `timeout_s` passes or `done()` holds; false when stop_fd fired.
+  template <class Done>
+  bool serve(double timeout_s, int stop_fd, Done done) {
+    const Clock::time_point t0 = Clock::now();
+    for (;;) {
+      if (done() || quit) return true;
+      const double left = timeout_s - seconds_since(t0);
+      if (left <= 0) return true;
+      pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {stop_fd, POLLIN, 0}};
+      const int n = poll(fds, stop_fd >= 0 ? 2 : 1, static_cast<int>(std::ceil(left * 1000.0)));
+      if (n < 0) continue;  // EINTR
+      if (stop_fd >= 0 && (fds[1].revents & POLLIN)) return false;
+      if (fds[0].revents & POLLIN) lcm.handle();
+    }
+  }
+
+  void publish_state() {
+    const Sensors& s = sim.sensors();
+    const int64_t utime = std::llround(s.time_s * 1e6);
+    imu_t imu;
+    imu.utime = utime;
+    for (int i = 0; i < 3; ++i) {
+      imu.accel_B[i] = s.accel_B[i];
+      imu.gyro_B[i] = s.gyro_B[i];
+    }
+    for (int i = 0; i < 4; ++i) imu.quat_WB[i] = s.quat_WB[i];
+    lcm.publish("SIM_IMU", &imu);
+    for (int l = 0; l < 4; ++l) {
+      motor_state_t m;
+      m.utime = utime;
+      m.step = s.step;
+      for (int j = 0; j < 3; ++j) {
+        m.q[j] = s.q[3 * l + j];
+        m.qd[j] = s.qd[3 * l + j];
+      }
+      lcm.publish(leg_state_channel[l], &m);
+    }
+    if (s.step % truth_every == 0) publish_truth(utime);
+  }
+
+  void publish_truth(int64_t utime) {
+    const Truth& t = sim.truth();
+    const double wall = seconds_since(rtf_wall0);
+    if (wall > 0.2) {
+      stats.real_time_factor = (t.time_s - rtf_sim0) / wall;
+      rtf_wall0 = Clock::now();
+      rtf_sim0 = t.time_s;
+    }
+    sim_truth_t m;
+    m.utime = utime;
+    for (int i = 0; i < 3; ++i) {
+      m.p_W[i] = t.p_W[i];
+      m.v_W[i] = t.v_W[i];
+      m.omega_B[i] = t.omega_B[i];
+    }
+    for (int i = 0; i < 4; ++i) m.quat_WB[i] = t.quat_WB[i];
+    for (int i = 0; i < 12; ++i) {
+      m.q[i] = t.q[i];
+      m.qd[i] = t.qd[i];
+    }
+    for (int l = 0; l < 4; ++l) {
+      for (int i = 0; i < 3; ++i) {
+        m.p_foot_W[3 * l + i] = t.p_foot_W[l][i];
+        m.f_foot_W[3 * l + i] = t.f_foot_W[l][i];
+      }
+      m.contact[l] = t.contact[l] ? 1 : 0;
+    }
+    m.step = t.step;
+    m.real_time_factor = stats.real_time_factor;
+    lcm.publish("SIM_TRUTH", &m);
+  }
+
+  bool all_answered() const { return answered[0] && answered[1] && answered[2] && answered[3]; }
+  bool ever_all() const { return ever_answered[0] && ever_answered[1] && ever_answered[2] && ever_answered[3]; }
+
+  int run(int stop_fd) {
+    std::printf("READY cheetah-sim %s dt %g s, %s\n", opt.lockstep ? "lockstep" : "realtime", sim.dt_s(),
+                opt.lcm_url.c_str());
+    std::fflush(stdout);
+    const double dt = sim.dt_s();
+    Clock::time_point pace0 = Clock::now();
+    int64_t pace_step0 = sim.step_count();
+    Clock::time_point last_behind_report = Clock::now() - std::chrono::seconds(10);
+    bool need_publish = true;
+    while (!quit) {
+      if (reset_requested) {
+        sim.reset();
+        reset_requested = false;
+        for (bool& a : ever_answered) a = false;
+        need_publish = true;
+        pace0 = Clock::now();
+        pace_step0 = sim.step_count();
+      }
+      if (paused) {
+        if (!serve(0.05, stop_fd, [] { return false; })) return 0;
+        pace0 = Clock::now();
+        pace_step0 = sim.step_count();
+        continue;
+      }
+      if (opt.duration_s > 0 && sim.time_s() >= opt.duration_s - 1e-9) return 0;
+      if (opt.lockstep) {
+        for (bool& a : answered) a = false;
+        publish_state();
+        if (!serve(opt.lockstep_timeout_s, stop_fd, [&] { return all_answered(); })) return 0;
+        if (quit || paused || reset_requested) continue;
+        if (!all_answered()) {
+          if (!ever_all()) continue;  // nobody there yet: re-send step 0, do not advance
+          ++stats.timeouts;
+        }
+      } else {
+        if (need_publish) publish_state();
+        const double next_s = (sim.step_count() - pace_step0 + 1) * dt;
+        const double late_s = seconds_since(pace0) - next_s;
+        if (late_s > 0.005) {
+          ++stats.behind;
+          if (seconds_since(last_behind_report) > 1.0) {
+            std::fprintf(stderr, "cheetah-sim: falling behind real time by %.1f ms (%lld late steps)\n",
+                         late_s * 1e3, static_cast<long long>(stats.behind));
+            last_behind_report = Clock::now();
+          }
+          if (late_s > 0.1) {  // do not try to catch up a long stall
+            pace0 = Clock::now();
+            pace_step0 = sim.step_count();
+          }
+        }
+        if (!serve(std::max(0.0, next_s - seconds_since(pace0)), stop_fd, [] { return false; })) return 0;
+        if (quit || paused || reset_requested) continue;
+      }
+      const StepStatus st = sim.step(tau);
+      if (st == StepStatus::kDiverged) {
+        std::fprintf(stderr, "cheetah-sim: physics %s; stopping\n", sim.last_error().c_str());
+        return 4;
+      }
+      ++stats.steps;
+      need_publish = true;
+      if (!opt.lockstep) publish_state();
+      need_publish = false;
+    }
+    return 0;
+  }
+};
+
+SimProcess::SimProcess(Simulator& sim, const ProcessOptions& options)
+    : impl_(std::make_unique<Impl>(sim, options)) {}
+SimProcess::~SimProcess() = default;
+int SimProcess::run(int stop_fd) { return impl_->run(stop_fd); }
+const ProcessStats& SimProcess::stats() const { return impl_->stats; }
+
+std::string SimProcess::stats_json() const {
+  const ProcessStats& s = impl_->stats;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "{\"steps\": %lld, \"timeouts\": %lld, \"malformed\": %lld, \"stale\": %lld, \"behind\": %lld, "
+                "\"clamped\": %lld, \"real_time_factor\": %.2f, \"sim_time_s\": %.4f}",
+                static_cast<long long>(s.steps), static_cast<long long>(s.timeouts),
+                static_cast<long long>(s.malformed), static_cast<long long>(s.stale),
+                static_cast<long long>(s.behind), static_cast<long long>(s.clamped), s.real_time_factor,
+                impl_->sim.time_s());
+  return buf;
+}
+
+}  // namespace sim
+}  // namespace cheetah
