@@ -42,7 +42,16 @@ fi
 [[ $pkg =~ ^linux-image-[0-9][A-Za-z0-9.+~-]*-amd64$ ]] || die "not a kernel package name: $pkg"
 
 dir=$cache_root/kernel/$pkg
-if [[ -s $dir/vmlinux && -s $dir/modules.order && -f $dir/package ]]; then
+cached() { [[ -s $dir/vmlinux && -s $dir/modules.order && -f $dir/package ]]; }
+if cached; then
+  echo "$dir"
+  exit 0
+fi
+# Two runs filling the same cache at once: the second waits for the first.
+mkdir -p "$cache_root/kernel"
+exec 9> "$cache_root/kernel/.lock-$pkg"
+command -v flock >/dev/null && flock 9
+if cached; then
   echo "$dir"
   exit 0
 fi
