@@ -1,0 +1,182 @@
+#include "apps/run/experiment.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "apps/hw_bridge/actuator_path.h"
+#include "control/locomotion_controller.h"
+#include "heuristics/heuristic_params.h"
+#include "model/robot_model.h"
+#include "rpc/rpc_config.h"
+#include "sim_ode/scenario.h"
+#include "sim_ode/simulator.h"
+
+namespace cheetah::run {
+namespace {
+
+std::string config_path(const std::string& name, const char* folder) {
+  if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") return name;
+  return std::string("config/") + folder + "/" + name + ".yaml";
+}
+
+Eigen::Vector3d rpy_of(const Eigen::Vector4d& q_wxyz) {
+  const Eigen::Quaterniond q(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]);
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  const double pitch = std::asin(std::max(-1.0, std::min(1.0, -R(2, 0))));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+CommandStep command_at(const RunOptions& o, double t) {
+  CommandStep c{0, o.vx, o.vy, o.yaw_rate};
+  if (!o.timeline.empty()) {
+    c = CommandStep{};
+    for (const auto& s : o.timeline)
+      if (t >= s.t_s) c = s;
+  }
+  return c;
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const RunOptions& o, const std::function<void(const TraceRow&)>& on_tick) {
+  ExperimentResult res;
+  try {
+    const RobotModel robot = load_robot_model(config_path(o.robot, "robots"));
+    const std::string ctrl_file =
+        o.controller_config.empty() ? config_path(robot.name, "controller") : o.controller_config;
+    const control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
+    const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
+    const HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
+    sim::Scenario scenario = sim::load_scenario(o.scenario.empty() ? config_path(o.terrain, "scenarios") : o.scenario);
+    if (o.drop_m > 0.0) scenario.initial.drop_height_m = o.drop_m;
+
+    sim::Simulator sim(robot, scenario, static_cast<uint64_t>(o.seed));
+    hw::ActuatorPathOptions apo;
+    apo.ideal = o.ideal_actuators;
+    hw::ActuatorPath path(robot, apo);
+
+    control::SimulatedLatencyOptions lat;
+    lat.fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
+    lat.rate_hz = o.rpc_rate_hz;
+    control::ControllerConfig ccfg_run = ccfg;
+    ccfg_run.rpc_body_scale = o.model_scale;
+    auto sched = std::make_unique<control::SimulatedLatencyRpcScheduler>(
+        control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale), lat);
+    control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched));
+
+    const GaitDef* gait = find_gait(o.gait);
+    if (!gait) throw std::runtime_error("--gait: unknown gait '" + o.gait + "'");
+
+    RunMetrics metrics(robot.nominal_body_height);
+    std::vector<bool> push_done(o.pushes.size(), false);
+    const double dt = sim.dt_s();
+    const long n_steps = static_cast<long>(std::llround(o.duration_s / dt));
+    control::JointCommands jc;
+    hw::JointCommands12 hc;
+    std::array<double, 12> tau{};
+    path.start(0.0);
+    uint64_t last_plan = 0;
+    const auto wall0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < n_steps; ++k) {
+      const double t = sim.time_s();
+      // Disturbances from the command line.
+      for (std::size_t i = 0; i < o.pushes.size(); ++i) {
+        if (push_done[i] || t < o.pushes[i].t_s) continue;
+        const auto& tr = sim.truth();
+        const double yaw = rpy_of(tr.quat_WB).z(), az = o.pushes[i].az_deg * M_PI / 180.0;
+        const Eigen::Vector3d J = o.pushes[i].impulse_Ns * Eigen::Vector3d(std::cos(yaw + az), std::sin(yaw + az), 0.0);
+        sim.apply_trunk_impulse(J, Eigen::Vector3d::Zero());
+        metrics.mark_disturbance(t);
+        push_done[i] = true;
+      }
+      for (const auto& d : scenario.disturbances)
+        if (d.time_s >= t && d.time_s < t + dt) metrics.mark_disturbance(d.time_s);
+      if (o.drop_m > 0.0 && k == 0) metrics.mark_disturbance(0.0);
+
+      // Operator command.
+      control::OperatorInput op;
+      op.gait = gait;
+      op.body_height = o.body_height;
+      const bool moving = t >= o.start_s;
+      op.mode = moving ? control::Mode::kLocomotion : control::Mode::kStand;
+      if (o.gait == "stand") op.mode = control::Mode::kStand;
+      const CommandStep cs = command_at(o, t - o.start_s);
+      if (moving) {
+        op.v_des_B = Eigen::Vector2d(cs.vx, cs.vy);
+        op.yaw_rate_des = cs.yaw_rate;
+      }
+
+      // Sensors -> controller.
+      const sim::Sensors& s = sim.sensors();
+      const hw::JointData12& jd = path.joint_data();
+      control::SensorInput in;
+      in.t = t;
+      in.accel_B = s.accel_B;
+      in.gyro_B = s.gyro_B;
+      in.quat_WB = Eigen::Quaterniond(s.quat_WB[0], s.quat_WB[1], s.quat_WB[2], s.quat_WB[3]);
+      in.q = jd.q;
+      in.qd = jd.qd;
+      in.tau = jd.tau;
+      if (k == 0) {  // before the first replies: the encoders
+        in.q = s.q;
+        in.qd = s.qd;
+      }
+      for (int i = 0; i < 4; ++i) in.leg_valid[i] = k == 0 || jd.valid[i];
+      ctrl.step(in, op, &jc);
+      hc.q_des = jc.q_des;
+      hc.qd_des = jc.qd_des;
+      hc.kp = jc.kp;
+      hc.kd = jc.kd;
+      hc.tau_ff = jc.tau_ff;
+      path.command(hc, t);
+      path.actuate(s.q, s.qd, dt, &tau);
+      if (sim.step(tau.data()) != sim::StepStatus::kOk) {
+        res.error = "simulation stopped at t = " + std::to_string(t) + " s: " + sim.last_error();
+        break;
+      }
+
+      // Metrics from truth.
+      const sim::Truth& tr = sim.truth();
+      const control::ControllerTelemetry& tel = ctrl.telemetry();
+      TickSample ts;
+      ts.t = tr.time_s;
+      ts.p_W = tr.p_W;
+      ts.rpy = rpy_of(tr.quat_WB);
+      ts.v_W = tr.v_W;
+      const Eigen::Quaterniond qt(tr.quat_WB[0], tr.quat_WB[1], tr.quat_WB[2], tr.quat_WB[3]);
+      ts.yaw_rate = (qt.normalized().toRotationMatrix() * tr.omega_B).z();
+      ts.v_cmd_B = tel.v_cmd_B;
+      ts.yaw_rate_cmd = tel.yaw_rate_cmd;
+      ts.tracking = moving && tel.mode == control::Mode::kLocomotion;
+      ts.fallback = tel.fallback && (tel.mode == control::Mode::kStand || tel.mode == control::Mode::kLocomotion);
+      ts.est_valid = tel.mode == control::Mode::kStand || tel.mode == control::Mode::kLocomotion;
+      ts.p_est_W = ctrl.estimate().p_W;
+      ts.v_est_W = ctrl.estimate().v_W;
+      metrics.add(ts);
+      double solve_ms = 0.0;
+      if (tel.plan && tel.plan->id != last_plan) {
+        last_plan = tel.plan->id;
+        solve_ms = tel.plan->solve_time_s * 1e3;
+        metrics.add_solve(tel.plan->t_request, solve_ms);
+      }
+      if (on_tick) {
+        TraceRow row{ts.t, ts.p_W, ts.v_W, ts.rpy, ts.yaw_rate, ts.v_cmd_B, ts.yaw_rate_cmd, {}, tel.scheduled_stance,
+                     static_cast<int>(tel.mode), ts.fallback, solve_ms};
+        for (int i = 0; i < 4; ++i) row.f_cmd_W[i] = tel.leg[i].f_W;
+        on_tick(row);
+      }
+      if (metrics.fell() && tr.time_s > metrics.summary().time_to_fall_s + 0.5) break;  // nothing more to learn
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    metrics.set_real_time_factor(wall > 0 ? sim.time_s() / wall : 0.0);
+    res.summary = metrics.summary();
+  } catch (const std::exception& e) {
+    res.error = e.what();
+  }
+  return res;
+}
+
+}  // namespace cheetah::run

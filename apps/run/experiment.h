@@ -1,0 +1,36 @@
+// One in-process closed-loop experiment (DESIGN §3): the controller, the ODE simulator and the actuator path
+// (the leg-board firmware over in-memory CAN, or ideal actuators) in one loop, faster than real time, with
+// simulated RPC latency.  Used by cheetah-run and by the closed-loop tests.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "apps/run/run_metrics.h"
+#include "apps/run/run_options.h"
+
+namespace cheetah::run {
+
+// Per-tick trace record for plots (written as CSV when RunOptions::trace is set).
+struct TraceRow {
+  double t;
+  Eigen::Vector3d p_W, v_W, rpy;
+  double yaw_rate;
+  Eigen::Vector2d v_cmd;
+  double yaw_rate_cmd;
+  std::array<Eigen::Vector3d, 4> f_cmd_W;
+  std::array<bool, 4> stance;
+  int mode;
+  bool fallback;
+  double solve_ms;   // > 0 on ticks where a new plan arrived
+};
+
+struct ExperimentResult {
+  RunMetrics::Summary summary;
+  std::string error;   // non-empty: the run could not be carried out (bad file, diverged simulation)
+};
+
+// Runs the experiment.  `on_tick` (optional) sees every trace row.
+ExperimentResult run_experiment(const RunOptions& opt, const std::function<void(const TraceRow&)>& on_tick = {});
+
+}  // namespace cheetah::run

@@ -1,0 +1,57 @@
+// cheetah-run: one closed-loop experiment in one process (controller + ODE simulator + leg boards), faster
+// than real time, printing the metrics (one JSON object with --json).
+#include <cstdio>
+#include <fstream>
+
+#include "apps/run/experiment.h"
+
+int main(int argc, char** argv) {
+  using namespace cheetah::run;
+  RunOptions opt;
+  try {
+    opt = parse_run_options(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cheetah-run: %s\n", e.what());
+    return 2;
+  }
+  std::ofstream trace;
+  if (!opt.trace.empty()) {
+    trace.open(opt.trace);
+    if (!trace) {
+      std::fprintf(stderr, "cheetah-run: cannot write %s\n", opt.trace.c_str());
+      return 2;
+    }
+    trace << "t,x,y,z,vx,vy,vz,roll,pitch,yaw,yaw_rate,vx_cmd,vy_cmd,yaw_rate_cmd,mode,fallback,solve_ms";
+    for (int i = 0; i < 4; ++i) trace << ",fx" << i << ",fy" << i << ",fz" << i << ",stance" << i;
+    trace << "\n";
+  }
+  long n = 0;
+  const ExperimentResult r = run_experiment(opt, [&](const TraceRow& row) {
+    if (!trace.is_open() || (n++ % 5 != 0 && row.solve_ms <= 0.0)) return;
+    trace << row.t << "," << row.p_W.x() << "," << row.p_W.y() << "," << row.p_W.z() << "," << row.v_W.x() << ","
+          << row.v_W.y() << "," << row.v_W.z() << "," << row.rpy.x() << "," << row.rpy.y() << "," << row.rpy.z()
+          << "," << row.yaw_rate << "," << row.v_cmd.x() << "," << row.v_cmd.y() << "," << row.yaw_rate_cmd << ","
+          << row.mode << "," << row.fallback << "," << row.solve_ms;
+    for (int i = 0; i < 4; ++i)
+      trace << "," << row.f_cmd_W[i].x() << "," << row.f_cmd_W[i].y() << "," << row.f_cmd_W[i].z() << ","
+            << row.stance[i];
+    trace << "\n";
+  });
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "cheetah-run: %s\n", r.error.c_str());
+    if (opt.json) std::printf("%s\n", RunMetrics::to_json(r.summary).c_str());
+    return 1;
+  }
+  if (opt.json) {
+    std::printf("%s\n", RunMetrics::to_json(r.summary).c_str());
+  } else {
+    const auto& s = r.summary;
+    std::printf("%s: %.1f s, vx_rmse %.3f m/s, vy_rmse %.3f m/s, yaw_rate_rmse %.3f rad/s, max roll %.1f deg, "
+                "max pitch %.1f deg, rpc %.0f Hz (solve median %.1f ms, p99 %.1f ms), fallback %.0f%%, "
+                "real-time factor %.2f\n",
+                s.fell ? "FELL" : "ok", s.duration_s, s.vx_rmse, s.vy_rmse, s.yaw_rate_rmse, s.max_abs_roll_deg,
+                s.max_abs_pitch_deg, s.rpc_rate_hz_median, s.solve_ms_median, s.solve_ms_p99,
+                100 * s.fallback_fraction, s.real_time_factor);
+  }
+  return r.summary.fell ? 3 : 0;
+}

@@ -1,0 +1,177 @@
+#include "apps/run/run_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace cheetah::run {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double frac = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - frac) + v[i + 1] * frac : v.back();
+}
+
+Eigen::Vector2d body_xy_velocity(const TickSample& s) {
+  const double c = std::cos(s.rpy[2]), sn = std::sin(s.rpy[2]);
+  return {c * s.v_W[0] + sn * s.v_W[1], -sn * s.v_W[0] + c * s.v_W[1]};
+}
+
+}  // namespace
+
+RunMetrics::RunMetrics(double nominal_height, const MetricsConfig& cfg)
+    : nominal_height_(nominal_height), cfg_(cfg) {
+  ticks_.reserve(1 << 16);
+}
+
+void RunMetrics::add(const TickSample& s) {
+  ticks_.push_back(s);
+  if (!fell_) {
+    const double tilt = std::max(std::abs(s.rpy[0]), std::abs(s.rpy[1])) * kRadToDeg;
+    if (s.p_W[2] < cfg_.fall_height_fraction * nominal_height_ || tilt > cfg_.fall_tilt_deg ||
+        !s.p_W.allFinite()) {
+      fell_ = true;
+      t_fall_ = s.t;
+    }
+  }
+}
+
+void RunMetrics::mark_disturbance(double t) { disturbances_.push_back(t); }
+
+void RunMetrics::add_solve(double t_request, double solve_ms) {
+  solve_t_.push_back(t_request);
+  solve_ms_.push_back(solve_ms);
+}
+
+RunMetrics::Summary RunMetrics::summary() const {
+  Summary s;
+  s.fell = fell_;
+  s.time_to_fall_s = t_fall_;
+  s.real_time_factor = rtf_;
+  if (ticks_.empty()) return s;
+  const double t0 = ticks_.front().t;
+  s.duration_s = ticks_.back().t - t0;
+  double sx = 0, sy = 0, sw = 0, sr = 0, sp = 0, sev = 0;
+  long n_track = 0, n_all = 0, n_fallback = 0, n_est = 0;
+  double max_est_pos = 0;
+  for (const auto& k : ticks_) {
+    if (fell_ && k.t >= t_fall_) break;
+    ++n_all;
+    if (k.fallback) ++n_fallback;
+    const double roll = std::abs(k.rpy[0]) * kRadToDeg, pitch = std::abs(k.rpy[1]) * kRadToDeg;
+    if (k.t - t0 >= cfg_.skip_initial_s) {
+      s.max_abs_roll_deg = std::max(s.max_abs_roll_deg, roll);
+      s.max_abs_pitch_deg = std::max(s.max_abs_pitch_deg, pitch);
+      sr += roll;
+      sp += pitch;
+      if (k.tracking) {
+        const Eigen::Vector2d v = body_xy_velocity(k);
+        sx += std::pow(v[0] - k.v_cmd_B[0], 2);
+        sy += std::pow(v[1] - k.v_cmd_B[1], 2);
+        sw += std::pow(k.yaw_rate - k.yaw_rate_cmd, 2);
+        ++n_track;
+      }
+    }
+    if (k.est_valid) {
+      ++n_est;
+      sev += (k.v_est_W - k.v_W).squaredNorm();
+      max_est_pos = std::max(max_est_pos, (k.p_est_W - k.p_W).head<2>().norm());
+    }
+  }
+  const long n_angle = std::max<long>(1, std::count_if(ticks_.begin(), ticks_.end(), [&](const TickSample& k) {
+                                        return k.t - t0 >= cfg_.skip_initial_s && !(fell_ && k.t >= t_fall_);
+                                      }));
+  s.mean_abs_roll_deg = sr / n_angle;
+  s.mean_abs_pitch_deg = sp / n_angle;
+  if (n_track > 0) {
+    s.vx_rmse = std::sqrt(sx / n_track);
+    s.vy_rmse = std::sqrt(sy / n_track);
+    s.yaw_rate_rmse = std::sqrt(sw / n_track);
+  }
+  s.fallback_fraction = n_all ? double(n_fallback) / n_all : 0.0;
+  if (n_est) {
+    s.est_vel_rmse = std::sqrt(sev / n_est);
+    s.est_pos_err_m = max_est_pos;
+  }
+  s.distance_m = (ticks_.back().p_W - ticks_.front().p_W).head<2>().norm();
+
+  // Recovery: after the last disturbance, the first time from which velocity error and tilt stay small for
+  // the settle window.
+  s.recovered = !fell_;
+  if (!disturbances_.empty()) {
+    const double td = *std::max_element(disturbances_.begin(), disturbances_.end());
+    s.recovered = false;
+    double settled_since = -1.0;
+    for (const auto& k : ticks_) {
+      if (k.t < td) continue;
+      if (fell_ && k.t >= t_fall_) break;
+      const Eigen::Vector2d err = body_xy_velocity(k) - k.v_cmd_B;
+      const double tilt = std::max(std::abs(k.rpy[0]), std::abs(k.rpy[1])) * kRadToDeg;
+      const bool ok = err.norm() < cfg_.recover_vel_err && tilt < cfg_.recover_tilt_deg;
+      if (!ok) {
+        settled_since = -1.0;
+      } else {
+        if (settled_since < 0) settled_since = k.t;
+        if (k.t - settled_since >= cfg_.settle_window_s) {
+          s.recovered = true;
+          s.recovery_time_s = settled_since - td;
+          break;
+        }
+      }
+    }
+    if (!s.recovered) s.recovery_time_s = -1.0;
+  }
+
+  s.rpc_solves = static_cast<long>(solve_ms_.size());
+  s.solve_ms_median = percentile(solve_ms_, 0.5);
+  s.solve_ms_p99 = percentile(solve_ms_, 0.99);
+  if (solve_t_.size() > 1) {
+    std::vector<double> rates;
+    for (std::size_t i = 1; i < solve_t_.size(); ++i) {
+      const double dt = solve_t_[i] - solve_t_[i - 1];
+      if (dt > 0) rates.push_back(1.0 / dt);
+    }
+    s.rpc_rate_hz_median = percentile(rates, 0.5);
+  }
+  return s;
+}
+
+std::string RunMetrics::to_json(const Summary& s) {
+  std::ostringstream o;
+  o.precision(6);
+  auto num = [&](const char* k, double v, bool last = false) {
+    o << "\"" << k << "\": " << (std::isfinite(v) ? v : -1.0) << (last ? "" : ", ");
+  };
+  o << "{";
+  o << "\"fell\": " << (s.fell ? "true" : "false") << ", ";
+  num("time_to_fall_s", s.time_to_fall_s);
+  num("vx_rmse", s.vx_rmse);
+  num("vy_rmse", s.vy_rmse);
+  num("yaw_rate_rmse", s.yaw_rate_rmse);
+  num("max_abs_roll_deg", s.max_abs_roll_deg);
+  num("max_abs_pitch_deg", s.max_abs_pitch_deg);
+  num("mean_abs_roll_deg", s.mean_abs_roll_deg);
+  num("mean_abs_pitch_deg", s.mean_abs_pitch_deg);
+  o << "\"recovered\": " << (s.recovered ? "true" : "false") << ", ";
+  num("recovery_time_s", s.recovery_time_s);
+  o << "\"rpc_solves\": " << s.rpc_solves << ", ";
+  num("rpc_rate_hz_median", s.rpc_rate_hz_median);
+  num("solve_ms_median", s.solve_ms_median);
+  num("solve_ms_p99", s.solve_ms_p99);
+  num("fallback_fraction", s.fallback_fraction);
+  num("est_pos_err_m", s.est_pos_err_m);
+  num("est_vel_rmse", s.est_vel_rmse);
+  num("real_time_factor", s.real_time_factor);
+  num("distance_m", s.distance_m);
+  num("duration_s", s.duration_s, true);
+  o << "}";
+  return o.str();
+}
+
+}  // namespace cheetah::run

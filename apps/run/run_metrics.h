@@ -1,0 +1,73 @@
+// Locomotion metrics of one closed-loop run, computed from simulator truth (never from the controller's
+// own estimate).  Fed once per control tick; summarised at the end as the JSON of `cheetah-run --json`.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace cheetah::run {
+
+struct MetricsConfig {
+  double fall_height_fraction = 0.4;   // fell when trunk CoM height < this x nominal height
+  double fall_tilt_deg = 60.0;         // ... or |roll| or |pitch| above this
+  double settle_window_s = 1.0;        // recovered once errors stay small for this long
+  double recover_vel_err = 0.25;       // [m/s] |v_xy - v_cmd| bound while settled
+  double recover_tilt_deg = 10.0;      // tilt bound while settled
+  double skip_initial_s = 0.5;         // tracking errors ignore the first moments (stand-up)
+};
+
+struct TickSample {
+  double t = 0.0;                                  // sim time [s]
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   // truth CoM position
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();   // truth roll, pitch, yaw [rad]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();   // truth CoM velocity, world
+  double yaw_rate = 0.0;                           // truth yaw rate [rad/s]
+  Eigen::Vector2d v_cmd_B = Eigen::Vector2d::Zero();  // commanded (ramped) body velocity
+  double yaw_rate_cmd = 0.0;
+  bool tracking = true;                            // false while standing up / commanded to stand
+  bool fallback = false;                           // this tick ran on heuristics, not an RPC solution
+  bool est_valid = false;
+  Eigen::Vector3d p_est_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_est_W = Eigen::Vector3d::Zero();
+};
+
+class RunMetrics {
+ public:
+  RunMetrics(double nominal_height, const MetricsConfig& cfg = {});
+  void add(const TickSample& s);
+  void mark_disturbance(double t);           // a push / drop / leg hit happened at time t
+  void add_solve(double t_request, double solve_ms);
+  void set_real_time_factor(double rtf) { rtf_ = rtf; }
+  bool fell() const { return fell_; }
+
+  struct Summary {
+    bool fell = false;
+    double time_to_fall_s = -1.0;
+    double vx_rmse = 0, vy_rmse = 0, yaw_rate_rmse = 0;
+    double max_abs_roll_deg = 0, max_abs_pitch_deg = 0, mean_abs_roll_deg = 0, mean_abs_pitch_deg = 0;
+    bool recovered = true;
+    double recovery_time_s = 0.0;
+    long rpc_solves = 0;
+    double rpc_rate_hz_median = 0, solve_ms_median = 0, solve_ms_p99 = 0;
+    double fallback_fraction = 0;
+    double est_pos_err_m = 0, est_vel_rmse = 0;
+    double real_time_factor = 0;
+    double distance_m = 0;
+    double duration_s = 0;
+  };
+  Summary summary() const;
+  static std::string to_json(const Summary& s);
+
+ private:
+  double nominal_height_;
+  MetricsConfig cfg_;
+  std::vector<TickSample> ticks_;
+  std::vector<double> disturbances_;
+  std::vector<double> solve_t_, solve_ms_;
+  bool fell_ = false;
+  double t_fall_ = -1.0;
+  double rtf_ = 0.0;
+};
+
+}  // namespace cheetah::run

@@ -1,0 +1,92 @@
+#include "apps/run/run_options.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "apps/common/cli_args.h"
+
+namespace cheetah::run {
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(s);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  return out;
+}
+
+double number_field(const std::string& text, const std::string& flag) {
+  const auto v = apps::parse_finite_double(text);
+  if (!v) throw apps::CliError(flag + ": '" + text + "' is not a finite number");
+  return *v;
+}
+
+}  // namespace
+
+std::string run_usage() {
+  return "usage: cheetah-run [--robot NAME] [--gait NAME] [--vx M_S] [--vy M_S] [--yaw-rate RAD_S]\n"
+         "                   [--timeline T:VX:VY:WZ,...] [--duration S] [--start S] [--terrain NAME]\n"
+         "                   [--scenario FILE] [--push T:NS:AZ_DEG]... [--drop M] [--model-scale K]\n"
+         "                   [--rpc-latency-ms X] [--rpc-rate-hz F] [--seed N] [--ideal-actuators]\n"
+         "                   [--controller FILE] [--body-height M] [--trace FILE.csv] [--json]\n";
+}
+
+RunOptions parse_run_options(int argc, const char* const* argv) {
+  // --push may repeat: collect those first, the rest goes through CliArgs.
+  std::vector<const char*> rest;
+  RunOptions o;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--push" || a.rfind("--push=", 0) == 0) {
+      std::string v;
+      if (a == "--push") {
+        if (i + 1 >= argc) throw apps::CliError("--push: expected T:NS:AZ_DEG");
+        v = argv[++i];
+      } else {
+        v = a.substr(7);
+      }
+      const auto f = split(v, ':');
+      if (f.size() != 3) throw apps::CliError("--push: expected T:NS:AZ_DEG, got '" + v + "'");
+      Push p{number_field(f[0], "--push"), number_field(f[1], "--push"), number_field(f[2], "--push")};
+      if (p.t_s < 0 || p.impulse_Ns < 0 || p.impulse_Ns > 200)
+        throw apps::CliError("--push: time must be >= 0 and impulse in [0, 200] N s");
+      o.pushes.push_back(p);
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  apps::CliArgs args(static_cast<int>(rest.size()), rest.data());
+  if (args.flag("--help")) throw apps::CliError(run_usage());
+  if (auto v = args.value("--robot")) o.robot = *v;
+  if (auto v = args.value("--gait")) o.gait = *v;
+  if (auto v = args.value("--terrain")) o.terrain = *v;
+  if (auto v = args.value("--scenario")) o.scenario = *v;
+  if (auto v = args.value("--controller")) o.controller_config = *v;
+  if (auto v = args.value("--trace")) o.trace = *v;
+  o.vx = args.number("--vx", 0.0, -5.0, 5.0);
+  o.vy = args.number("--vy", 0.0, -5.0, 5.0);
+  o.yaw_rate = args.number("--yaw-rate", 0.0, -6.0, 6.0);
+  o.duration_s = args.number("--duration", 5.0, 0.01, 3600.0);
+  o.start_s = args.number("--start", 1.5, 0.0, 60.0);
+  o.drop_m = args.number("--drop", 0.0, 0.0, 5.0);
+  o.model_scale = args.number("--model-scale", 1.0, 0.01, 10.0);
+  o.rpc_latency_ms = args.number("--rpc-latency-ms", -1.0, -1.0, 10000.0);
+  o.rpc_rate_hz = args.number("--rpc-rate-hz", 0.0, 0.0, 1000.0);
+  o.seed = args.integer("--seed", 1, 0, 1L << 40);
+  o.body_height = args.number("--body-height", 0.0, 0.0, 2.0);
+  o.ideal_actuators = args.flag("--ideal-actuators");
+  o.json = args.flag("--json");
+  if (auto v = args.value("--timeline")) {
+    for (const auto& item : split(*v, ',')) {
+      const auto f = split(item, ':');
+      if (f.size() != 4) throw apps::CliError("--timeline: expected T:VX:VY:WZ items, got '" + item + "'");
+      o.timeline.push_back({number_field(f[0], "--timeline"), number_field(f[1], "--timeline"),
+                            number_field(f[2], "--timeline"), number_field(f[3], "--timeline")});
+    }
+  }
+  args.finish();
+  return o;
+}
+
+}  // namespace cheetah::run

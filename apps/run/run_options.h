@@ -1,0 +1,48 @@
+// Options of one in-process experiment (cheetah-run): robot, terrain, command timeline, disturbances,
+// controller model error, RPC latency or rate, duration.  Parsed from the command line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cheetah::run {
+
+struct Push {
+  double t_s = 0.0;        // when
+  double impulse_Ns = 0.0; // magnitude [N s]
+  double az_deg = 0.0;     // horizontal direction in the body frame (0 = forward, 90 = left)
+};
+
+// One step of the velocity timeline: from t_s on, command (vx, vy, yaw_rate).
+struct CommandStep {
+  double t_s = 0.0;
+  double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
+};
+
+struct RunOptions {
+  std::string robot = "mini_cheetah";        // config/robots/<robot>.yaml (or a path ending in .yaml)
+  std::string gait = "trot";
+  std::string terrain = "flat";              // config/scenarios/<terrain>.yaml
+  std::string scenario;                      // explicit scenario file (overrides terrain)
+  std::string controller_config;             // default config/controller/<robot>.yaml
+  double vx = 0.0, vy = 0.0, yaw_rate = 0.0; // constant command after start_s
+  std::vector<CommandStep> timeline;         // when set, replaces vx/vy/yaw_rate
+  double start_s = 1.5;                      // stand-up and settle before locomotion starts
+  double duration_s = 5.0;
+  std::vector<Push> pushes;
+  double drop_m = 0.0;                       // initial CoM height above standing [m] (0 = none)
+  double model_scale = 1.0;                  // the controller's body length/width relative to the robot
+  double rpc_latency_ms = -1.0;              // < 0: measured solve time
+  double rpc_rate_hz = 0.0;                  // > 0: forced solve rate
+  long seed = 1;
+  bool ideal_actuators = false;
+  bool json = false;
+  std::string trace;                         // write a CSV trace here (for plots)
+  double body_height = 0.0;                  // 0: nominal
+};
+
+// Parses argv; throws std::runtime_error with a one-line message naming the flag.
+RunOptions parse_run_options(int argc, const char* const* argv);
+std::string run_usage();
+
+}  // namespace cheetah::run

@@ -1,0 +1,24 @@
+# Locomotion controller of the Mini Cheetah: one set of gains for every gait and experiment.  Units SI.
+stand_up:
+  time: 1.0          # [s] joint interpolation to the stance
+  kp: 40.0           # [N m/rad]
+  kd: 1.0            # [N m s/rad]
+damping:
+  kd: 2.0            # [N m s/rad] safe stop: damping only
+stance:
+  kd: 0.3            # [N m s/rad] joint damping added to J^T f
+swing:
+  kp: 25.0           # [N m/rad] joint impedance to the swing trajectory
+  kd: 0.8            # [N m s/rad]
+  height: 0.07       # [m] apex above the lift-off/touchdown line
+command:
+  max_accel: 1.0     # [m/s^2] ramp of the velocity command
+  max_yaw_accel: 4.0 # [rad/s^2]
+  max_speed: 3.0     # [m/s]
+  max_yaw_rate: 3.0  # [rad/s]
+safety:
+  leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
+  max_tilt: 1.0      # [rad] beyond: damping (fallen)
+files:
+  rpc: config/rpc/rpc.yaml
+  heuristics: config/heuristics/mini_cheetah.yaml

@@ -1,0 +1,53 @@
+#include "control/controller_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "heuristics/config_reader.h"
+
+namespace cheetah::control {
+
+ControllerConfig parse_controller_config(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ModelError(origin + ": not valid YAML: " + e.what());
+  }
+  if (!root || !root.IsMap()) throw ModelError(origin + ": expected a YAML mapping at the top level");
+  const config::Reader r(origin);
+  auto section = [&](const char* name) { return r.child(root, "", name); };
+  ControllerConfig c;
+  const YAML::Node su = section("stand_up"), dm = section("damping"), st = section("stance"),
+                   sw = section("swing"), cmd = section("command"), sf = section("safety"), fl = section("files");
+  c.stand_up_time_s = r.number(su, "stand_up", "time", 0.05, 10);
+  c.stand_up_kp = r.number(su, "stand_up", "kp", 0, 5000);
+  c.stand_up_kd = r.number(su, "stand_up", "kd", 0, 500);
+  c.damping_kd = r.number(dm, "damping", "kd", 0, 500);
+  c.stance_kd = r.number(st, "stance", "kd", 0, 500);
+  c.swing_kp = r.number(sw, "swing", "kp", 0, 5000);
+  c.swing_kd = r.number(sw, "swing", "kd", 0, 500);
+  c.swing_height_m = r.number(sw, "swing", "height", 0.0, 1.0);
+  c.max_accel_mps2 = r.number(cmd, "command", "max_accel", 0.01, 100);
+  c.max_yaw_accel_rps2 = r.number(cmd, "command", "max_yaw_accel", 0.01, 100);
+  c.max_speed_mps = r.number(cmd, "command", "max_speed", 0.0, 20);
+  c.max_yaw_rate_rps = r.number(cmd, "command", "max_yaw_rate", 0.0, 20);
+  c.leg_timeout_s = r.number(sf, "safety", "leg_timeout", 0.001, 1.0);
+  c.max_tilt_rad = r.number(sf, "safety", "max_tilt", 0.1, 3.2);
+  for (auto [key, dst] : {std::pair<const char*, std::string*>{"rpc", &c.rpc_config}, {"heuristics", &c.heuristics}}) {
+    const YAML::Node n = r.child(fl, "files", key);
+    if (!n.IsScalar() || n.Scalar().empty()) r.fail(std::string("files.") + key, "a file path");
+    *dst = n.Scalar();
+  }
+  return c;
+}
+
+ControllerConfig load_controller_config(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ModelError(path + ": cannot open controller file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_controller_config(ss.str(), path);
+}
+
+}  // namespace cheetah::control

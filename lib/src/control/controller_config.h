@@ -1,0 +1,41 @@
+// Parameters of the locomotion controller (config/controller/<robot>.yaml): one set of gains for every gait
+// and every experiment, as in the thesis.  Immutable after load.
+#pragma once
+
+#include <string>
+
+namespace cheetah::control {
+
+struct ControllerConfig {
+  // Stand-up: joint-space interpolation from the configuration at entry to the stance over this time.
+  double stand_up_time_s = 1.0;
+  double stand_up_kp = 40.0, stand_up_kd = 1.0;     // joint gains during stand-up [N m/rad, N m s/rad]
+  // Damping (safe stop): zero stiffness, joint damping only.
+  double damping_kd = 2.0;
+  // Stance legs: tau = J^T (-R^T f) plus this joint damping.
+  double stance_kd = 0.3;
+  // Swing legs: joint-level impedance to the swing trajectory's IK (the motor boards' PD) plus
+  // operational-space feed-forward.
+  double swing_kp = 25.0, swing_kd = 0.8;
+  double swing_height_m = 0.07;
+  // Command handling.
+  double max_accel_mps2 = 1.0;        // ramp of the commanded velocity
+  double max_yaw_accel_rps2 = 4.0;
+  double max_speed_mps = 3.0;         // commands beyond are clamped
+  double max_yaw_rate_rps = 3.0;
+  // Safety.
+  double leg_timeout_s = 0.02;        // a leg without fresh data this long -> damping
+  double max_tilt_rad = 1.0;          // beyond: damping (fallen)
+  // The RPC's idea of the body: hip positions scaled by this in x and y (model-inaccuracy experiments,
+  // thesis 6.3.2); 1 = the true robot.  Not read from the file.
+  double rpc_body_scale = 1.0;
+  // Files the controller loads at create time (relative to the repository root or absolute).
+  std::string rpc_config = "config/rpc/rpc.yaml";
+  std::string heuristics = "config/heuristics/mini_cheetah.yaml";
+};
+
+// Loads a controller file; ModelError naming the file and the key on a missing or bad value.
+ControllerConfig load_controller_config(const std::string& path);
+ControllerConfig parse_controller_config(const std::string& yaml_text, const std::string& origin);
+
+}  // namespace cheetah::control

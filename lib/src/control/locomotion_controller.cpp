@@ -1,0 +1,401 @@
+#include "control/locomotion_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "heuristics/heuristics.h"
+#include "rpc/ipopt_backend.h"
+
+namespace cheetah::control {
+namespace h = cheetah::heuristics;
+namespace {
+
+constexpr int kLegs = 4;
+
+template <class T>
+T clamp(T v, T lo, T hi) {
+  return std::min(hi, std::max(lo, v));
+}
+
+bool all_finite(const SensorInput& in) {
+  if (!std::isfinite(in.t) || !in.accel_B.allFinite() || !in.gyro_B.allFinite() || !in.quat_WB.coeffs().allFinite())
+    return false;
+  for (int j = 0; j < 12; ++j)
+    if (!std::isfinite(in.q[j]) || !std::isfinite(in.qd[j]) || !std::isfinite(in.tau[j])) return false;
+  return true;
+}
+
+// Cubic Bezier blend s in [0, 1] -> position fraction and its derivative (zero velocity at both ends).
+void bezier_blend(double s, double* b, double* db) {
+  s = clamp(s, 0.0, 1.0);
+  *b = s * s * (3.0 - 2.0 * s);
+  *db = 6.0 * s * (1.0 - s);
+}
+
+}  // namespace
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::kPassive: return "passive";
+    case Mode::kStandUp: return "stand_up";
+    case Mode::kStand: return "stand";
+    case Mode::kLocomotion: return "locomotion";
+    case Mode::kDamping: return "damping";
+  }
+  return "unknown";
+}
+
+std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
+                                                      const HeuristicParams& heuristics, bool start_thread,
+                                                      double body_scale) {
+  rpc::RpcBuilderContext ctx = rpc::make_builder_context(model, rpc_config, heuristics);
+  for (auto& hip : ctx.physics.hip_B) hip.head<2>() *= body_scale;
+  rpc::RpcThreadOptions opt = rpc::thread_options_from_config(rpc_config);
+  opt.start_thread = start_thread;
+  auto backend = rpc::make_ipopt_backend(model.num_legs(), rpc_config);
+  return std::make_unique<rpc::RpcSolverThread>(std::move(ctx), std::move(backend), opt);
+}
+
+LocomotionController::LocomotionController(const RobotModel& model, const ControllerConfig& config,
+                                           const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
+                                           std::unique_ptr<RpcScheduler> scheduler)
+    : model_(model),
+      cfg_(config),
+      ctx_(rpc::make_builder_context(model, rpc_config, heuristics)),
+      rpc_(std::move(scheduler)),
+      estimator_(model),
+      gait_(kLegs),
+      switch_policy_(rpc_config),
+      filter_(rpc_config.force_smoothing_tau_s, rpc_config.footstep_smoothing_tau_s) {
+  if (model.num_legs() != kLegs) throw std::invalid_argument("the locomotion controller needs a four-legged model");
+  if (!rpc_) throw std::invalid_argument("the locomotion controller needs an RPC scheduler");
+  for (auto& hip : ctx_.physics.hip_B) hip.head<2>() *= cfg_.rpc_body_scale;
+  for (int i = 0; i < kLegs; ++i)
+    for (int j = 0; j < 3; ++j) q_stand_[3 * i + j] = model.legs[i].q_stand[j];
+  current_gait_ = find_gait("stand");
+  gait_.set_gait("stand");
+  height_des_ = model.nominal_body_height;
+  tel_.gait = current_gait_;
+}
+
+LocomotionController::~LocomotionController() = default;
+
+rpc::StateVec LocomotionController::state_vector() const {
+  const StateEstimate& e = estimator_.estimate();
+  rpc::StateVec x;
+  x.segment<3>(0) = e.p_W;
+  x.segment<3>(3) = e.rpy;
+  x.segment<3>(6) = e.v_W;
+  // The NLP's angular rates live in the heading frame (thesis 3.6: I^-1 Rz(psi)^T sum r x f).
+  const Eigen::Matrix3d Rz = h::rotation_yaw(e.rpy.z());
+  x.segment<3>(9) = Rz.transpose() * (e.R_WB * e.omega_B);
+  return x;
+}
+
+void LocomotionController::enter(Mode m, const SensorInput& in) {
+  if (m == mode_) return;
+  mode_ = m;
+  t_mode_ = in.t;
+  q_mode_start_ = in.q;
+  tel_.message = std::string("mode ") + mode_name(m);
+  if (m == Mode::kStand || m == Mode::kLocomotion) {
+    filter_.reset();
+    switch_policy_.reset();
+    was_stance_.fill(true);
+  }
+}
+
+void LocomotionController::passive(JointCommands* out) const { *out = JointCommands{}; }
+
+void LocomotionController::damping(JointCommands* out) const {
+  *out = JointCommands{};
+  for (int j = 0; j < 12; ++j) out->kd[j] = cfg_.damping_kd;
+}
+
+void LocomotionController::stand_up(const SensorInput& in, JointCommands* out) {
+  const double s = clamp((in.t - t_mode_) / cfg_.stand_up_time_s, 0.0, 1.0);
+  double b, db;
+  bezier_blend(s, &b, &db);
+  *out = JointCommands{};
+  for (int j = 0; j < 12; ++j) {
+    out->q_des[j] = q_mode_start_[j] + b * (q_stand_[j] - q_mode_start_[j]);
+    out->qd_des[j] = db / cfg_.stand_up_time_s * (q_stand_[j] - q_mode_start_[j]);
+    out->kp[j] = cfg_.stand_up_kp;
+    out->kd[j] = cfg_.stand_up_kd;
+  }
+  // Gravity: a share of the weight through the stance Jacobians, growing with the blend.
+  const Eigen::Vector3d f_W(0, 0, model_.mass * ctx_.physics.gravity / kLegs * b);
+  const Eigen::Matrix3d& R = estimator_.estimate().R_WB;
+  for (int i = 0; i < kLegs; ++i) {
+    const Eigen::Vector3d q(in.q[3 * i], in.q[3 * i + 1], in.q[3 * i + 2]);
+    const Eigen::Vector3d tau = foot_jacobian(model_.legs[i], q).transpose() * (-(R.transpose() * f_W));
+    for (int j = 0; j < 3; ++j) out->tau_ff[3 * i + j] = tau[j];
+  }
+}
+
+void LocomotionController::ramp_command(const OperatorInput& cmd, double dt) {
+  Eigen::Vector2d target = cmd.v_des_B.allFinite() ? cmd.v_des_B : Eigen::Vector2d::Zero();
+  if (target.norm() > cfg_.max_speed_mps) target *= cfg_.max_speed_mps / target.norm();
+  double w = std::isfinite(cmd.yaw_rate_des) ? clamp(cmd.yaw_rate_des, -cfg_.max_yaw_rate_rps, cfg_.max_yaw_rate_rps) : 0.0;
+  if (mode_ != Mode::kLocomotion) {
+    target.setZero();
+    w = 0.0;
+  }
+  const Eigen::Vector2d dv = target - tel_.v_cmd_B;
+  const double max_dv = cfg_.max_accel_mps2 * dt;
+  tel_.v_cmd_B += dv.norm() > max_dv ? Eigen::Vector2d(dv * (max_dv / dv.norm())) : dv;
+  tel_.yaw_rate_cmd += clamp(w - tel_.yaw_rate_cmd, -cfg_.max_yaw_accel_rps2 * dt, cfg_.max_yaw_accel_rps2 * dt);
+}
+
+void LocomotionController::balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out) {
+  const StateEstimate& est = estimator_.estimate();
+  const rpc::StateVec x = state_vector();
+
+  // Gait: the operator's (or stand), overridden by push recovery while standing.
+  const GaitDef* wanted = mode_ == Mode::kStand ? find_gait("stand") : (cmd.gait ? cmd.gait : find_gait("trot"));
+  const GaitDef* gait = switch_policy_.update(wanted, x, in.t);
+  tel_.recovering = switch_policy_.recovering();
+  if (gait != current_gait_) {
+    gait_.set_gait(*gait);
+    current_gait_ = gait;
+  }
+  tel_.gait = current_gait_;
+
+  rpc::RpcCommand rcmd;
+  rcmd.v_des_B = Eigen::Vector3d(tel_.v_cmd_B.x(), tel_.v_cmd_B.y(), 0.0);
+  rcmd.yaw_rate_des = tel_.yaw_rate_cmd;
+  rcmd.height_des = height_des_;
+
+  std::array<uint8_t, kLegs> stance{};
+  int n_stance = 0;
+  for (int i = 0; i < kLegs; ++i) {
+    stance[i] = gait_.in_stance(i) ? 1 : 0;
+    tel_.scheduled_stance[i] = stance[i];
+    n_stance += stance[i];
+  }
+
+  // Request a new solve when the scheduler is free.
+  if (rpc_->wants_request(in.t)) {
+    rpc::RpcRequest r;
+    r.t = in.t;
+    r.x_hat = x;
+    r.gait = current_gait_;
+    r.num_legs = kLegs;
+    for (int i = 0; i < kLegs; ++i) {
+      r.leg_phase[i] = gait_.leg(i).phase;
+      r.p_foot_W[i] = est.foot_W[i];
+      r.foot_in_contact[i] = stance[i];
+      r.f_applied_W[i] = stance[i] ? tel_.leg[i].f_W : Eigen::Vector3d::Zero();
+    }
+    r.command = rcmd;
+    r.ground_z = ctx_.physics.ground_z;
+    rpc_->request(r);
+  }
+  bool fresh = false;
+  const rpc::RpcPlan* plan = rpc_->poll(in.t, &fresh);
+  tel_.plan = plan;
+  tel_.new_plan = fresh;
+
+  // Heuristic force and footstep per leg: the fallback of the asynchronous filter (thesis 5.5).
+  const double phi0 = current_gait_->is_static() ? 0.0 : gait_.overall_phase();
+  const rpc::StateVec x_ref_now = rpc::reference_state(ctx_, x, rcmd, current_gait_, phi0, 0.0);
+  const double xi = h::gait_impulse_factor(*current_gait_);
+  std::array<Eigen::Vector3d, kLegs> f_h, step_h;
+  for (int i = 0; i < kLegs; ++i) {
+    f_h[i] = stance[i] ? rpc::heuristic_force_W(ctx_, x_ref_now, xi, n_stance) : Eigen::Vector3d::Zero();
+    const LegSchedule ls = gait_.leg(i);
+    const double t_td = stance[i] ? 0.0 : ls.time_remaining_s;
+    const rpc::StateVec x_td = rpc::reference_state(ctx_, x, rcmd, current_gait_, phi0, std::isfinite(t_td) ? t_td : 0.0);
+    step_h[i] = rpc::heuristic_footstep_W(ctx_, i, x_td, x, x_ref_now, ctx_.physics.ground_z);
+  }
+  rpc::FilterInput fin;
+  fin.t = in.t;
+  fin.num_legs = kLegs;
+  fin.scheduled_stance = stance.data();
+  fin.heuristic_f_W = f_h.data();
+  fin.heuristic_footstep_W = step_h.data();
+  filter_.update(plan, fin, tel_.leg.data());
+
+  bool any_fallback = false;
+  const Eigen::Matrix3d& R = est.R_WB;
+  for (int i = 0; i < kLegs; ++i) {
+    const LegParams& leg = model_.legs[i];
+    const Eigen::Vector3d q(in.q[3 * i], in.q[3 * i + 1], in.q[3 * i + 2]);
+    const Eigen::Vector3d qd(in.qd[3 * i], in.qd[3 * i + 1], in.qd[3 * i + 2]);
+    const Eigen::Matrix3d J = foot_jacobian(leg, q);
+    const LegSchedule ls = gait_.leg(i);
+    if (stance[i]) {
+      if (tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
+      const Eigen::Vector3d tau = J.transpose() * (-(R.transpose() * tel_.leg[i].f_W));
+      for (int j = 0; j < 3; ++j) {
+        out->q_des[3 * i + j] = q[j];
+        out->qd_des[3 * i + j] = 0.0;
+        out->kp[3 * i + j] = 0.0;
+        out->kd[3 * i + j] = cfg_.stance_kd;
+        out->tau_ff[3 * i + j] = tau[j];
+      }
+      was_stance_[i] = true;
+      continue;
+    }
+    // Swing: from the lift-off point to the chosen footstep, apex swing_height above the straight line.
+    if (was_stance_[i]) {
+      liftoff_W_[i] = est.foot_W[i];
+      swing_time_[i] = ls.swing_duration_s;
+      was_stance_[i] = false;
+    }
+    const double T = std::max(0.05, swing_time_[i]);
+    const double s = clamp(ls.subphase, 0.0, 1.0);
+    double b, db;
+    bezier_blend(s, &b, &db);
+    const Eigen::Vector3d& p0 = liftoff_W_[i];
+    const Eigen::Vector3d p1 = tel_.leg[i].footstep_W;
+    Eigen::Vector3d p_des_W = p0 + b * (p1 - p0);
+    Eigen::Vector3d v_des_W = (db / T) * (p1 - p0);
+    // Height: up and down halves, each a Bezier blend.
+    const double z_apex = std::max(p0.z(), p1.z()) + cfg_.swing_height_m;
+    double hb, hdb;
+    if (s < 0.5) {
+      bezier_blend(2 * s, &hb, &hdb);
+      p_des_W.z() = p0.z() + hb * (z_apex - p0.z());
+      v_des_W.z() = 2 * hdb / T * (z_apex - p0.z());
+    } else {
+      bezier_blend(2 * s - 1, &hb, &hdb);
+      p_des_W.z() = z_apex + hb * (p1.z() - z_apex);
+      v_des_W.z() = 2 * hdb / T * (p1.z() - z_apex);
+    }
+    const Eigen::Vector3d p_des_hip = R.transpose() * (p_des_W - est.p_W) - leg.hip_B;
+    const Eigen::Vector3d p_B = R.transpose() * (p_des_W - est.p_W);
+    const Eigen::Vector3d v_des_B = R.transpose() * (v_des_W - est.v_W) - est.omega_B.cross(p_B);
+    Eigen::Vector3d q_des;
+    inverse_kinematics(leg, p_des_hip, &q_des);
+    Eigen::Vector3d qd_des = Eigen::Vector3d::Zero();
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
+    if (lu.rank() == 3) qd_des = lu.solve(v_des_B);
+    for (int j = 0; j < 3; ++j) {
+      out->q_des[3 * i + j] = q_des[j];
+      out->qd_des[3 * i + j] = clamp(qd_des[j], -leg.qd_max[j], leg.qd_max[j]);
+      out->kp[3 * i + j] = cfg_.swing_kp;
+      out->kd[3 * i + j] = cfg_.swing_kd;
+      out->tau_ff[3 * i + j] = 0.0;
+    }
+    (void)qd;
+  }
+  tel_.fallback = any_fallback;
+  if (any_fallback) ++tel_.fallback_ticks;
+  (void)dt;
+}
+
+void LocomotionController::finalize(const SensorInput& in, JointCommands* out) {
+  for (int i = 0; i < kLegs; ++i) {
+    const LegParams& leg = model_.legs[i];
+    for (int j = 0; j < 3; ++j) {
+      const int k = 3 * i + j;
+      double* v[5] = {&out->q_des[k], &out->qd_des[k], &out->kp[k], &out->kd[k], &out->tau_ff[k]};
+      bool bad = false;
+      for (double* p : v) bad |= !std::isfinite(*p);
+      if (bad) {  // never a NaN command: this joint goes to damping
+        out->q_des[k] = in.q[k];
+        out->qd_des[k] = 0.0;
+        out->kp[k] = 0.0;
+        out->kd[k] = cfg_.damping_kd;
+        out->tau_ff[k] = 0.0;
+      }
+      out->q_des[k] = clamp(out->q_des[k], leg.q_min[j], leg.q_max[j]);
+      out->tau_ff[k] = clamp(out->tau_ff[k], -leg.tau_max[j], leg.tau_max[j]);
+      out->kp[k] = std::max(0.0, out->kp[k]);
+      out->kd[k] = std::max(0.0, out->kd[k]);
+    }
+  }
+}
+
+bool LocomotionController::step(const SensorInput& in, const OperatorInput& cmd, JointCommands* out) {
+  ++tel_.ticks;
+  tel_.new_plan = false;
+  if (!all_finite(in) || (t_prev_ >= 0.0 && in.t < t_prev_)) {
+    ++tel_.nonfinite_inputs;
+    tel_.message = "non-finite or out-of-order sensor input: damping";
+    mode_ = Mode::kDamping;  // q is not trusted: no pose is recorded
+    tel_.mode = mode_;
+    damping(out);
+    return false;
+  }
+  const double dt = t_prev_ < 0.0 ? 0.001 : std::max(1e-6, in.t - t_prev_);
+  t_prev_ = in.t;
+
+  // Leg freshness watchdog.
+  bool stale = false;
+  for (int i = 0; i < kLegs; ++i) {
+    if (in.leg_valid[i] || tel_.ticks == 1) t_leg_valid_[i] = in.t;
+    if (in.t - t_leg_valid_[i] > cfg_.leg_timeout_s) stale = true;
+  }
+
+  // Estimation runs in every mode so that the estimate is ready when balancing starts.
+  StateEstimatorInput ein;
+  ein.dt = dt;
+  ein.omega_B = in.gyro_B;
+  ein.accel_B = in.accel_B;
+  ein.quat_WB_imu = in.quat_WB;
+  ein.q = in.q;
+  ein.qd = in.qd;
+  ein.tau = in.tau;
+  const bool balancing = mode_ == Mode::kStand || mode_ == Mode::kLocomotion;
+  for (int i = 0; i < kLegs; ++i) {
+    const LegSchedule ls = gait_.leg(i);
+    ein.scheduled_stance[i] = balancing ? ls.stance : true;
+    ein.subphase[i] = balancing ? ls.subphase : 0.5;
+  }
+  if (!estimator_started_) {
+    // Start from the leg kinematics: the body is as high above the feet as they are below it.
+    double z = 0.0;
+    for (int i = 0; i < kLegs; ++i)
+      z -= foot_position_body(model_.legs[i], Eigen::Vector3d(in.q[3 * i], in.q[3 * i + 1], in.q[3 * i + 2])).z();
+    estimator_.reset(Eigen::Vector3d(0, 0, std::max(0.0, z / kLegs)), Eigen::Vector3d::Zero(), in.quat_WB);
+    estimator_started_ = true;
+  }
+  estimator_.update(ein);
+
+  // Mode logic.
+  Mode wanted = cmd.estop ? Mode::kDamping : cmd.mode;
+  const double tilt = std::max(std::abs(estimator_.estimate().rpy.x()), std::abs(estimator_.estimate().rpy.y()));
+  if (stale && mode_ != Mode::kPassive && mode_ != Mode::kDamping) {
+    ++tel_.stale_leg_events;
+    tel_.message = "leg data stale: damping";
+    enter(Mode::kDamping, in);
+  } else if (balancing && tilt > cfg_.max_tilt_rad) {
+    tel_.message = "tilt beyond the limit: damping";
+    enter(Mode::kDamping, in);
+  } else if (wanted == Mode::kDamping || wanted == Mode::kPassive) {
+    enter(wanted, in);
+  } else if (mode_ == Mode::kDamping) {
+    if (cmd.mode == Mode::kStandUp && !stale) enter(Mode::kStandUp, in);  // explicit restart only
+  } else if (mode_ == Mode::kPassive) {
+    if (!stale) enter(Mode::kStandUp, in);
+  } else if (mode_ == Mode::kStandUp) {
+    if (in.t - t_mode_ >= cfg_.stand_up_time_s && wanted != Mode::kStandUp) enter(wanted, in);
+  } else if (wanted == Mode::kStandUp) {
+    // already up: stay balancing in stand
+    enter(Mode::kStand, in);
+  } else {
+    enter(wanted, in);
+  }
+  tel_.mode = mode_;
+  height_des_ = cmd.body_height > 0.0 && std::isfinite(cmd.body_height)
+                    ? clamp(cmd.body_height, ctx_.physics.p_z_min, ctx_.physics.p_z_max)
+                    : model_.nominal_body_height;
+
+  ramp_command(cmd, dt);
+  if (mode_ == Mode::kStand || mode_ == Mode::kLocomotion) gait_.update(dt);
+
+  switch (mode_) {
+    case Mode::kPassive: passive(out); break;
+    case Mode::kDamping: damping(out); break;
+    case Mode::kStandUp: stand_up(in, out); break;
+    case Mode::kStand:
+    case Mode::kLocomotion: balance(in, cmd, dt, out); break;
+  }
+  finalize(in, out);
+  return true;
+}
+
+}  // namespace cheetah::control

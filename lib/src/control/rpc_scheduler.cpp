@@ -1,0 +1,72 @@
+#include "control/rpc_scheduler.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace cheetah::control {
+
+void ThreadedRpcScheduler::request(const rpc::RpcRequest& r) {
+  if (thread_->request(r) == rpc::RequestResult::kAccepted) ++requests_;
+}
+
+const rpc::RpcPlan* ThreadedRpcScheduler::poll(double, bool* is_new) { return thread_->poll(is_new); }
+
+RpcSchedulerStats ThreadedRpcScheduler::stats() const {
+  const rpc::RpcThreadStats s = thread_->stats();
+  RpcSchedulerStats o;
+  o.requests = requests_;
+  o.solves = s.published;
+  o.failures = s.failures + s.internal_errors + s.build_errors + s.timeouts;
+  o.last_solve_ms = s.last_solve_time_s * 1e3;
+  return o;
+}
+
+SimulatedLatencyRpcScheduler::SimulatedLatencyRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> solver,
+                                                           const SimulatedLatencyOptions& opt)
+    : solver_(std::move(solver)), opt_(opt), pending_(new rpc::RpcPlan), visible_(new rpc::RpcPlan) {}
+
+bool SimulatedLatencyRpcScheduler::wants_request(double t) const {
+  if (has_pending_) return false;  // one solve in flight at a time, as with the real solver thread
+  if (opt_.rate_hz > 0.0 && t - last_request_t_ < 1.0 / opt_.rate_hz - 1e-9) return false;
+  return true;
+}
+
+void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
+  if (!wants_request(r.t)) return;
+  last_request_t_ = r.t;
+  ++stats_.requests;
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool ok = solver_->solve_blocking(r, pending_.get());
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.last_solve_ms = wall_s * 1e3;
+  if (!ok || !(pending_->status == 0 || pending_->status == 1)) {
+    ++stats_.failures;
+    // A failed solve still occupies the solver for its duration: the next request waits as long.
+    release_t_ = r.t + std::max(opt_.min_latency_s, opt_.fixed_latency_s >= 0 ? opt_.fixed_latency_s : wall_s);
+    has_pending_ = true;
+    pending_ok_ = false;
+    return;
+  }
+  const double latency = opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s : wall_s;
+  release_t_ = r.t + std::max(opt_.min_latency_s, latency);
+  pending_->id = ++next_id_;
+  has_pending_ = true;
+  pending_ok_ = true;
+}
+
+const rpc::RpcPlan* SimulatedLatencyRpcScheduler::poll(double t, bool* is_new) {
+  if (has_pending_ && t + 1e-12 >= release_t_) {
+    has_pending_ = false;
+    if (pending_ok_) {
+      std::swap(pending_, visible_);
+      has_visible_ = true;
+      fresh_ = true;
+      ++stats_.solves;
+    }
+  }
+  if (is_new) *is_new = fresh_;
+  fresh_ = false;
+  return has_visible_ ? visible_.get() : nullptr;
+}
+
+}  // namespace cheetah::control

@@ -1,0 +1,76 @@
+// How RPC plans reach the controller.  The controller only requests and polls; the scheduler decides when a
+// solve runs and when its plan becomes visible:
+//  - ThreadedRpcScheduler: the real-time case.  The solver thread (rpc/solver_thread.h) solves in the
+//    background on the wall clock; the newest request wins.
+//  - SimulatedLatencyRpcScheduler: the in-process runner (DESIGN §3).  A solve runs synchronously when it is
+//    requested, its wall time is measured, and the plan is released only when the SIMULATED clock reaches
+//    t_request + latency, the latency being the measured solve time or a fixed value; a forced solve rate
+//    spaces the requests.  Stability against solve rate (thesis §5.6) is reproducible this way however fast
+//    or slow the host is.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "rpc/solver_thread.h"
+
+namespace cheetah::control {
+
+struct RpcSchedulerStats {
+  uint64_t requests = 0;       // requests handed to the solver
+  uint64_t solves = 0;         // plans that reached the controller
+  uint64_t failures = 0;       // solves that did not reach IPOPT success
+  double last_solve_ms = 0.0;
+};
+
+class RpcScheduler {
+ public:
+  virtual ~RpcScheduler() = default;
+  // True when the scheduler wants a new request at controller time t (the controller builds one only then).
+  virtual bool wants_request(double t) const = 0;
+  virtual void request(const rpc::RpcRequest& r) = 0;
+  // The newest plan visible at time t (nullptr before the first); *is_new when it appeared since last poll.
+  virtual const rpc::RpcPlan* poll(double t, bool* is_new) = 0;
+  virtual RpcSchedulerStats stats() const = 0;
+};
+
+class ThreadedRpcScheduler final : public RpcScheduler {
+ public:
+  explicit ThreadedRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> thread) : thread_(std::move(thread)) {}
+  bool wants_request(double) const override { return true; }
+  void request(const rpc::RpcRequest& r) override;
+  const rpc::RpcPlan* poll(double t, bool* is_new) override;
+  RpcSchedulerStats stats() const override;
+  rpc::RpcSolverThread& thread() { return *thread_; }
+
+ private:
+  std::unique_ptr<rpc::RpcSolverThread> thread_;
+  uint64_t requests_ = 0, seen_ = 0;
+};
+
+struct SimulatedLatencyOptions {
+  double fixed_latency_s = -1.0;  // < 0: use each solve's measured wall time
+  double rate_hz = 0.0;           // > 0: at most this many requests per simulated second
+  double min_latency_s = 0.001;   // never faster than one control tick
+};
+
+class SimulatedLatencyRpcScheduler final : public RpcScheduler {
+ public:
+  SimulatedLatencyRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> solver, const SimulatedLatencyOptions& opt);
+  bool wants_request(double t) const override;
+  void request(const rpc::RpcRequest& r) override;
+  const rpc::RpcPlan* poll(double t, bool* is_new) override;
+  RpcSchedulerStats stats() const override { return stats_; }
+
+ private:
+  std::unique_ptr<rpc::RpcSolverThread> solver_;
+  SimulatedLatencyOptions opt_;
+  std::unique_ptr<rpc::RpcPlan> pending_, visible_;
+  bool has_pending_ = false, pending_ok_ = false, has_visible_ = false, fresh_ = false;
+  uint64_t next_id_ = 0;
+  double release_t_ = 0.0;
+  double last_request_t_ = -1e9;
+  RpcSchedulerStats stats_;
+};
+
+}  // namespace cheetah::control
