@@ -1,0 +1,50 @@
+#include "legctl/leg_dynamics.h"
+
+namespace cheetah {
+
+void leg_link_coms_hip(const LegParams& leg, const Eigen::Vector3d& q, Eigen::Vector3d com[3]) {
+  const Eigen::Matrix3d R0 = Eigen::AngleAxisd(q[0], Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d R1 = R0 * Eigen::AngleAxisd(q[1], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d R2 = R1 * Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d o1 = R0 * Eigen::Vector3d(0.0, leg.side * leg.l_abad, 0.0);
+  const Eigen::Vector3d o2 = o1 + R1 * Eigen::Vector3d(0.0, leg.side * leg.knee_y_offset, -leg.l_hip);
+  com[0] = R0 * leg.abad.com;
+  com[1] = o1 + R1 * leg.thigh.com;
+  com[2] = o2 + R2 * leg.shank.com;
+}
+
+double leg_potential_energy(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& g_B) {
+  Eigen::Vector3d c[3];
+  leg_link_coms_hip(leg, q, c);
+  return -(leg.abad.mass * g_B.dot(c[0]) + leg.thigh.mass * g_B.dot(c[1]) + leg.shank.mass * g_B.dot(c[2]));
+}
+
+Eigen::Vector3d leg_gravity_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& g_B) {
+  const double h = 1e-6;
+  Eigen::Vector3d G;
+  for (int j = 0; j < 3; ++j) {
+    Eigen::Vector3d qp = q, qm = q;
+    qp[j] += h;
+    qm[j] -= h;
+    G[j] = (leg_potential_energy(leg, qp, g_B) - leg_potential_energy(leg, qm, g_B)) / (2.0 * h);
+  }
+  return G;
+}
+
+Eigen::Vector3d leg_coriolis_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd) {
+  const double h = 1e-6;
+  Eigen::Matrix3d dM[3];
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d qp = q, qm = q;
+    qp[k] += h;
+    qm[k] -= h;
+    dM[k] = (leg_mass_matrix(leg, qp) - leg_mass_matrix(leg, qm)) / (2.0 * h);
+  }
+  // Mdot qd = sum_k dM_k qd_k qd;  1/2 d/dq_j (qd^T M qd) = 1/2 qd^T dM_j qd.
+  Eigen::Matrix3d Mdot = dM[0] * qd[0] + dM[1] * qd[1] + dM[2] * qd[2];
+  Eigen::Vector3d c = Mdot * qd;
+  for (int j = 0; j < 3; ++j) c[j] -= 0.5 * qd.dot(dM[j] * qd);
+  return c;
+}
+
+}  // namespace cheetah

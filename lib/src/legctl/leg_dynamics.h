@@ -1,0 +1,23 @@
+// Fixed-trunk dynamics of one leg, for the swing feed-forward (2.20): M(q) qdd + C(q, qd) qd + G(q) = tau.
+// M is the model's leg_mass_matrix (links + reflected rotor inertia); G and C qd are derived from the same link
+// description, so the three are consistent (the leg's energy is conserved with tau = 0).
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "model/robot_model.h"
+
+namespace cheetah {
+
+// Centres of mass of the abad, thigh and shank links relative to the abad joint, body-aligned [m]
+// (the link frames of leg_mass_matrix).
+void leg_link_coms_hip(const LegParams& leg, const Eigen::Vector3d& q, Eigen::Vector3d com_hip[3]);
+// Potential energy of the leg links in a gravity field gravity_B (body frame, e.g. R_WB^T (0, 0, -9.81)) [J].
+double leg_potential_energy(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& gravity_B);
+// Gravity torque G = dU/dq: the joint torque that holds the leg still [N m].
+Eigen::Vector3d leg_gravity_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& gravity_B);
+// Velocity-product torque C(q, qd) qd = Mdot qd - 1/2 d/dq (qd^T M qd) [N m] (derivatives of M by central
+// differences of leg_mass_matrix).
+Eigen::Vector3d leg_coriolis_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd);
+
+}  // namespace cheetah
