@@ -8,5 +8,6 @@
 
 #include "cheetahrpc/common.h"
 #include "cheetahrpc/model.h"
+#include "cheetahrpc/rpc.h"
 
 #endif /* CHEETAHRPC_H */

@@ -256,7 +256,9 @@ TEST(RpcNlpSolver, WarmStartFromPreviousSolutionTakesFewerIterations) {
 }
 
 TEST(RpcNlpSolver, RefusesBadInputWithAMessage) {
-  RpcNlpSolver solver(4, 16, RpcSolverOptions{});
+  RpcSolverOptions opt;
+  opt.max_cpu_time_s = 5.0;  // the final solve must not depend on the load of a shared machine
+  RpcNlpSolver solver(4, 16, opt);
   RpcInstance inst = bench::make_bench_instance(bench::bench_scenarios()[1]);
   RpcSolution out;
   RpcProblem p = inst.problem;
@@ -294,7 +296,9 @@ TEST(RpcInstanceJson, RoundTripIsExact) {
     EXPECT_EQ(b.problem.physics.inertia_B, a.problem.physics.inertia_B);
     EXPECT_EQ(b.limits.r_max, 0.9);
   }
-  RpcNlpSolver solver(4, 16, RpcSolverOptions{});
+  RpcSolverOptions opt;
+  opt.max_cpu_time_s = 5.0;
+  RpcNlpSolver solver(4, 16, opt);
   RpcInstance inst = bench::make_bench_instance(bench::bench_scenarios()[0]);
   RpcSolution s, t;
   ASSERT_TRUE(solver.solve(inst.problem, nullptr, &s));

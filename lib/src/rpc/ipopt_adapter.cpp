@@ -9,6 +9,7 @@
 #pragma GCC diagnostic pop
 
 #include <algorithm>
+#include <chrono>
 #include <cstdarg>
 #include <cstdio>
 
@@ -48,6 +49,19 @@ class RpcTnlp : public Ipopt::TNLP {
   std::vector<double> x, z_l, z_u, lambda;  // last solution (and warm-start multipliers)
   double obj = 0.0;
   int iterations = 0;
+  // Wall-clock limit of one solve, checked after every iteration (IPOPT's own max_cpu_time does not restart
+  // on ReOptimizeTNLP in 3.11, and a real-time budget is wall time anyway).
+  std::chrono::steady_clock::time_point deadline;
+  bool deadline_hit = false;
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (std::chrono::steady_clock::now() > deadline) {
+      deadline_hit = true;
+      return false;
+    }
+    return true;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = nlp->n();
@@ -122,6 +136,7 @@ struct IpoptRunner::Impl {
   Ipopt::SmartPtr<CaptureJournal> journal;
   RpcSolverOptions options;
   bool initialized = false;
+  bool has_run = false;
 };
 
 IpoptRunner::IpoptRunner(const RpcSolverOptions& options) : impl_(new Impl) {
@@ -135,12 +150,18 @@ IpoptRunner::IpoptRunner(const RpcSolverOptions& options) : impl_(new Impl) {
   opt->SetStringValue("linear_solver", "mumps");
   opt->SetStringValue("hessian_approximation", "exact");
   opt->SetIntegerValue("max_iter", options.max_iterations);
-  opt->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
+  opt->SetNumericValue("max_cpu_time", 1e6);  // enforced in intermediate_callback as wall time
   opt->SetNumericValue("tol", options.tol);
   opt->SetNumericValue("acceptable_tol", std::max(options.tol, 1e-4));
   opt->SetIntegerValue("acceptable_iter", 5);
   opt->SetStringValue("mu_strategy", "adaptive");
   opt->SetStringValue("fixed_variable_treatment", "make_parameter");
+  // Cheaper KKT factorizations for this small, well-scaled problem: AMD ordering, no MUMPS scaling (each
+  // about 20% of the solve time here).  A small bound push keeps a good initial point where it is.
+  opt->SetIntegerValue("mumps_pivot_order", 0);
+  opt->SetIntegerValue("mumps_scaling", 0);
+  opt->SetNumericValue("bound_push", 1e-4);
+  opt->SetNumericValue("bound_frac", 1e-4);
   // All constraints are linear except the dynamics' torque rows and the kinematic cones.
   if (options.derivative_check) {
     opt->SetStringValue("derivative_test", "second-order");
@@ -154,11 +175,11 @@ IpoptRunner::~IpoptRunner() = default;
 
 const std::vector<double>& IpoptRunner::x() const { return impl_->tnlp->x; }
 
-bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool reuse_multipliers, IpoptRunResult* result,
-                      std::string* error) {
+bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool same_structure, bool reuse_multipliers,
+                      IpoptRunResult* result, std::string* error) {
   Impl& s = *impl_;
   if (!s.initialized) {
-    if (s.app->Initialize() != Ipopt::Solve_Succeeded) {
+    if (s.app->Initialize("") != Ipopt::Solve_Succeeded) {
       *error = "IPOPT failed to initialise";
       return false;
     }
@@ -180,11 +201,23 @@ bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool reuse_multip
   s.tnlp->x_init = x_init;
   s.tnlp->use_multipliers = warm;
   s.tnlp->iterations = 0;
+  s.tnlp->deadline_hit = false;
+  s.tnlp->deadline = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(s.options.max_cpu_time_s));
   s.journal->text.clear();
   s.journal->enabled = s.options.derivative_check;
-  const Ipopt::ApplicationReturnStatus st = s.app->OptimizeTNLP(Ipopt::GetRawPtr(s.tnlp));
+  // The same TNLP object and sparsity as the last run: IPOPT keeps its algorithm objects and MUMPS'
+  // symbolic analysis.
+  const bool reopt = same_structure && s.has_run;
+  const Ipopt::ApplicationReturnStatus st =
+      reopt ? s.app->ReOptimizeTNLP(Ipopt::GetRawPtr(s.tnlp)) : s.app->OptimizeTNLP(Ipopt::GetRawPtr(s.tnlp));
+  s.has_run = true;
   s.journal->enabled = false;
-  result->status = static_cast<int>(st);
+  // A stop at the time limit is reported as IPOPT's Maximum_CpuTime_Exceeded.
+  result->status = s.tnlp->deadline_hit && st == Ipopt::User_Requested_Stop
+                       ? static_cast<int>(Ipopt::Maximum_CpuTime_Exceeded)
+                       : static_cast<int>(st);
   result->iterations = s.tnlp->iterations;
   result->cost = s.tnlp->obj;
   result->derivative_error = s.options.derivative_check &&

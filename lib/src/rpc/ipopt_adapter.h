@@ -23,10 +23,12 @@ class IpoptRunner {
  public:
   explicit IpoptRunner(const RpcSolverOptions& options);
   ~IpoptRunner();
-  // Solves from x_init.  With reuse_multipliers, the bound and constraint multipliers of the previous run
-  // (same sizes) start IPOPT's warm start.  Returns false with a message on an internal error.
-  bool run(const RpcNlp& nlp, const double* x_init, bool reuse_multipliers, IpoptRunResult* result,
-           std::string* error);
+  // Solves from x_init.  same_structure: the NLP has exactly the sparsity of the previous run (then IPOPT's
+  // algorithm objects and the symbolic factorization are kept).  With reuse_multipliers, the bound and
+  // constraint multipliers of the previous run start IPOPT's warm start.  Returns false with a message on an
+  // internal error.
+  bool run(const RpcNlp& nlp, const double* x_init, bool same_structure, bool reuse_multipliers,
+           IpoptRunResult* result, std::string* error);
   // Primal solution of the last run (size n).
   const std::vector<double>& x() const;
 

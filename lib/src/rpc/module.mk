@@ -1,3 +1,11 @@
 # The RPC nonlinear program (thesis §3.2-3.4, Appendix B) on IPOPT, and its JSON instance format.
 LIB_SRCS += lib/src/rpc/rpc_nlp.cpp lib/src/rpc/ipopt_adapter.cpp lib/src/rpc/rpc_solver.cpp \
             lib/src/rpc/mini_json.cpp lib/src/rpc/rpc_instance_json.cpp
+# The real-time machinery (thesis chapter 5): segmentation, problem builder, delay compensation, solution
+# filter, warm start, solver thread.
+LIB_SRCS += lib/src/rpc/segmentation.cpp lib/src/rpc/rpc_config.cpp lib/src/rpc/problem_builder.cpp \
+            lib/src/rpc/delay_compensation.cpp lib/src/rpc/gait_switch_policy.cpp lib/src/rpc/rpc_plan.cpp \
+            lib/src/rpc/solution_filter.cpp lib/src/rpc/warm_start.cpp lib/src/rpc/solver_thread.cpp \
+            lib/src/rpc/ipopt_backend.cpp
+# Its C API shim (lib/include/cheetahrpc/rpc.h) is listed here, next to what it wraps.
+LIB_SRCS += lib/src/capi/rpc_capi.cpp

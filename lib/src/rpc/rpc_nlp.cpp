@@ -169,6 +169,8 @@ void RpcNlp::bounds(double* xl, double* xu, double* gl, double* gu) const {
       for (int j = 0; j < 3; ++j) {
         if (fixed_foot(k, i)) {
           xl[ir(k, i, j)] = xu[ir(k, i, j)] = p.p_foot0_W[i][j] - p.x0[j];
+        } else if (swing_r(k, i)) {
+          xl[ir(k, i, j)] = xu[ir(k, i, j)] = 0.0;
         } else {
           xl[ir(k, i, j)] = -limits_.r_max;
           xu[ir(k, i, j)] = limits_.r_max;
@@ -257,7 +259,7 @@ void RpcNlp::unpack(const double* x, RpcSolution* out) const {
     out->f_W[k].resize(num_legs_);
     for (int i = 0; i < num_legs_; ++i)
       for (int j = 0; j < 3; ++j) {
-        out->r_W[k][i][j] = x[ir(k, i, j)];
+        out->r_W[k][i][j] = swing_r(k, i) ? problem_->p_foot_ref_W[k][i][j] - x[ix(k, j)] : x[ir(k, i, j)];
         out->f_W[k][i][j] = x[iff(k, i, j)];
       }
   }
@@ -275,7 +277,7 @@ double RpcNlp::objective(const double* x) const {
   for (int k = 0; k < N_; ++k)
     for (int i = 0; i < num_legs_; ++i)
       for (int j = 0; j < 3; ++j) {
-        const double ep = x[ix(k, j)] + x[ir(k, i, j)] - p.p_foot_ref_W[k][i][j];
+        const double ep = swing_r(k, i) ? 0.0 : x[ix(k, j)] + x[ir(k, i, j)] - p.p_foot_ref_W[k][i][j];
         const double ef = x[iff(k, i, j)] - p.f_ref_W[k][i][j];
         J += w.R_foot[j] * ep * ep + w.R_force[j] * ef * ef;
       }
@@ -291,9 +293,11 @@ void RpcNlp::gradient(const double* x, double* g) const {
   for (int k = 0; k < N_; ++k)
     for (int i = 0; i < num_legs_; ++i)
       for (int j = 0; j < 3; ++j) {
-        const double ep = 2.0 * w.R_foot[j] * (x[ix(k, j)] + x[ir(k, i, j)] - p.p_foot_ref_W[k][i][j]);
-        g[ix(k, j)] += ep;
-        g[ir(k, i, j)] += ep;
+        if (!swing_r(k, i)) {
+          const double ep = 2.0 * w.R_foot[j] * (x[ix(k, j)] + x[ir(k, i, j)] - p.p_foot_ref_W[k][i][j]);
+          g[ix(k, j)] += ep;
+          g[ir(k, i, j)] += ep;
+        }
         g[iff(k, i, j)] += 2.0 * w.R_force[j] * (x[iff(k, i, j)] - p.f_ref_W[k][i][j]);
       }
 }
@@ -479,7 +483,9 @@ int RpcNlp::hessian_impl(const double* x, double sigma, const double* lambda, in
       if (k >= 1)
         for (int j = 0; j < 12; ++j) diag[j] += sigma * 2.0 * w.Q[j];
       if (k < N_) {
-        for (int j = 0; j < 3; ++j) diag[j] += sigma * 2.0 * w.R_foot[j] * num_legs_;
+        int legs_with_foot_term = 0;
+        for (int i = 0; i < num_legs_; ++i) legs_with_foot_term += swing_r(k, i) ? 0 : 1;
+        for (int j = 0; j < 3; ++j) diag[j] += sigma * 2.0 * w.R_foot[j] * legs_with_foot_term;
         if (any_stance_[k]) {
           // Multipliers of the angular rows folded into one 3-vector w; the torque term is w^T I^-1 R_z^T tau.
           const double dt = p.dt[k];
@@ -526,12 +532,14 @@ int RpcNlp::hessian_impl(const double* x, double sigma, const double* lambda, in
         rv = Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0));
         fv = Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0));
       }
-      for (int j = 0; j < 3; ++j) {
-        double v = 0.0;
-        if (val) v = sigma * 2.0 * w.R_foot[j] + (kin && j < 2 ? 2.0 * lam_kin[i] : 0.0);
-        e.add(ir(k, i, j), ir(k, i, j), v);
+      if (!swing_r(k, i)) {
+        for (int j = 0; j < 3; ++j) {
+          double v = 0.0;
+          if (val) v = sigma * 2.0 * w.R_foot[j] + (kin && j < 2 ? 2.0 * lam_kin[i] : 0.0);
+          e.add(ir(k, i, j), ir(k, i, j), v);
+        }
+        for (int j = 0; j < 3; ++j) e.add(ir(k, i, j), ix(k, j), val ? sigma * 2.0 * w.R_foot[j] : 0.0);
       }
-      for (int j = 0; j < 3; ++j) e.add(ir(k, i, j), ix(k, j), val ? sigma * 2.0 * w.R_foot[j] : 0.0);
       // Force cost (also on fixed swing forces, so the matrix is exact everywhere).
       for (int b = 0; b < 3; ++b) e.add(iff(k, i, b), iff(k, i, b), val ? sigma * 2.0 * w.R_force[b] : 0.0);
       if (!st) continue;

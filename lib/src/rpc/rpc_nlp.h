@@ -24,6 +24,9 @@
 //         implied by the ground rows at k and k+1 (keeping it would make the Jacobian rank deficient)
 //   positive normal force (3.21) and the force limits are variable bounds f_z in [f_z_min, f_z_max].
 // Fixed through bounds: x_0, r_i0 of feet planted at k = 0 (r = p_foot0 - p_0), forces of swing legs (0).
+// Eliminated: r of a swing leg enters no constraint, so its optimum makes its footstep term zero
+// (r = p_foot_ref - p_k); the variable is fixed, the term left out, and unpack() reports that optimum.  The
+// optimal cost is the one of the full formulation (scripts/rpc_casadi.py keeps the full one and agrees).
 #pragma once
 
 #include <string>
@@ -96,6 +99,9 @@ class RpcNlp {
   };
   bool stance(int k, int leg) const { return problem_->contact[k][leg] != 0; }
   bool fixed_foot(int k, int leg) const { return k == 0 && problem_->foot_planted[leg] != 0; }
+  // r of a swing leg appears in no constraint: its optimum is p_foot_ref - p_k exactly, so it is fixed (to 0)
+  // and its zero footstep term left out; unpack() reports the optimum.
+  bool swing_r(int k, int leg) const { return !stance(k, leg) && !fixed_foot(k, leg); }
   const LegRows& rows(int k, int leg) const { return leg_rows_[k * num_legs_ + leg]; }
   int jacobian_impl(const double* x, int* irow, int* jcol, double* values) const;
   int hessian_impl(const double* x, double obj_factor, const double* lambda, int* irow, int* jcol,

@@ -1,0 +1,108 @@
+#include "bench_runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include "rpc/mini_json.h"
+
+namespace cheetah::rpc::bench {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * (static_cast<double>(v.size()) - 1.0);
+  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = static_cast<size_t>(std::ceil(pos));
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
+}  // namespace
+
+bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, BenchResult* out, std::string* error) {
+  out->name = inst.name;
+  out->num_segments = inst.problem.num_segments();
+  std::vector<double> times, warm_times, cpu_times;
+  RpcSolution sol, warm;
+  for (int r = 0; r < repeats; ++r) {
+    const double c0 = thread_cpu_ms();
+    const bool ok = solver->solve(inst.problem, nullptr, &sol);
+    cpu_times.push_back(thread_cpu_ms() - c0);
+    if (!ok) {
+      *error = inst.name + ": " + solver->last_error();
+      return false;
+    }
+    times.push_back(sol.solve_time_ms);
+  }
+  out->status = sol.status;
+  out->iterations = sol.iterations;
+  out->cost = sol.cost;
+  out->solution = sol;
+  out->n = solver->num_variables();
+  out->m = solver->num_constraints();
+  out->nnz_jacobian = solver->nnz_jacobian();
+  out->nnz_hessian = solver->nnz_hessian();
+  out->median_ms = percentile(times, 0.5);
+  out->p99_ms = percentile(times, 0.99);
+  out->min_ms = *std::min_element(times.begin(), times.end());
+  out->cpu_median_ms = percentile(cpu_times, 0.5);
+  for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+    if (!solver->solve(inst.problem, &out->solution, &warm)) {
+      *error = inst.name + ": " + solver->last_error();
+      return false;
+    }
+    warm_times.push_back(warm.solve_time_ms);
+  }
+  out->warm_iterations = warm.iterations;
+  out->warm_median_ms = percentile(warm_times, 0.5);
+  return true;
+}
+
+std::string results_to_json(const std::vector<BenchResult>& results) {
+  json::Writer w;
+  w.begin_array();
+  for (const auto& r : results) {
+    w.begin_object();
+    w.key("name"); w.string(r.name);
+    w.key("num_segments"); w.integer(r.num_segments);
+    w.key("n"); w.integer(r.n);
+    w.key("m"); w.integer(r.m);
+    w.key("nnz_jacobian"); w.integer(r.nnz_jacobian);
+    w.key("nnz_hessian"); w.integer(r.nnz_hessian);
+    w.key("status"); w.integer(r.status);
+    w.key("iterations"); w.integer(r.iterations);
+    w.key("cost"); w.number(r.cost);
+    w.key("median_ms"); w.number(r.median_ms);
+    w.key("p99_ms"); w.number(r.p99_ms);
+    w.key("min_ms"); w.number(r.min_ms);
+    w.key("cpu_median_ms"); w.number(r.cpu_median_ms);
+    w.key("warm_iterations"); w.integer(r.warm_iterations);
+    w.key("warm_median_ms"); w.number(r.warm_median_ms);
+    w.end_object();
+  }
+  w.end_array();
+  return w.str() + "\n";
+}
+
+std::string results_to_table(const std::vector<BenchResult>& results) {
+  std::string s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-20s %3s %5s %5s %6s %4s %12s %9s %9s %9s %6s %9s\n", "instance", "N", "n", "m",
+                "status", "iter", "cost", "med[ms]", "p99[ms]", "cpu[ms]", "w.iter", "w.med[ms]");
+  s += buf;
+  for (const auto& r : results) {
+    std::snprintf(buf, sizeof buf, "%-20s %3d %5d %5d %6d %4d %12.7g %9.3f %9.3f %9.3f %6d %9.3f\n", r.name.c_str(),
+                  r.num_segments, r.n, r.m, r.status, r.iterations, r.cost, r.median_ms, r.p99_ms,
+                  r.cpu_median_ms, r.warm_iterations, r.warm_median_ms);
+    s += buf;
+  }
+  return s;
+}
+
+}  // namespace cheetah::rpc::bench

@@ -1,0 +1,117 @@
+// rpc-bench: solves the deterministic RPC instances (or instance files) and reports iterations, median / p99
+// solve time, IPOPT status and cost.
+//   rpc-bench [--repeats R] [--json] [--instance FILE]... [--write-instances DIR] [--write-solutions DIR]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_instances.h"
+#include "bench_runner.h"
+
+using namespace cheetah::rpc;
+
+namespace {
+
+int usage(const char* msg) {
+  std::fprintf(stderr,
+               "rpc-bench: %s\nusage: rpc-bench [--repeats R] [--json] [--instance FILE]... "
+               "[--write-instances DIR] [--write-solutions DIR]\n",
+               msg);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 30;
+  bool as_json = false;
+  std::vector<std::string> files;
+  std::string write_instances, write_solutions;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    auto next = [&]() -> const char* { return a + 1 < argc ? argv[++a] : nullptr; };
+    if (arg == "--json") {
+      as_json = true;
+    } else if (arg == "--repeats") {
+      const char* v = next();
+      char* end = nullptr;
+      const long r = v ? std::strtol(v, &end, 10) : 0;
+      if (!v || *end != '\0' || r < 1 || r > 100000) return usage("--repeats needs an integer in [1, 100000]");
+      repeats = static_cast<int>(r);
+    } else if (arg == "--instance") {
+      const char* v = next();
+      if (!v) return usage("--instance needs a file");
+      files.push_back(v);
+    } else if (arg == "--write-instances") {
+      const char* v = next();
+      if (!v) return usage("--write-instances needs a folder");
+      write_instances = v;
+    } else if (arg == "--write-solutions") {
+      const char* v = next();
+      if (!v) return usage("--write-solutions needs a folder");
+      write_solutions = v;
+    } else if (arg == "-h" || arg == "--help") {
+      usage("help");
+      return 0;
+    } else {
+      return usage(("unknown argument '" + arg + "'").c_str());
+    }
+  }
+
+  std::vector<RpcInstance> instances;
+  std::string err;
+  if (files.empty()) {
+    for (const auto& sc : bench::bench_scenarios()) instances.push_back(bench::make_bench_instance(sc));
+  } else {
+    for (const auto& f : files) {
+      std::string text;
+      RpcInstance inst;
+      if (!read_text_file(f, &text, &err) || !instance_from_json(text, &inst, &err)) {
+        std::fprintf(stderr, "rpc-bench: %s: %s\n", f.c_str(), err.c_str());
+        return 1;
+      }
+      if (inst.name.empty()) inst.name = f;
+      instances.push_back(std::move(inst));
+    }
+  }
+  if (!write_instances.empty()) {
+    for (const auto& inst : instances)
+      if (!write_text_file(write_instances + "/" + inst.name + ".json", instance_to_json(inst), &err)) {
+        std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
+        return 1;
+      }
+    if (write_solutions.empty() && !as_json) {
+      std::printf("wrote %zu instances to %s\n", instances.size(), write_instances.c_str());
+      return 0;
+    }
+  }
+
+  int max_segments = 1;
+  for (const auto& inst : instances) max_segments = std::max(max_segments, inst.problem.num_segments());
+  RpcSolverOptions options;
+  options.max_cpu_time_s = 1.0;  // a measurement, not the real-time budget: a loaded machine must not cut solves
+  RpcNlpSolver solver(4, max_segments, options);
+  std::vector<bench::BenchResult> results;
+  for (const auto& inst : instances) {
+    if (inst.problem.num_legs != 4) {
+      std::fprintf(stderr, "rpc-bench: %s: only 4-legged instances are benchmarked\n", inst.name.c_str());
+      return 1;
+    }
+    bench::BenchResult r;
+    if (!bench::run_bench(inst, repeats, &solver, &r, &err)) {
+      std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
+      return 1;
+    }
+    if (!write_solutions.empty() &&
+        !write_text_file(write_solutions + "/" + inst.name + ".solution.json", solution_to_json(r.solution), &err)) {
+      std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
+      return 1;
+    }
+    results.push_back(std::move(r));
+  }
+  std::fputs(as_json ? bench::results_to_json(results).c_str() : bench::results_to_table(results).c_str(), stdout);
+  for (const auto& r : results)
+    if (r.status != 0 && r.status != 1) return 3;  // a failed solve is a failed benchmark
+  return 0;
+}

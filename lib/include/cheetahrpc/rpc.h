@@ -1,0 +1,111 @@
+/* cheetah-rpc C API: Regularized Predictive Control (thesis chapters 3 and 5).  C99.
+ *
+ * A cheetah_rpc handle owns the robot model, the RPC parameters (config/rpc/rpc.yaml), the heuristic
+ * parameters (config/heuristics/ROBOT.yaml), the IPOPT solver and, in async mode, a solver thread.
+ *
+ *  - cheetah_rpc_solve: synchronous, in the caller's thread (tools, tests, in-process simulation).
+ *  - cheetah_rpc_request / cheetah_rpc_poll: asynchronous, for the control loop.  Both return at once and
+ *    do not allocate: request hands the newest input to the solver thread (CHEETAH_ERR_BUSY: the slot was
+ *    being read this instant, try next tick); poll copies the newest published plan (CHEETAH_ERR_NOT_READY
+ *    before the first).  The input is predicted forward by the filtered solve time before solving (thesis
+ *    5.2), so a plan's knot 0 is at time t_start = t_request + predicted_delay_s.  A solve longer than the
+ *    maximum solve time (rpc.yaml solver.max_solve_time) is dropped and counted; keep executing the
+ *    heuristics then (thesis 5.3).
+ *
+ * One thread uses a handle (the solver thread is internal).  Units SI; world frame W z up; legs FR, FL, BR,
+ * BL.  Every double input must be finite (CHEETAH_ERR_NOT_FINITE otherwise). */
+#ifndef CHEETAHRPC_RPC_H
+#define CHEETAHRPC_RPC_H
+
+#include "cheetahrpc/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define CHEETAH_RPC_MAX_SEGMENTS 32
+#define CHEETAH_RPC_MAX_STATUS 24
+
+typedef struct cheetah_rpc cheetah_rpc;
+
+typedef struct cheetah_rpc_options {
+  const char* robot_file;       /* default "config/robots/mini_cheetah.yaml" */
+  const char* rpc_file;         /* default "config/rpc/rpc.yaml" */
+  const char* heuristics_file;  /* default "config/heuristics/mini_cheetah.yaml" */
+  int async;                    /* 1 (default): start the solver thread for request/poll */
+  int delay_compensation;       /* 1 (default): predict state and phases by the filtered solve time */
+  int print_level;              /* IPOPT print level, default 0 */
+} cheetah_rpc_options;
+
+/* One solver input: estimated state, gait phases, feet and the operator command. */
+typedef struct cheetah_rpc_input {
+  double t;                                      /* controller time [s] */
+  double p_W[3], rpy[3], v_W[3], rpy_rate[3];   /* CoM position, roll/pitch/yaw, velocity, angle rates */
+  int gait;                                      /* index from cheetah_rpc_gait_index (Table 6.1 order) */
+  int num_legs;
+  double leg_phase[CHEETAH_NUM_LEGS_MAX];        /* scheduled phase of each leg, [0, 1) */
+  double p_foot_W[CHEETAH_NUM_LEGS_MAX][3];      /* foot positions [m] */
+  int foot_in_contact[CHEETAH_NUM_LEGS_MAX];     /* 1 = foot on the ground now */
+  double f_applied_W[CHEETAH_NUM_LEGS_MAX][3];   /* forces applied now, for the delay prediction [N] */
+  double v_des_B[3];                             /* commanded velocity, heading frame [m/s] */
+  double yaw_rate_des;                           /* [rad/s] */
+  double height_des;                             /* CoM height above the ground [m] */
+  double ground_z;                               /* [m] */
+} cheetah_rpc_input;
+
+/* A solved plan.  Segment k runs from knot k to k+1 over dt[k]; x[k] = (p, rpy, v, rpy rates). */
+typedef struct cheetah_rpc_plan {
+  uint64_t id;            /* increases per published plan (0 for a synchronous solve) */
+  int status;             /* IPOPT ApplicationReturnStatus: 0 success, 1 acceptable, others failed */
+  int iterations;
+  double cost;
+  double solve_time_s;
+  double t_request, t_start, predicted_delay_s;
+  int num_segments, num_legs;
+  double dt[CHEETAH_RPC_MAX_SEGMENTS];
+  uint8_t contact[CHEETAH_RPC_MAX_SEGMENTS][CHEETAH_NUM_LEGS_MAX];
+  double x[CHEETAH_RPC_MAX_SEGMENTS + 1][12];
+  double r_W[CHEETAH_RPC_MAX_SEGMENTS][CHEETAH_NUM_LEGS_MAX][3];  /* footstep vector from the CoM [m] */
+  double f_W[CHEETAH_RPC_MAX_SEGMENTS][CHEETAH_NUM_LEGS_MAX][3];  /* ground reaction force [N] */
+} cheetah_rpc_plan;
+
+typedef struct cheetah_rpc_stats {
+  uint64_t requests_accepted, requests_busy, requests_invalid, requests_superseded;
+  uint64_t solves, successes, failures, internal_errors, build_errors, timeouts, published;
+  double last_solve_time_s, max_solve_time_s, filtered_solve_time_s;
+  int num_status;                                 /* entries used below; code -1000 = any other status */
+  int status_code[CHEETAH_RPC_MAX_STATUS];        /* IPOPT status codes ... */
+  uint64_t status_count[CHEETAH_RPC_MAX_STATUS];  /* ... and how many solves ended with each */
+} cheetah_rpc_stats;
+
+CHEETAH_API cheetah_status cheetah_rpc_options_default(cheetah_rpc_options* out);
+/* Zero state at the default height, stand gait, all feet in contact under nothing (fill p_foot_W). */
+CHEETAH_API cheetah_status cheetah_rpc_input_default(cheetah_rpc_input* out);
+
+/* Loads the three files and creates the solver (and thread).  options NULL = defaults.  Errors:
+ * CHEETAH_ERR_FILE (cannot open), CHEETAH_ERR_PARSE (a missing or malformed key, named in the message),
+ * CHEETAH_ERR_INTERNAL (no solver in this build).  _ex writes the message to err[errlen]. */
+CHEETAH_API cheetah_status cheetah_rpc_create(const cheetah_rpc_options* options, cheetah_rpc** out);
+CHEETAH_API cheetah_status cheetah_rpc_create_ex(const cheetah_rpc_options* options, cheetah_rpc** out, char* err,
+                                                 size_t errlen);
+/* Stops the solver thread (after the solve in progress) and frees the handle; NULL is a no-op. */
+CHEETAH_API void cheetah_rpc_destroy(cheetah_rpc* rpc);
+CHEETAH_API const char* cheetah_rpc_last_error(const cheetah_rpc* rpc);
+
+/* Index of a Table 6.1 gait by name ("stand", "trot", ...). */
+CHEETAH_API cheetah_status cheetah_rpc_gait_index(const char* name, int* out_index);
+
+/* Synchronous solve.  CHEETAH_ERR_SOLVER when IPOPT did not succeed (the plan is still written, with its
+ * status). */
+CHEETAH_API cheetah_status cheetah_rpc_solve(cheetah_rpc* rpc, const cheetah_rpc_input* input, cheetah_rpc_plan* out);
+/* Asynchronous request (CHEETAH_ERR_NOT_READY when the handle was created with async = 0). */
+CHEETAH_API cheetah_status cheetah_rpc_request(cheetah_rpc* rpc, const cheetah_rpc_input* input);
+/* Newest published plan; *out_is_new (may be NULL) = 1 when it arrived since the previous poll. */
+CHEETAH_API cheetah_status cheetah_rpc_poll(cheetah_rpc* rpc, cheetah_rpc_plan* out, int* out_is_new);
+CHEETAH_API cheetah_status cheetah_rpc_statistics(cheetah_rpc* rpc, cheetah_rpc_stats* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CHEETAHRPC_RPC_H */

@@ -1,0 +1,158 @@
+// The RPC C API end to end with the IPOPT solver: problems from the builder must solve.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#include "cheetahrpc.h"
+
+namespace {
+
+const double kHip[4][2] = {{0.19, -0.049}, {0.19, 0.049}, {-0.19, -0.049}, {-0.19, 0.049}};
+
+cheetah_rpc_input input(const char* gait, double phi0) {
+  cheetah_rpc_input in;
+  cheetah_rpc_input_default(&in);
+  EXPECT_EQ(cheetah_rpc_gait_index(gait, &in.gait), CHEETAH_OK);
+  const double off_trot[4] = {0.0, 0.5, 0.5, 0.0};
+  const bool stand = std::string(gait) == "stand";
+  for (int i = 0; i < 4; ++i) {
+    in.p_foot_W[i][0] = kHip[i][0];
+    in.p_foot_W[i][1] = kHip[i][1];
+    in.p_foot_W[i][2] = 0.0;
+    in.leg_phase[i] = stand ? 0.5 : std::fmod(phi0 + off_trot[i], 1.0);
+    in.foot_in_contact[i] = stand || in.leg_phase[i] <= 0.5;
+    in.f_applied_W[i][2] = in.foot_in_contact[i] ? 9.0 * 9.81 / (stand ? 4 : 2) : 0.0;
+  }
+  return in;
+}
+
+// The shipped RPC config with solver time limits a loaded test machine always meets (the limits are
+// exercised by the solver-thread tests; here the point is that the problems solve).
+std::string relaxed_config() {
+  std::ifstream f("config/rpc/rpc.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string text = ss.str();
+  for (const std::string key : {"max_cpu_time: ", "max_solve_time: "}) {
+    const size_t at = text.find(key);
+    const size_t end = text.find(' ', at + key.size());
+    text.replace(at + key.size(), end - at - key.size(), "10.0");
+  }
+  const std::string path = "/tmp/cheetah_test_rpc_capi_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Handle {
+  cheetah_rpc* h = nullptr;
+  std::string config = relaxed_config();
+  explicit Handle(int async) {
+    cheetah_rpc_options o;
+    cheetah_rpc_options_default(&o);
+    o.async = async;
+    o.rpc_file = config.c_str();
+    char err[256];
+    EXPECT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_OK) << err;
+  }
+  ~Handle() {
+    cheetah_rpc_destroy(h);
+    std::remove(config.c_str());
+  }
+};
+
+}  // namespace
+
+TEST(RpcCapi, SynchronousSolvesHoldTheWeight) {
+  Handle r(0);
+  ASSERT_NE(r.h, nullptr);
+  cheetah_rpc_plan plan;
+  for (const char* g : {"stand", "trot"}) {
+    cheetah_rpc_input in = input(g, 0.1);
+    if (std::string(g) == "trot") in.v_des_B[0] = 0.5;
+    ASSERT_EQ(cheetah_rpc_solve(r.h, &in, &plan), CHEETAH_OK) << g << ": " << cheetah_rpc_last_error(r.h);
+    EXPECT_TRUE(plan.status == 0 || plan.status == 1);
+    EXPECT_EQ(plan.num_legs, 4);
+    // The vertical impulse over the horizon matches the change of vertical momentum (the dynamics hold), and
+    // swing feet push nothing.
+    double impulse = 0.0, T = 0.0;
+    for (int k = 0; k < plan.num_segments; ++k) {
+      T += plan.dt[k];
+      for (int i = 0; i < 4; ++i) {
+        impulse += plan.dt[k] * plan.f_W[k][i][2];
+        if (!plan.contact[k][i]) {
+          EXPECT_NEAR(plan.f_W[k][i][2], 0.0, 1e-6);
+        }
+      }
+    }
+    const double momentum = 9.0 * (9.81 * T + plan.x[plan.num_segments][8] - plan.x[0][8]);
+    EXPECT_NEAR(impulse, momentum, 1e-3 * momentum) << g;
+    EXPECT_NEAR(impulse, 9.0 * 9.81 * T, 0.25 * 9.0 * 9.81 * T) << g;
+    EXPECT_GT(plan.x[plan.num_segments][2], 0.2) << g;
+  }
+  cheetah_rpc_stats st;
+  ASSERT_EQ(cheetah_rpc_statistics(r.h, &st), CHEETAH_OK);
+  EXPECT_EQ(st.solves, 2u);
+  EXPECT_EQ(st.successes, 2u);
+  const cheetah_rpc_input again = input("stand", 0.0);
+  EXPECT_EQ(cheetah_rpc_request(r.h, &again), CHEETAH_ERR_NOT_READY);  // no solver thread in this handle
+}
+
+TEST(RpcCapi, AsyncRequestAndPoll) {
+  Handle r(1);
+  ASSERT_NE(r.h, nullptr);
+  cheetah_rpc_plan plan;
+  int is_new = 0;
+  EXPECT_EQ(cheetah_rpc_poll(r.h, &plan, &is_new), CHEETAH_ERR_NOT_READY);
+  cheetah_rpc_input in = input("trot", 0.2);
+  ASSERT_EQ(cheetah_rpc_request(r.h, &in), CHEETAH_OK) << cheetah_rpc_last_error(r.h);
+  cheetah_status s = CHEETAH_ERR_NOT_READY;
+  for (int i = 0; i < 5000 && s != CHEETAH_OK; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    s = cheetah_rpc_poll(r.h, &plan, &is_new);
+  }
+  ASSERT_EQ(s, CHEETAH_OK);
+  EXPECT_EQ(is_new, 1);
+  EXPECT_EQ(plan.id, 1u);
+  EXPECT_DOUBLE_EQ(plan.t_request, in.t);
+  EXPECT_GT(plan.predicted_delay_s, 0.0);
+  cheetah_rpc_stats st;
+  ASSERT_EQ(cheetah_rpc_statistics(r.h, &st), CHEETAH_OK);
+  EXPECT_EQ(st.published, 1u);
+  EXPECT_EQ(st.status_code[0], 0);
+  EXPECT_GE(st.status_count[0] + st.status_count[1], 1u);
+}
+
+TEST(RpcCapi, BadInputAndFilesAreRefusedWithAMessage) {
+  Handle r(0);
+  cheetah_rpc_input in = input("stand", 0.0);
+  in.v_W[1] = NAN;
+  cheetah_rpc_plan plan;
+  EXPECT_EQ(cheetah_rpc_solve(r.h, &in, &plan), CHEETAH_ERR_NOT_FINITE);
+  EXPECT_NE(std::string(cheetah_rpc_last_error(r.h)).find("input.v_W"), std::string::npos);
+  in = input("stand", 0.0);
+  in.gait = 99;
+  EXPECT_EQ(cheetah_rpc_solve(r.h, &in, &plan), CHEETAH_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(cheetah_rpc_solve(nullptr, &in, &plan), CHEETAH_ERR_NULL_ARGUMENT);
+  int idx;
+  EXPECT_EQ(cheetah_rpc_gait_index("moonwalk", &idx), CHEETAH_ERR_INVALID_ARGUMENT);
+
+  cheetah_rpc_options o;
+  cheetah_rpc_options_default(&o);
+  o.rpc_file = "config/rpc/missing.yaml";
+  cheetah_rpc* h = reinterpret_cast<cheetah_rpc*>(0x1);
+  char err[256];
+  EXPECT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_ERR_FILE);
+  EXPECT_EQ(h, nullptr);
+  EXPECT_NE(std::string(err).find("missing.yaml"), std::string::npos);
+  o.rpc_file = "config/robots/mini_cheetah.yaml";  // a YAML file, but not an RPC config
+  EXPECT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_ERR_PARSE);
+  EXPECT_NE(std::string(err).find("horizon"), std::string::npos) << err;
+  cheetah_rpc_destroy(nullptr);
+}
