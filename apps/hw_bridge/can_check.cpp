@@ -12,12 +12,20 @@ namespace cheetah::hw {
 
 namespace {
 
-constexpr int kSettleAttempts = 5;
+// Repeats of a sweep command while the board's feed-forward filter settles.  Every repeat also feeds the
+// watchdog, so a loaded machine whose sleeps stretch still reaches a settled reply within a few repeats.
+constexpr int kSettleAttempts = 50;
 
 void sleep_ms(int ms) {
   struct timespec ts{ms / 1000, (ms % 1000) * 1000000L};
   while (nanosleep(&ts, &ts) != 0) {
   }
+}
+
+double wall_now_s() {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
 }
 
 class Checker {
@@ -63,6 +71,7 @@ class Checker {
     struct can_frame cf;
     can_frame_from_mc(&f, &cf);
     if (can_transport_send(bus_, &cf) != 0) return fail(std::string("send: ") + can_transport_last_error(bus_));
+    if (opt_.log) write_candump_line(opt_.log, wall_now_s(), opt_.log_interface, cf);
     return true;
   }
 
@@ -72,6 +81,7 @@ class Checker {
     const int rc = can_transport_recv(bus_, &cf, timeout_ms);
     if (rc < 0) return fail(std::string("receive: ") + can_transport_last_error(bus_));
     if (rc == 0) return false;
+    if (opt_.log) write_candump_line(opt_.log, wall_now_s(), opt_.log_interface, cf);
     can_frame_to_mc(&cf, f);
     return true;
   }
@@ -159,8 +169,8 @@ class Checker {
         tau = std::clamp(tau, -lim, lim);
         const double tol = 2.0 * tq() + sent.kp * mc_quantum(r_.p_min, r_.p_max, MC_P_BITS) +
                            sent.kd * mc_quantum(r_.v_min, r_.v_max, MC_V_BITS) + 1e-4 * std::fabs(sent.t_ff);
-        // The reply carries the torque of the motor's last control tick.  Repeat the command (inside the
-        // watchdog time) until a tick has run on it; a late, loaded board needs more than one settle time.
+        // The reply carries the torque of the motor's last control tick.  Repeat the command every settle
+        // time (well inside the watchdog time) until the torque has settled on it.
         mc_reply rep;
         if (!send(f) || !reply_from(id, &rep)) return false;
         bool match = false;
@@ -250,6 +260,14 @@ class Checker {
 };
 
 }  // namespace
+
+void write_candump_line(std::FILE* f, double wall_s, const std::string& iface, const struct can_frame& cf) {
+  const long long usec = static_cast<long long>(wall_s * 1e6);
+  std::fprintf(f, "(%lld.%06lld) %s %03X#", usec / 1000000, usec % 1000000, iface.c_str(),
+               static_cast<unsigned>(cf.can_id & CAN_SFF_MASK));
+  for (int i = 0; i < cf.can_dlc && i < 8; ++i) std::fprintf(f, "%02X", cf.data[i]);
+  std::fputc('\n', f);
+}
 
 int run_can_check(can_transport* bus, const CanCheckOptions& opt, std::FILE* out) {
   return Checker(bus, opt, out).run();

@@ -20,10 +20,15 @@ struct CanCheckOptions {
   int reply_dlc = MC_REPLY_DLC;
   std::array<double, 3> torque_limit_frame{17.0, 17.0, 26.0 / (9.33 / 6.0)};  // actuator-output side [N m]
   int timeout_ms = 200;       // per reply
-  int settle_ms = 10;         // between a command and its repeat (feed-forward filter settles)
+  int settle_ms = 2;          // between repeats of a command until its torque settled (feed-forward filter)
   int sweep_per_motor = 12;
   double watchdog_wait_s = 0.06;
+  std::FILE* log = nullptr;            // when set: every frame sent and received, in `candump -L` format
+  std::string log_interface = "can0";  // interface name written in the log
 };
+
+// One `candump -L` line: "(sec.usec) iface III#DDDD..." for a standard frame.
+void write_candump_line(std::FILE* f, double wall_s, const std::string& iface, const struct can_frame& cf);
 
 // Runs every check on `bus`; returns the number of failed checks (0: all passed).
 int run_can_check(can_transport* bus, const CanCheckOptions& opt, std::FILE* out);

@@ -1,6 +1,6 @@
 // cheetah-can-check: conformance check of the three motors on one CAN bus.
 //   cheetah-can-check --can socketcan:vcan0|udp:<bus> [--firmware v1|v2] [--reply-dlc 6|7]
-//                     [--robot FILE] [--leg FR] [--timeout-ms N] [--sweep N]
+//                     [--robot FILE] [--leg FR] [--timeout-ms N] [--sweep N] [--log candump.log]
 // Prints PASS/FAIL lines; exits 0 when every check passed, 1 when one failed, 2 on bad usage.
 #include <cstdio>
 
@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   using cheetah::apps::CliError;
   cheetah::hw::CanCheckOptions opt;
-  std::string address;
+  std::string address, log_path;
   try {
     cheetah::apps::CliArgs args(argc, argv);
     const auto can = args.value("--can");
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     opt.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
     opt.timeout_ms = static_cast<int>(args.integer("--timeout-ms", opt.timeout_ms, 1, 60000));
     opt.sweep_per_motor = static_cast<int>(args.integer("--sweep", opt.sweep_per_motor, 1, 10000));
+    log_path = args.value("--log").value_or("");
     const std::string robot = args.value("--robot").value_or("config/robots/mini_cheetah.yaml");
     const std::string leg_name = args.value("--leg").value_or("FR");
     const int leg = cheetah::hw::leg_index_from_name(leg_name);
@@ -46,7 +47,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cheetah-can-check: %s\n", err);
     return 2;
   }
+  if (!log_path.empty()) {
+    opt.log = std::fopen(log_path.c_str(), "w");
+    if (!opt.log) {
+      std::fprintf(stderr, "cheetah-can-check: --log %s: cannot open for writing\n", log_path.c_str());
+      can_transport_close(bus);
+      return 2;
+    }
+    const size_t colon = address.find(':');
+    opt.log_interface = address.substr(colon + 1, address.find('@') == std::string::npos ? std::string::npos
+                                                                                          : address.find('@') - colon - 1);
+  }
   const int failed = cheetah::hw::run_can_check(bus, opt, stdout);
   can_transport_close(bus);
+  if (opt.log) std::fclose(opt.log);
   return failed == 0 ? 0 : 1;
 }

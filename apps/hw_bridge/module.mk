@@ -9,3 +9,7 @@ BINS += $(BUILD)/bin/cheetah-can-check
 $(BUILD)/bin/cheetah-can-check: $(BUILD)/obj/apps/hw_bridge/can_check_main.o $(HW_BRIDGE_OBJS) $(APP_COMMON_OBJS) \
                                 $(LEGBOARD_A) $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL) -lm
+# cheetah-can-frame: one frame packed/unpacked by the protocol code (needs only liblegboard).
+BINS += $(BUILD)/bin/cheetah-can-frame
+$(BUILD)/bin/cheetah-can-frame: $(BUILD)/obj/apps/hw_bridge/can_frame_main.o $(LEGBOARD_A)
+	$(link_cxx) -lm

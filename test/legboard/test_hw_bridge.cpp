@@ -196,4 +196,62 @@ TEST(ActuatorPath, ClosedLoopMatchesIdealActuators) {
   EXPECT_LT(final_err[1], 0.01);
 }
 
+// The leg-board path quantizes exactly like the frames: a feed-forward torque reaches the simulator as the
+// 12-bit value the motor unpacked (after the feed-forward filter settled), and the controller sees the
+// shaft state as the 16/12-bit reply fields.  The ideal path passes both through unquantized.
+TEST(ActuatorPath, BoardPathQuantizesLikeTheFrames) {
+  const cheetah::RobotModel model = cheetah::load_robot_model("config/robots/mini_cheetah.yaml");
+  mc_ranges r;
+  mc_ranges_for_firmware(MC_FIRMWARE_V2, &r);
+  const auto quant = [](double x, float lo, float hi, int bits) {
+    return static_cast<double>(mc_uint_to_float(mc_float_to_uint(static_cast<float>(x), lo, hi, bits), lo, hi, bits));
+  };
+  for (int ideal = 0; ideal < 2; ++ideal) {
+    cheetah::hw::ActuatorPathOptions opt;
+    opt.ideal = ideal;
+    cheetah::hw::ActuatorPath path(model, opt);
+    std::array<double, 12> q{}, qd{}, tau{};
+    cheetah::hw::JointCommands12 cmd;
+    for (int i = 0; i < 12; ++i) {
+      q[i] = 0.1234567 * (i + 1) - 0.7;
+      qd[i] = 0.37 * (i % 5) - 0.9;
+      cmd.tau_ff[i] = 1.2345678 * ((i % 2) ? 1 : -1) + 0.01 * i;  // off the 12-bit grid
+    }
+    path.start(0.0);
+    for (int k = 0; k < 80; ++k) {  // the feed-forward filter settles
+      ASSERT_TRUE(path.command(cmd, k * 0.001));
+      path.actuate(q, qd, 0.001, &tau);
+    }
+    const auto& d = path.joint_data();
+    for (int i = 0; i < 12; ++i) {
+      const double ratio = model.legs[i / 3].gear_ratio[i % 3] / model.legs[i / 3].gear_ratio[0];
+      if (ideal) {
+        EXPECT_EQ(tau[i], cmd.tau_ff[i]);
+        EXPECT_EQ(d.q[i], q[i]);
+        continue;
+      }
+      const double tau_frame = quant(cmd.tau_ff[i] / ratio, r.t_min, r.t_max, MC_T_BITS);
+      EXPECT_NEAR(tau[i], tau_frame * ratio, 1e-9) << "joint " << i;
+      EXPECT_GT(std::fabs(tau[i] - cmd.tau_ff[i]), 1e-6) << "quantization is in the loop, joint " << i;
+      EXPECT_LE(std::fabs(tau[i] - cmd.tau_ff[i]), mc_quantum(r.t_min, r.t_max, MC_T_BITS) * ratio * 1.001);
+      EXPECT_DOUBLE_EQ(d.q[i], quant(q[i] * ratio, r.p_min, r.p_max, MC_P_BITS) / ratio) << "joint " << i;
+      EXPECT_DOUBLE_EQ(d.qd[i], quant(qd[i] * ratio, r.v_min, r.v_max, MC_V_BITS) / ratio) << "joint " << i;
+      EXPECT_DOUBLE_EQ(d.tau[i], quant(tau[i] / ratio, r.t_min, r.t_max, MC_T_BITS) * ratio) << "joint " << i;
+    }
+    if (!ideal) {
+      for (int l = 0; l < 4; ++l) {
+        const legboard_status s = path.board_status(l);
+        EXPECT_EQ(s.commands, 80u * 3) << "three command frames per leg per tick";
+        EXPECT_EQ(s.replies_tx, 80u * 3 + 3) << "one reply each, and one per enter-motor-mode frame";
+        for (int j = 0; j < 3; ++j) EXPECT_EQ(s.mode[j], MOTOR_MOTOR_MODE);
+      }
+      path.stop(0.08);
+      for (int l = 0; l < 4; ++l) {
+        const legboard_status s = path.board_status(l);
+        for (int j = 0; j < 3; ++j) EXPECT_EQ(s.mode[j], MOTOR_REST) << "stop() leaves motor mode";
+      }
+    }
+  }
+}
+
 }  // namespace
