@@ -1,0 +1,254 @@
+# The thesis experiments (Bledt 2020, chapters 5 and 6) as cheetah-run runs: `make experiments` runs them all
+# (scripts/experiments.py, two at a time) and writes docs/results.md and docs/plots/.  Format (docs/experiments.md):
+#   name      unique id (also the name of the stored JSON / trace)
+#   title     what the row of docs/results.md says
+#   group     section of docs/results.md (one of `groups`)
+#   args      cheetah-run flags (without --json / --trace, which the harness adds)
+#   pass      physical pass criteria: expressions over the metrics of `cheetah-run --json` and the ones the
+#             harness derives from the trace (settled_s, ...); all must hold.  Empty: an INFO row (no verdict).
+#   show      metrics printed in the "ours" column
+#   thesis    the thesis' own number or statement for this row
+#   requires  optional: a cheetah-run flag this run needs; the run is SKIPped while --help does not list it
+groups:
+  basic: Basic capabilities (thesis 5.6, Figs. 5-8 to 5-11)
+  gaits: Gaits of Table 6.1 at 0.5 m/s, one set of gains (thesis 6.2)
+  push: Push recovery and drops (thesis 6.3.3, 6.3.4)
+  terrain: Terrain (thesis 6.3.1, 6.3.4)
+  model: Model inaccuracy (thesis 6.3.2)
+  rate: Stability against forced solve rate (thesis 5.6) and solve time (thesis 6.4)
+  estimator: State estimation error against simulator truth
+  cheetah3: Cheetah 3, its own parameter files, no code change
+
+experiments:
+  # --- basic -------------------------------------------------------------------------------------------------
+  - name: stand_10s
+    title: Stand 10 s
+    group: basic
+    args: --gait stand --duration 10
+    pass: ["not fell", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 2", "distance_m <= 0.05"]
+    show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m, rpc_rate_hz_median, solve_ms_median]
+    thesis: "stands; solve 5.5 ms mean, ~180 Hz (Fig. 6-13a)"
+  - name: trot_in_place
+    title: Trot in place 10 s
+    group: basic
+    args: --gait trot --duration 10
+    pass: ["not fell", "distance_m <= 0.5", "vx_rmse <= 0.1", "vy_rmse <= 0.1"]
+    show: [distance_m, vx_rmse, vy_rmse, max_abs_roll_deg, max_abs_pitch_deg, fallback_fraction]
+    thesis: "each diagonal pair stabilises the robot; GRFs Fig. 5-8"
+  - name: velocity_steps
+    title: Forward velocity steps 0 - 0.5 - 1.0 - 1.4 - 0.5 - 0 - -0.5 - 0 m/s
+    group: basic
+    args: >-
+      --gait trot --duration 16
+      --timeline 0:0.5:0:0,2:1.0:0:0,4:1.4:0:0,7:0.5:0:0,9:0:0:0,10.5:-0.5:0:0,12.5:0:0:0
+    pass: ["not fell", "max_abs_roll_deg <= 5", "max_abs_pitch_deg <= 5", "vx_rmse <= 0.2"]
+    show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg, rpc_rate_hz_median, solve_ms_p99]
+    thesis: "up to 1.4 m/s forwards and backwards, |roll|, |pitch| never over 5 deg (Fig. 5-10)"
+  - name: turn_2rad
+    title: Turn in place 1 then 2 rad/s
+    group: basic
+    args: --gait trot --duration 12 --timeline 0:0:0:1,3:0:0:2,8:0:0:0
+    pass: ["not fell", "mean_abs_roll_deg < 1", "mean_abs_pitch_deg < 1", "yaw_rate_rmse <= 0.3"]
+    show: [mean_abs_roll_deg, mean_abs_pitch_deg, yaw_rate_rmse, max_abs_roll_deg]
+    thesis: "2 rad/s, mean |roll| 0.47 deg, mean |pitch| 0.48 deg (Fig. 5-11)"
+  - name: lateral_1mps
+    title: Lateral trot 1 m/s
+    group: basic
+    args: --gait trot --vy 1.0 --duration 10
+    pass: ["not fell", "vy_rmse <= 0.2"]
+    show: [vy_rmse, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "-"
+
+  # --- gaits (Table 6.1) ---------------------------------------------------------------------------------------
+  - name: gait_stand
+    title: "Stand (T_P inf), at rest"
+    group: gaits
+    args: --gait stand --duration 10
+    pass: ["not fell"]
+    show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m]
+    thesis: "upright, same gains (6.2)"
+  - {name: gait_amble, title: "Amble (0.75 s, 0.625)", group: gaits, args: --gait amble --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright (Fig. 6-3a)"}
+  - {name: gait_walking_trot, title: "Walking trot (0.6 s, 0.6)", group: gaits,
+     args: --gait walking_trot --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright (6.2)"}
+  - {name: gait_trot, title: "Trot (0.5 s, 0.5)", group: gaits, args: --gait trot --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "nominal gait (5.6)"}
+  - {name: gait_running_trot, title: "Running trot (0.5 s, 0.2)", group: gaits,
+     args: --gait running_trot --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright, flight phases (Fig. 6-3d)"}
+  - {name: gait_pace, title: "Pace (0.4 s, 0.5)", group: gaits, args: --gait pace --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright, side-to-side sway (Fig. 6-3b)"}
+  - {name: gait_bound, title: "Bound (0.4 s, 0.4)", group: gaits, args: --gait bound --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright, large periodic pitch (Fig. 6-3c)"}
+  - {name: gait_rotary_gallop, title: "Rotary gallop (0.4 s, 0.2)", group: gaits,
+     args: --gait rotary_gallop --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright (Table 6.1)"}
+  - {name: gait_pronk, title: "Pronk (0.4 s, 0.3)", group: gaits, args: --gait pronk --vx 0.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright (Table 6.1)"}
+
+  # --- pushes and drops ------------------------------------------------------------------------------------
+  # 5 gait cycles of the recovery trot (T_P 0.5 s) = 2.5 s.
+  - name: push_13.5_hip_lateral
+    title: "13.5 N s lateral push at the FR hip, standing"
+    group: push
+    args: --gait stand --duration 8 --scenario config/experiments/scenarios/push_hip_lateral.yaml
+    pass: ["not fell", "recovered", "recovery_time_s <= 2.5"]
+    show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m]
+    thesis: "13.5 N s (~1.5 m/s), max roll 18.5 deg, control regained within 5 gait cycles (6.3.3)"
+  - {name: push_13.5_left, title: "13.5 N s push at the CoM towards the left (az 90), standing", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:90",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
+  - {name: push_13.5_right, title: "13.5 N s push towards the right (az 270), standing", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:270",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "-"}
+  - {name: push_13.5_from_behind, title: "13.5 N s push from behind (az 0), standing", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:0",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "push from behind recovered (Fig. 6-13c)"}
+  - {name: push_13.5_from_front, title: "13.5 N s push from the front (az 180), standing", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:180",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "-"}
+  - {name: push_13.5_diagonal, title: "13.5 N s diagonal push (az 135), standing", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:135",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "-"}
+  - name: push_three
+    title: "Three 10 N s pushes (side, behind, FR hip), standing"
+    group: push
+    args: --gait stand --duration 11 --scenario config/experiments/scenarios/push_three.yaml
+    pass: ["not fell", "recovered"]
+    show: [recovery_time_s, max_abs_roll_deg, solve_ms_median, solve_ms_p99, rpc_rate_hz_median]
+    thesis: "recovered each time; worst solve ~16 ms, sustained (Fig. 6-13c)"
+  # The CoM starts 0.29 + 0.71 = 1.0 m above the ground.  settled_s: from the release on, the first time from
+  # which the robot stays upright, at rest and at a constant height for 1 s (derived from the trace).
+  - name: drop_1m
+    title: "Drop from 1 m CoM height, standing"
+    group: push
+    args: --gait stand --duration 5 --drop 0.71
+    pass: ["not fell", "settled_s <= 2.0"]
+    show: [settled_s, touchdown_s, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "CoM slightly above 1 m, ~4.5 m/s at impact, standing again within 2 steps (Fig. 6-12)"
+
+  # --- terrain ------------------------------------------------------------------------------------------------
+  - name: rough_6cm
+    title: "Rough terrain, random heights +-3 cm (6 cm range), trot 0.5 m/s"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 10 --scenario config/experiments/scenarios/rough_6cm.yaml
+    pass: ["not fell", "distance_m >= 2.5"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "obstacles, soft mats, unstable footholds traversed blind (Fig. 6-4)"
+  - name: rough_3cm
+    title: "Rough terrain, random heights +-1.5 cm (config/scenarios/rough), trot 0.5 m/s"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 10 --terrain rough
+    pass: ["not fell", "distance_m >= 2.5"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "as above"
+  # The drop is at x = 3.2 m: distance_m >= 4 means the robot went off it and trotted on.
+  - name: slippery_ramp
+    title: "Slippery ramp mu 0.3 at 1.5 m/s ending in a 0.12 m drop"
+    group: terrain
+    args: --gait trot --vx 1.5 --duration 7 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml
+    pass: ["not fell", "distance_m >= 4.0"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "1.5 m/s over a mu < 0.5 ramp on foam, 0.12 m drop, trajectory completed (Fig. 6-10)"
+  - name: compliant_patch
+    title: "Soft then bouncy patch (config/scenarios/compliant), trot 0.5 m/s"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 8 --terrain compliant
+    pass: ["not fell", "distance_m >= 2.0"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "soft bouncy mats (Fig. 6-4)"
+  - name: shaking_platform
+    title: "Shaking platform (config/scenarios/shaking), standing 10 s"
+    group: terrain
+    args: --gait stand --duration 10 --terrain shaking
+    pass: ["not fell", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 10"]
+    show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m]
+    thesis: "steps to reposition, returns to standing (Fig. 6-11)"
+
+  # --- model inaccuracy ---------------------------------------------------------------------------------------
+  - {name: model_scale_2, title: "Controller model 2x the body length and width, trot 0.5 m/s", group: model,
+     args: --gait trot --vx 0.5 --duration 10 --model-scale 2.0, pass: ["not fell"],
+     show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg], thesis: "stabilises and steps (Fig. 6-5a)"}
+  - {name: model_scale_0.1, title: "Controller model 0.1x the body length and width, trot 0.5 m/s", group: model,
+     args: --gait trot --vx 0.5 --duration 10 --model-scale 0.1, pass: ["not fell"],
+     show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg], thesis: "stabilises and steps (Fig. 6-5b)"}
+
+  # --- solve rate ---------------------------------------------------------------------------------------------
+  # Thesis 5.6: good stability over 40 Hz, decent 20-40 Hz, unstable under 20 Hz.  Below 20 Hz the thesis
+  # expects a fall, so those rows carry no verdict (INFO): they show where our controller stops stepping.
+  - {name: rate_10hz, title: "Forced 10 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 10, pass: [],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 10}
+  - {name: rate_15hz, title: "Forced 15 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 15, pass: [],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 15}
+  - {name: rate_20hz, title: "Forced 20 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 20, pass: ["not fell"],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 20}
+  - {name: rate_30hz, title: "Forced 30 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 30, pass: ["not fell"],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 30}
+  - {name: rate_40hz, title: "Forced 40 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 40, pass: ["not fell", "vx_rmse <= 0.25"],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 40}
+  - {name: rate_60hz, title: "Forced 60 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 60, pass: ["not fell", "vx_rmse <= 0.25"],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 60}
+  - {name: rate_80hz, title: "Forced 80 Hz solves, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 80, pass: ["not fell", "vx_rmse <= 0.25"],
+     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction, rpc_rate_hz_median],
+     thesis: "good (> 40 Hz); 60-80 Hz typical on the robot", rate_hz: 80}
+  - {name: rate_free, title: "Free-running solves (simulated latency = measured solve time), trot 0.5 m/s",
+     group: rate, args: --gait trot --vx 0.5 --duration 10, pass: ["not fell", "rpc_rate_hz_median >= 40"],
+     show: [fell, rpc_rate_hz_median, solve_ms_median, solve_ms_p99, fallback_fraction],
+     thesis: "~120 Hz trotting at speed, spikes to 20 ms (6.4); 60-80 Hz (5.6)", rate_hz: free}
+
+  # --- estimator ----------------------------------------------------------------------------------------------
+  # est_pos_err_m is the largest horizontal position error of the run: at most 5 % of the distance walked.
+  - name: estimator_1mps
+    title: "Estimator during a 1 m/s trot, ideal sensors"
+    group: estimator
+    args: --gait trot --vx 1.0 --duration 10
+    pass: ["not fell", "est_vel_rmse <= 0.1", "est_pos_err_m <= 0.05 * distance_m"]
+    show: [est_vel_rmse, est_pos_err_m, distance_m]
+    thesis: "-"
+  - name: estimator_1mps_noisy
+    title: "Estimator during a 1 m/s trot, IMU noise and biases, encoder noise"
+    group: estimator
+    args: --gait trot --vx 1.0 --duration 10 --scenario config/experiments/scenarios/noisy_sensors.yaml
+    pass: ["not fell", "est_vel_rmse <= 0.15", "est_pos_err_m <= 0.05 * distance_m"]
+    show: [est_vel_rmse, est_pos_err_m, distance_m]
+    thesis: "-"
+
+  # --- Cheetah 3 ------------------------------------------------------------------------------------------------
+  - {name: cheetah3_stand, title: "Cheetah 3 stands 10 s", group: cheetah3,
+     args: --robot cheetah3 --gait stand --duration 10,
+     pass: ["not fell", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 2", "distance_m <= 0.05"],
+     show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "RPC runs on Cheetah 3 (5.6)"}
+  - {name: cheetah3_trot_1mps, title: "Cheetah 3 trots 1 m/s", group: cheetah3,
+     args: --robot cheetah3 --gait trot --vx 1.0 --duration 10, pass: ["not fell", "vx_rmse <= 0.2"],
+     show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg], thesis: "RPC runs on Cheetah 3 (5.6)"}
+
+# Figures (docs/plots/*.png) and the runs they are drawn from.
+plots:
+  grf: {experiment: trot_in_place, from_s: 5.0, cycles: 3, period_s: 0.5}        # Fig. 5-8
+  footsteps: {experiment: velocity_steps, at_vx: 1.4}                             # Fig. 5-9 (needs --plan-trace)
+  velocity: {experiment: velocity_steps}                                          # Fig. 5-10
+  turn_rate: {experiment: turn_2rad}                                              # Fig. 5-11
+  solve_time: {standing: stand_10s, trotting: velocity_steps, disturbances: push_three}   # Fig. 6-13
+  solve_rate: {group: rate}                                                       # stability vs rate

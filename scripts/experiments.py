@@ -1,0 +1,835 @@
+#!/usr/bin/env python3
+"""The thesis experiments in simulation: runs every experiment of config/experiments/experiments.yaml through
+cheetah-run (two at a time), checks each against its physical pass criteria and writes docs/results.md (our
+numbers beside the thesis' own, PASS/FAIL per row) and the plots of docs/plots/.
+
+  experiments.py [--build DIR] [--jobs N] [--only PATTERN ...] [--report-only] [--strict]
+  experiments.py --config FILE --pass-lines --no-report     # PASS/FAIL/SKIP lines (test/scripts)
+
+Each run's metrics (`cheetah-run --json`), exit status, stderr tail and per-tick trace are kept in
+DIR/experiments/; --report-only rebuilds the report from them.  Exit status: 0 when every run was carried out
+and the report written (even if rows FAIL; --strict: 1 then), 2 on a bad configuration or missing binary.
+Format of the experiment file and the criteria: docs/experiments.md.
+"""
+import argparse
+import ast
+import concurrent.futures
+import csv
+import datetime
+import fnmatch
+import json
+import math
+import os
+import shlex
+import subprocess
+import sys
+import threading
+import time
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_CONFIG = os.path.join("config", "experiments", "experiments.yaml")
+LEGS = ("FR", "FL", "BR", "BL")
+
+# Metrics of `cheetah-run --json` (apps/run/run_metrics.cpp) and those derived here from the trace:
+# name -> (label in the report, format).
+METRICS = {
+    "fell": ("fell", None),
+    "time_to_fall_s": ("fell at", "{:.2f} s"),
+    "vx_rmse": ("vx rmse", "{:.3f} m/s"),
+    "vy_rmse": ("vy rmse", "{:.3f} m/s"),
+    "yaw_rate_rmse": ("yaw-rate rmse", "{:.3f} rad/s"),
+    "max_abs_roll_deg": ("max roll", "{:.2f} deg"),
+    "max_abs_pitch_deg": ("max pitch", "{:.2f} deg"),
+    "mean_abs_roll_deg": ("mean roll", "{:.2f} deg"),
+    "mean_abs_pitch_deg": ("mean pitch", "{:.2f} deg"),
+    "recovered": ("recovered", None),
+    "recovery_time_s": ("recovery", "{:.2f} s"),
+    "rpc_solves": ("solves", "{:d}"),
+    "rpc_rate_hz_median": ("solve rate", "{:.0f} Hz"),
+    "solve_ms_median": ("solve median", "{:.1f} ms"),
+    "solve_ms_p99": ("solve p99", "{:.1f} ms"),
+    "fallback_fraction": ("on heuristics", "{:.0%}"),
+    "est_pos_err_m": ("est. pos. err.", "{:.3f} m"),
+    "est_vel_rmse": ("est. vel. rmse", "{:.3f} m/s"),
+    "real_time_factor": ("real-time factor", "{:.2f}"),
+    "distance_m": ("distance", "{:.2f} m"),
+    "duration_s": ("duration", "{:.1f} s"),
+    "settled_s": ("standing again at", "{:.2f} s"),
+    "touchdown_s": ("touchdown", "{:.2f} s"),
+}
+DERIVED = ("settled_s", "touchdown_s")
+CRITERION_FUNCS = {"abs": abs, "max": max, "min": min}
+EXPERIMENT_KEYS = {"name", "title", "group", "args", "pass", "show", "thesis", "requires", "rate_hz", "settle_from_s"}
+PLOT_KEYS = {"grf", "footsteps", "velocity", "turn_rate", "solve_time", "solve_rate"}
+# Settled (derived from the trace): velocity error, vertical speed, tilt and height change bounds held for 1 s.
+SETTLE = {"vel_err": 0.25, "vz": 0.15, "tilt_deg": 10.0, "dz": 0.03, "window_s": 1.0}
+
+
+class ConfigError(Exception):
+    """A bad experiment file; the message names the file and the key."""
+
+
+# ------------------------------------------------------------------------------------------------ criteria
+class Criterion:
+    """One pass criterion: a small expression over metric names (comparisons, and/or/not, + - * /, abs, max,
+    min).  Parsed once; anything else is refused at load time."""
+
+    _ALLOWED = (ast.Expression, ast.BoolOp, ast.And, ast.Or, ast.UnaryOp, ast.Not, ast.USub, ast.Compare,
+                ast.Lt, ast.LtE, ast.Gt, ast.GtE, ast.Eq, ast.NotEq, ast.BinOp, ast.Add, ast.Sub, ast.Mult,
+                ast.Div, ast.Name, ast.Load, ast.Constant, ast.Call)
+
+    def __init__(self, text, where):
+        self.text = text
+        try:
+            self.tree = ast.parse(text, mode="eval")
+        except SyntaxError:
+            raise ConfigError(f"{where}: expected an expression, got '{text}'")
+        self.names = set()
+        for node in ast.walk(self.tree):
+            if not isinstance(node, self._ALLOWED):
+                raise ConfigError(f"{where}: '{text}': {type(node).__name__} is not allowed in a criterion")
+            if isinstance(node, ast.Call):
+                if not isinstance(node.func, ast.Name) or node.func.id not in CRITERION_FUNCS or node.keywords:
+                    raise ConfigError(f"{where}: '{text}': only abs(), max() and min() may be called")
+            elif isinstance(node, ast.Name) and node.id not in CRITERION_FUNCS:
+                if node.id not in METRICS and node.id not in ("True", "False"):
+                    raise ConfigError(f"{where}: '{text}': unknown metric '{node.id}'")
+                self.names.add(node.id)
+            elif isinstance(node, ast.Constant) and not isinstance(node.value, (int, float, bool)):
+                raise ConfigError(f"{where}: '{text}': only numbers and true/false are allowed as constants")
+
+    def evaluate(self, metrics):
+        """(holds, why): why names the values when it does not hold."""
+        missing = sorted(n for n in self.names if metrics.get(n) is None)
+        if missing:
+            return False, f"{self.text}: {', '.join(missing)} not measured"
+        try:
+            ok = bool(self._eval(self.tree.body, metrics))
+        except (TypeError, ZeroDivisionError, ValueError) as e:
+            return False, f"{self.text}: {e}"
+        if ok:
+            return True, ""
+        values = ", ".join((format_value(n, metrics[n], metrics) if n == "fell" else
+                            f"{n} = {format_value(n, metrics[n])}") for n in sorted(self.names))
+        return False, f"{self.text} ({values})"
+
+    def _eval(self, node, m):
+        if isinstance(node, ast.BoolOp):
+            vals = (self._eval(v, m) for v in node.values)
+            return all(vals) if isinstance(node.op, ast.And) else any(vals)
+        if isinstance(node, ast.UnaryOp):
+            v = self._eval(node.operand, m)
+            return (not v) if isinstance(node.op, ast.Not) else -v
+        if isinstance(node, ast.Compare):
+            left = self._eval(node.left, m)
+            for op, right_node in zip(node.ops, node.comparators):
+                right = self._eval(right_node, m)
+                ok = {ast.Lt: left < right, ast.LtE: left <= right, ast.Gt: left > right, ast.GtE: left >= right,
+                      ast.Eq: left == right, ast.NotEq: left != right}[type(op)]
+                if not ok:
+                    return False
+                left = right
+            return True
+        if isinstance(node, ast.BinOp):
+            a, b = self._eval(node.left, m), self._eval(node.right, m)
+            if isinstance(node.op, ast.Div):
+                return a / b
+            return {ast.Add: a + b, ast.Sub: a - b, ast.Mult: a * b}[type(node.op)]
+        if isinstance(node, ast.Call):
+            return CRITERION_FUNCS[node.func.id](*(self._eval(a, m) for a in node.args))
+        if isinstance(node, ast.Name):
+            return {"True": True, "False": False}[node.id] if node.id in ("True", "False") else m[node.id]
+        return node.value
+
+
+# ------------------------------------------------------------------------------------------------- config
+class Experiment:
+    """One run of the experiment file; `key(sub)` names a key of it in error messages."""
+
+    def __init__(self, d, key):
+        self.name = d["name"]
+        self.title = str(d.get("title", self.name))
+        self.group = d.get("group", "")
+        self.args = shlex.split(str(d.get("args", "")))
+        self.criteria = [Criterion(str(c), key(f"pass[{i}]")) for i, c in enumerate(d.get("pass") or [])]
+        self.show = list(d.get("show") or [])
+        self.thesis = str(d.get("thesis", "-"))
+        self.requires = d.get("requires")
+        self.rate_hz = d.get("rate_hz")
+        self.settle_from_s = float(d.get("settle_from_s", 0.0))
+        for flag in ("--json", "--trace"):
+            if flag in self.args:
+                raise ConfigError(f"{key('args')}: {flag} is added by the harness")
+        for i, k in enumerate(self.show):
+            if k not in METRICS:
+                raise ConfigError(f"{key(f'show[{i}]')}: unknown metric '{k}'")
+
+
+class Config:
+    def __init__(self, path):
+        self.path = path
+        try:
+            with open(path) as f:
+                data = yaml.safe_load(f)
+        except OSError as e:
+            raise ConfigError(f"{path}: cannot read: {e.strerror}")
+        except yaml.YAMLError as e:
+            raise ConfigError(f"{path}: not valid YAML: {e}")
+        if not isinstance(data, dict):
+            raise ConfigError(f"{path}: key '(top level)': expected a mapping")
+        for k in data:
+            if k not in ("groups", "experiments", "plots"):
+                raise ConfigError(f"{path}: key '{k}': expected one of groups, experiments, plots")
+        self.groups = data.get("groups") or {}
+        if not isinstance(self.groups, dict):
+            raise ConfigError(f"{path}: key 'groups': expected a mapping of group name to title")
+        exps = data.get("experiments")
+        if not isinstance(exps, list) or not exps:
+            raise ConfigError(f"{path}: key 'experiments': expected a non-empty list")
+        self.experiments, seen = [], set()
+        for i, d in enumerate(exps):
+            def key(sub, i=i):
+                return f"{path}: key 'experiments[{i}]{'.' + sub if sub else ''}'"
+            if not isinstance(d, dict):
+                raise ConfigError(f"{key('')}: expected a mapping")
+            for k in d:
+                if k not in EXPERIMENT_KEYS:
+                    raise ConfigError(f"{key(k)}: expected one of {', '.join(sorted(EXPERIMENT_KEYS))}")
+            if not isinstance(d.get("name"), str) or not d["name"]:
+                raise ConfigError(f"{key('name')}: expected a name")
+            if d["name"] in seen:
+                raise ConfigError(f"{key('name')}: '{d['name']}' is used twice")
+            seen.add(d["name"])
+            if self.groups and d.get("group") not in self.groups:
+                raise ConfigError(f"{key('group')}: expected one of {', '.join(self.groups)}")
+            for k in ("pass", "show"):
+                if d.get(k) is not None and not isinstance(d[k], list):
+                    raise ConfigError(f"{key(k)}: expected a list")
+            self.experiments.append(Experiment(d, key))
+        self.plots = data.get("plots") or {}
+        if not isinstance(self.plots, dict):
+            raise ConfigError(f"{path}: key 'plots': expected a mapping")
+        for k, v in self.plots.items():
+            if k not in PLOT_KEYS:
+                raise ConfigError(f"{path}: key 'plots.{k}': expected one of {', '.join(sorted(PLOT_KEYS))}")
+            if not isinstance(v, dict):
+                raise ConfigError(f"{path}: key 'plots.{k}': expected a mapping")
+            for role, ref in v.items():
+                if (role in ("experiment", "standing", "trotting", "disturbances") and ref not in seen) or (
+                        role == "group" and ref not in self.groups):
+                    raise ConfigError(f"{path}: key 'plots.{k}.{role}': no experiment or group '{ref}'")
+
+    def get(self, name):
+        return next((e for e in self.experiments if e.name == name), None)
+
+
+# ------------------------------------------------------------------------------------------------- traces
+def read_trace(path):
+    """The CSV of `cheetah-run --trace` as {column: [float]}; None when absent or empty."""
+    if not path or not os.path.exists(path):
+        return None
+    cols = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            for k, v in row.items():
+                try:
+                    cols.setdefault(k, []).append(float(v))
+                except (TypeError, ValueError):
+                    cols.setdefault(k, []).append(float("nan"))
+    return cols if cols.get("t") else None
+
+
+def derive_metrics(trace, settle_from_s=0.0):
+    """Metrics cheetah-run does not print, from its trace: settled_s (the first time from settle_from_s on
+    from which the trunk stays upright, at the commanded velocity, without vertical motion and at a constant
+    height for SETTLE['window_s']) and touchdown_s (end of a free fall, when there was one)."""
+    out = {k: None for k in DERIVED}
+    if not trace or any(c not in trace for c in ("t", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "vx_cmd",
+                                                  "vy_cmd")):
+        return out
+    t = trace["t"]
+    n = len(t)
+
+    def ok(i):
+        c, s = math.cos(trace["yaw"][i]), math.sin(trace["yaw"][i])
+        vbx = c * trace["vx"][i] + s * trace["vy"][i] - trace["vx_cmd"][i]
+        vby = -s * trace["vx"][i] + c * trace["vy"][i] - trace["vy_cmd"][i]
+        tilt = math.degrees(max(abs(trace["roll"][i]), abs(trace["pitch"][i])))
+        return (math.hypot(vbx, vby) < SETTLE["vel_err"] and abs(trace["vz"][i]) < SETTLE["vz"]
+                and tilt < SETTLE["tilt_deg"])
+
+    start = None
+    for i in range(n):
+        if t[i] < settle_from_s:
+            continue
+        if not ok(i):
+            start = None
+            continue
+        if start is None:
+            start = i
+        elif abs(trace["z"][i] - trace["z"][start]) > SETTLE["dz"]:
+            start = i
+        if t[i] - t[start] >= SETTLE["window_s"]:
+            out["settled_s"] = t[start] - settle_from_s
+            break
+    falling = False
+    for i in range(n):
+        if trace["vz"][i] < -1.0:
+            falling = True
+        elif falling and trace["vz"][i] > -0.5:
+            out["touchdown_s"] = t[i]
+            break
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------- runs
+def cheetah_run_usage(binary):
+    try:
+        p = subprocess.run([binary, "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=30)
+        return p.stdout.decode(errors="replace")
+    except (OSError, subprocess.TimeoutExpired):
+        return ""
+
+
+def parse_json_line(text):
+    """The last line of stdout that is a JSON object, or None."""
+    for line in reversed(text.splitlines()):
+        line = line.strip()
+        if line.startswith("{"):
+            try:
+                d = json.loads(line)
+                return d if isinstance(d, dict) else None
+            except ValueError:
+                return None
+    return None
+
+
+def run_experiment(exp, binary, outdir, extra_args=(), timeout=None):
+    """Runs one experiment; stores and returns the record {name, cmd, rc, metrics, stderr, wall_s, trace}."""
+    trace = os.path.join(outdir, exp.name + ".csv")
+    cmd = [binary] + exp.args + list(extra_args) + ["--json", "--trace", trace]
+    duration = 10.0
+    if "--duration" in exp.args:
+        try:
+            duration = float(exp.args[exp.args.index("--duration") + 1])
+        except (IndexError, ValueError):
+            pass
+    t0 = time.time()
+    try:
+        p = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           timeout=timeout or 60 + 20 * duration)
+        rc, out, err = p.returncode, p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace")
+    except subprocess.TimeoutExpired as e:
+        rc, out, err = -1, (e.stdout or b"").decode(errors="replace"), "timed out"
+    except OSError as e:
+        rc, out, err = -1, "", str(e)
+    rec = {"name": exp.name, "cmd": [os.path.relpath(cmd[0], ROOT)] + cmd[1:], "rc": rc,
+           "metrics": parse_json_line(out), "stderr": err.strip().splitlines()[-5:], "wall_s": time.time() - t0,
+           "trace": os.path.relpath(trace, ROOT) if os.path.exists(trace) else None}
+    with open(os.path.join(outdir, exp.name + ".json"), "w") as f:
+        json.dump(rec, f, indent=1)
+    return rec
+
+
+def load_record(outdir, name):
+    path = os.path.join(outdir, name + ".json")
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except ValueError:
+        return None
+
+
+def evaluate(exp, rec, trace=None):
+    """(status, reasons, metrics): status PASS, FAIL, INFO (no criteria), SKIP or NOT RUN."""
+    if rec is None:
+        return "NOT RUN", [], {}
+    if rec.get("skipped"):
+        return "SKIP", [rec["skipped"]], {}
+    m = dict(rec.get("metrics") or {})
+    # rc 0: upright, 3: fell (a result, judged by the criteria); anything else: the run was not carried out.
+    if rec.get("rc") not in (0, 3) or not rec.get("metrics"):
+        why = "; ".join(rec.get("stderr") or []) or f"exit status {rec.get('rc')}"
+        return "FAIL", [f"run error: {why}"], m
+    if m.get("fell") is False:
+        m["time_to_fall_s"] = None
+    if trace is None and rec.get("trace"):
+        trace = read_trace(os.path.join(ROOT, rec["trace"]))
+    m.update(derive_metrics(trace, exp.settle_from_s))
+    if not exp.criteria:
+        return "INFO", [], m
+    reasons = [why for ok, why in (c.evaluate(m) for c in exp.criteria) if not ok]
+    return ("FAIL" if reasons else "PASS"), reasons, m
+
+
+def format_value(name, v, metrics=None):
+    """The value of a metric as the report prints it; `metrics` gives the fall time to a `fell` value."""
+    if v is None:
+        return "none"
+    if name == "fell":
+        t = (metrics or {}).get("time_to_fall_s")
+        return ("fell" + (f" at {t:.2f} s" if t is not None and t >= 0 else "")) if v else "upright"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    fmt = METRICS.get(name, (name, "{:.3g}"))[1] or "{}"
+    try:
+        return fmt.format(int(v) if fmt == "{:d}" else v)
+    except (ValueError, TypeError):
+        return str(v)
+
+
+def ours_cell(exp, metrics):
+    parts = []
+    for k in exp.show:
+        v = metrics.get(k)
+        if k == "time_to_fall_s" and v is None:
+            continue
+        parts.append(format_value(k, v, metrics) if k == "fell" else f"{METRICS[k][0]} {format_value(k, v)}")
+    if metrics.get("fell") and "fell" not in exp.show:
+        parts.insert(0, format_value("fell", True, metrics))
+    return ", ".join(parts)
+
+
+def rpc_cell(metrics):
+    """Solve rate and share of ticks on heuristics: the context of every row (they depend on the load)."""
+    if not metrics or "rpc_solves" not in metrics:
+        return ""
+    if not metrics["rpc_solves"]:
+        return f"no solve arrived, {format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics"
+    return (f"{format_value('rpc_rate_hz_median', metrics.get('rpc_rate_hz_median'))}, "
+            f"{format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics")
+
+
+# --------------------------------------------------------------------------------------------------- plots
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    plt.rcParams["figure.constrained_layout.use"] = True
+    return plt
+
+
+def _rows_between(trace, t0, t1):
+    return [i for i, t in enumerate(trace["t"]) if t0 <= t <= t1]
+
+
+def plot_grf(trace, path, from_s, cycles, period_s):
+    plt = _plt()
+    idx = _rows_between(trace, from_s, from_s + cycles * period_s)
+    if len(idx) < 3:
+        return "the trace does not cover the window"
+    t = [trace["t"][i] for i in idx]
+    fig, axes = plt.subplots(4, 1, figsize=(8, 8), sharex=True, gridspec_kw={"height_ratios": [2, 2, 2, 1]})
+    for ax, comp in zip(axes, "xyz"):
+        for leg, name in enumerate(LEGS):
+            ax.plot(t, [trace[f"f{comp}{leg}"][i] for i in idx], label=name)
+        ax.set_ylabel(f"f{comp} [N]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(ncol=4, fontsize=8)
+    axes[0].set_title(f"Commanded ground reaction forces, {cycles} trot cycles in place (thesis Fig. 5-8)")
+    for leg in range(4):
+        st = [trace[f"stance{leg}"][i] for i in idx]
+        axes[3].fill_between(t, leg + 0.1, leg + 0.9, where=[s > 0.5 for s in st], step="post", color=f"C{leg}")
+    axes[3].set_yticks([0.5, 1.5, 2.5, 3.5])
+    axes[3].set_yticklabels(LEGS)
+    axes[3].set_xlabel("t [s]")
+    axes[3].set_ylabel("stance")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return None
+
+
+def plot_tracking(trace, path, kind):
+    plt = _plt()
+    t = trace["t"]
+    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    if kind == "velocity":
+        a.plot(t, trace["vx_cmd"], "k--", label="vx command")
+        vbx = [math.cos(y) * vx + math.sin(y) * vy for y, vx, vy in zip(trace["yaw"], trace["vx"], trace["vy"])]
+        a.plot(t, vbx, label="vx (truth, body)")
+        a.set_ylabel("forward velocity [m/s]")
+        a.set_title("Velocity tracking (thesis Fig. 5-10)")
+        b.axhline(5, color="r", lw=0.8, ls=":")
+        b.axhline(-5, color="r", lw=0.8, ls=":", label="thesis bound 5 deg")
+    else:
+        a.plot(t, trace["yaw_rate_cmd"], "k--", label="yaw-rate command")
+        a.plot(t, trace["yaw_rate"], label="yaw rate (truth)")
+        a.set_ylabel("yaw rate [rad/s]")
+        a.set_title("Turn-rate tracking (thesis Fig. 5-11)")
+    b.plot(t, [math.degrees(r) for r in trace["roll"]], label="roll")
+    b.plot(t, [math.degrees(p) for p in trace["pitch"]], label="pitch")
+    b.set_ylabel("[deg]")
+    b.set_xlabel("t [s]")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return None
+
+
+THESIS_SOLVE = {"standing": "thesis: 5.5 ms mean (~180 Hz)",
+                "trotting": "thesis: ~8 ms (120 Hz) at speed, spikes to 20 ms",
+                "disturbances": "thesis: up to ~16 ms, sustained"}
+
+
+def plot_solve_time(traces, path):
+    """traces: {situation: trace}; solve_ms > 0 marks the ticks where a plan arrived."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(traces), figsize=(4 * len(traces), 3.6), sharey=True, squeeze=False)
+    for ax, (sit, tr) in zip(axes[0], traces.items()):
+        pts = [(t, s) for t, s in zip(tr["t"], tr["solve_ms"]) if s > 0]
+        if pts:
+            ts, ss = zip(*pts)
+            ax.plot(ts, ss, ".", ms=3)
+            mean = sum(ss) / len(ss)
+            ax.axhline(mean, color="k", lw=0.8, label=f"mean {mean:.1f} ms")
+        ax.set_title(f"{sit}\n{THESIS_SOLVE.get(sit, '')}", fontsize=9)
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0][0].set_ylabel("solve time [ms]")
+    fig.suptitle("Solve time by situation (thesis Fig. 6-13)", fontsize=10)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return None
+
+
+def plot_solve_rate(points, path):
+    """points: [(label, rate_hz, survived_s, duration_s, fell)]."""
+    plt = _plt()
+    if not points:
+        return "no solve-rate runs"
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.axvspan(0, 20, color="r", alpha=0.08, label="thesis: unstable < 20 Hz")
+    ax.axvspan(20, 40, color="y", alpha=0.1, label="thesis: decent 20-40 Hz")
+    ax.axvspan(40, max(120, max(p[1] for p in points) + 10), color="g", alpha=0.06, label="thesis: good > 40 Hz")
+    for label, rate, survived, duration, fell in points:
+        ax.plot([rate], [survived], "x" if fell else "o", color="r" if fell else "g", ms=8)
+        ax.annotate(label, (rate, survived), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax.set_xlabel("RPC solve rate [Hz] (forced, or median when free-running)")
+    ax.set_ylabel("time upright [s]  (o upright at the end, x fell)")
+    ax.set_title("Stability against solve rate, trot 0.5 m/s")
+    ax.set_ylim(0, max(p[3] for p in points) * 1.1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return None
+
+
+def read_plan_trace(path):
+    """JSON lines of `cheetah-run --plan-trace` (one plan per line), or None."""
+    if not path or not os.path.exists(path):
+        return None
+    plans = []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line:
+                plans.append(json.loads(line))
+    return plans or None
+
+
+def plot_footsteps(plans, trace, path, at_vx):
+    """Two plans at about at_vx with opposite stance pairs: current feet (filled), predicted footsteps
+    (circles, darker = sooner) and the predicted CoM (grey, darker = sooner), in the XY plane (Fig. 5-9)."""
+    plt = _plt()
+    t_fast = [t for t, v in zip(trace["t"], trace["vx_cmd"]) if abs(v - at_vx) < 0.05] if trace else []
+    cands = [p for p in plans if (not t_fast or t_fast[0] + 0.5 <= p["t"] <= t_fast[-1])]
+    chosen = []
+    for p in cands:
+        if not chosen or (tuple(p["stance"]) != tuple(chosen[0]["stance"]) and p["t"] > chosen[0]["t"]):
+            chosen.append(p)
+        if len(chosen) == 2:
+            break
+    if not chosen:
+        return "no plan in the trace at the requested speed"
+    fig, axes = plt.subplots(1, len(chosen), figsize=(6 * len(chosen), 4.5), squeeze=False)
+    for ax, p, tag in zip(axes[0], chosen, "ab"):
+        n = len(p["segments"])
+        for leg in range(4):
+            fx, fy = p["feet_W"][leg][:2]
+            if p["stance"][leg]:
+                ax.plot(fx, fy, "o", color=f"C{leg}", ms=9)
+            for k, seg in enumerate(p["segments"]):
+                if not seg["contact"][leg]:
+                    continue
+                shade = 1.0 - 0.8 * k / max(1, n - 1)
+                rx, ry = seg["r_W"][leg][:2]
+                ax.plot(rx, ry, "o", mfc="none", mec=f"C{leg}", ms=14, alpha=shade)
+        for k, c in enumerate(p["com_W"]):
+            g = 0.1 + 0.8 * k / max(1, len(p["com_W"]) - 1)
+            ax.plot(c[0], c[1], "o", color=(g, g, g), ms=5)
+        ax.set_title(f"({tag}) t = {p['t']:.2f} s", fontsize=9)
+        ax.set_aspect("equal")
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    for leg, name in enumerate(LEGS):
+        axes[0][0].plot([], [], "o", color=f"C{leg}", label=name)
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle(f"Predicted footsteps and CoM at {at_vx} m/s (thesis Fig. 5-9)", fontsize=10)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return None
+
+
+def make_plots(cfg, records, plots_dir):
+    """Writes the figures; returns [(file, caption)] and [(figure, why it is missing)]."""
+    os.makedirs(plots_dir, exist_ok=True)
+    made, missing = [], []
+    traces = {}
+
+    def trace_of(name):
+        if name not in traces:
+            rec = records.get(name)
+            traces[name] = read_trace(os.path.join(ROOT, rec["trace"])) if rec and rec.get("trace") else None
+        return traces[name]
+
+    def attempt(key, fname, caption, fn):
+        if key not in cfg.plots:
+            return
+        try:
+            why = fn(cfg.plots[key], os.path.join(plots_dir, fname))
+        except (KeyError, IndexError, ValueError) as e:
+            why = f"trace lacks data ({e})"
+        if why:
+            missing.append((caption, why))
+        else:
+            made.append((fname, caption))
+
+    def need(name):
+        tr = trace_of(name)
+        if tr is None:
+            raise ValueError(f"no trace of {name}")
+        return tr
+
+    def grf(p, out):
+        return plot_grf(need(p["experiment"]), out, float(p.get("from_s", 5.0)), int(p.get("cycles", 3)),
+                        float(p.get("period_s", 0.5)))
+
+    def footsteps(p, out):
+        rec = records.get(p["experiment"]) or {}
+        plans = read_plan_trace(os.path.join(ROOT, rec["plan_trace"])) if rec.get("plan_trace") else None
+        if plans is None:
+            return ("needs `cheetah-run --plan-trace FILE` (predicted CoM and footsteps of every plan); "
+                    "not available in this cheetah-run")
+        return plot_footsteps(plans, trace_of(p["experiment"]), out, float(p.get("at_vx", 1.4)))
+
+    def solve_time(p, out):
+        return plot_solve_time({sit: need(name) for sit, name in p.items()}, out)
+
+    def solve_rate(p, out):
+        pts = []
+        for e in cfg.experiments:
+            if e.group != p["group"] or e.rate_hz is None:
+                continue
+            rec = records.get(e.name)
+            m = (rec or {}).get("metrics")
+            if not m or rec.get("rc") not in (0, 3):
+                continue
+            dur = float(e.args[e.args.index("--duration") + 1]) if "--duration" in e.args else m["duration_s"]
+            rate = m.get("rpc_rate_hz_median", 0.0) if e.rate_hz == "free" else float(e.rate_hz)
+            survived = m["time_to_fall_s"] if m.get("fell") else dur
+            pts.append((f"{e.rate_hz} Hz" if e.rate_hz != "free" else f"free ({rate:.0f} Hz)", rate, survived,
+                        dur, bool(m.get("fell"))))
+        return plot_solve_rate(pts, out)
+
+    attempt("grf", "grf_trot.png", "Ground reaction forces over three trot cycles (Fig. 5-8)", grf)
+    attempt("footsteps", "footsteps.png", "Predicted footsteps and CoM (Fig. 5-9)", footsteps)
+    attempt("velocity", "velocity_tracking.png", "Velocity tracking (Fig. 5-10)",
+            lambda p, out: plot_tracking(need(p["experiment"]), out, "velocity"))
+    attempt("turn_rate", "turn_rate_tracking.png", "Turn-rate tracking (Fig. 5-11)",
+            lambda p, out: plot_tracking(need(p["experiment"]), out, "turn"))
+    attempt("solve_time", "solve_time.png", "Solve time by situation (Fig. 6-13)", solve_time)
+    attempt("solve_rate", "solve_rate_stability.png", "Stability against forced solve rate", solve_rate)
+    return made, missing
+
+
+# -------------------------------------------------------------------------------------------------- report
+def md_cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def git_describe():
+    try:
+        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, stdout=subprocess.PIPE,
+                             stderr=subprocess.DEVNULL, timeout=10).stdout.decode().strip()
+        return sha or "unknown"
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown"
+
+
+def write_report(cfg, records, out_md, plots_dir, info):
+    """docs/results.md from the stored records; returns {status: count}."""
+    counts = {}
+    sections = []
+    for gkey in list(cfg.groups) or sorted({e.group for e in cfg.experiments}):
+        rows = [e for e in cfg.experiments if e.group == gkey]
+        if not rows:
+            continue
+        lines = [f"## {cfg.groups.get(gkey, gkey)}", "",
+                 "| Experiment | Pass criterion | Ours | RPC | Thesis | Result |", "|---|---|---|---|---|---|"]
+        for e in rows:
+            status, reasons, m = evaluate(e, records.get(e.name))
+            counts[status] = counts.get(status, 0) + 1
+            crit = "; ".join(c.text for c in e.criteria) or "(none: thesis expects a fall)"
+            ours = ours_cell(e, m) if status not in ("NOT RUN", "SKIP") else ""
+            result = f"**{status}**" if status in ("PASS", "FAIL") else status
+            if reasons:
+                result += ": " + "; ".join(reasons)
+            rpc = rpc_cell(m) if status not in ("NOT RUN", "SKIP") else ""
+            lines.append(f"| {md_cell(e.title)} | `{md_cell(crit)}` | {md_cell(ours)} | {md_cell(rpc)} | "
+                         f"{md_cell(e.thesis)} | {md_cell(result)} |")
+        sections.append("\n".join(lines))
+    made, missing = make_plots(cfg, records, plots_dir)
+    rel = os.path.relpath(plots_dir, os.path.dirname(os.path.abspath(out_md)))
+    total = sum(counts.values())
+    summary = ", ".join(f"{counts[s]} {s}" for s in ("PASS", "FAIL", "INFO", "SKIP", "NOT RUN") if counts.get(s))
+    head = [
+        "# Results: the thesis experiments in simulation", "",
+        "Generated by `make experiments` (`scripts/experiments.py`, experiment set and pass criteria in",
+        "`config/experiments/experiments.yaml`, format in `docs/experiments.md`); do not edit by hand.", "",
+        f"- Generated {info.get('date', '?')}, commit {info.get('commit', '?')}, binary `{info.get('binary', '?')}`, "
+        f"{info.get('jobs', '?')} runs at a time, load average {info.get('load', '?')} at the start.",
+        "- Every number is measured from simulator truth (`cheetah-run --json`, `apps/run/run_metrics.cpp`). "
+        "Solver latency is simulated from the measured wall time of each solve, so solve times and rates "
+        "depend on this machine and its load; the thesis ran on the robot's 2nd-gen Core i7.",
+        "- *settled_s* / *touchdown_s* are derived from the per-tick trace by the harness: standing again = "
+        f"velocity error < {SETTLE['vel_err']} m/s, |vz| < {SETTLE['vz']} m/s, tilt < {SETTLE['tilt_deg']} deg "
+        f"and height within {SETTLE['dz']} m, held for {SETTLE['window_s']} s.",
+        f"- Recovery (`recovered`, `recovery_time_s`) is cheetah-run's: after the last disturbance, velocity "
+        "error < 0.25 m/s and tilt < 10 deg held for 1 s; 5 gait cycles of the recovery trot = 2.5 s.", "",
+        f"**{summary} of {total} rows.**", ""]
+    body = "\n\n".join(sections)
+    figs = ["## Plots", ""]
+    for fname, caption in made:
+        figs += [f"### {caption}", "", f"![{caption}]({rel}/{fname})", ""]
+    if missing:
+        figs += ["Not drawn:", ""] + [f"- {c}: {why}" for c, why in missing] + [""]
+    os.makedirs(os.path.dirname(os.path.abspath(out_md)), exist_ok=True)
+    with open(out_md, "w") as f:
+        f.write("\n".join(head) + "\n" + body + "\n\n" + "\n".join(figs))
+    return counts
+
+
+# ---------------------------------------------------------------------------------------------------- main
+def select(cfg, patterns):
+    if not patterns:
+        return list(cfg.experiments)
+    chosen = [e for e in cfg.experiments if any(fnmatch.fnmatchcase(e.name, p) for p in patterns)]
+    if not chosen:
+        raise ConfigError(f"--only: no experiment matches {' '.join(patterns)}")
+    return chosen
+
+
+def run_all(cfg, exps, binary, outdir, jobs, pass_lines=False):
+    """Runs exps, `jobs` at a time, printing progress; returns {name: record}."""
+    usage = cheetah_run_usage(binary)
+    plan_trace_for = {cfg.plots.get("footsteps", {}).get("experiment")} if "--plan-trace" in usage else set()
+    lock = threading.Lock()
+    done = [0]
+    records = {}
+
+    def one(e):
+        if e.requires and e.requires not in usage:
+            rec = {"name": e.name, "skipped": f"needs cheetah-run {e.requires}"}
+            with open(os.path.join(outdir, e.name + ".json"), "w") as f:
+                json.dump(rec, f)
+        else:
+            extra = []
+            if e.name in plan_trace_for:
+                extra = ["--plan-trace", os.path.join(outdir, e.name + ".plans.jsonl")]
+            rec = run_experiment(e, binary, outdir, extra)
+            if extra and os.path.exists(extra[1]):
+                rec["plan_trace"] = os.path.relpath(extra[1], ROOT)
+                with open(os.path.join(outdir, e.name + ".json"), "w") as f:
+                    json.dump(rec, f, indent=1)
+        status, reasons, _ = evaluate(e, rec)
+        with lock:
+            done[0] += 1
+            records[e.name] = rec
+            if pass_lines:
+                word = {"PASS": "PASS", "INFO": "PASS", "SKIP": "SKIP"}.get(status, "FAIL")
+                print(f"{word} {e.name}" + (f": {'; '.join(reasons)}" if reasons else ""), flush=True)
+            else:
+                wall = f" ({rec['wall_s']:.1f} s)" if "wall_s" in rec else ""
+                why = f"  {'; '.join(reasons)}" if reasons else ""
+                print(f"[{done[0]:2d}/{len(exps)}] {status:4s} {e.name}{wall}{why}", flush=True)
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        for fut in [pool.submit(one, e) for e in exps]:
+            fut.result()
+    return records
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.environ.get("CHEETAH_BUILD", "build"))
+    ap.add_argument("--config", default=DEFAULT_CONFIG)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", nargs="+", metavar="PATTERN", help="experiment names (shell patterns)")
+    ap.add_argument("--report-only", action="store_true", help="rebuild the report from the stored runs")
+    ap.add_argument("--no-report", action="store_true")
+    ap.add_argument("--pass-lines", action="store_true", help="print PASS/FAIL/SKIP NAME lines (for tests)")
+    ap.add_argument("--out", default=os.path.join("docs", "results.md"))
+    ap.add_argument("--plots", default=os.path.join("docs", "plots"))
+    ap.add_argument("--work", help="where runs are stored (default BUILD/experiments)")
+    ap.add_argument("--strict", action="store_true", help="exit 1 when a row FAILs")
+    ap.add_argument("--list", action="store_true")
+    a = ap.parse_args(argv)
+    build = a.build if os.path.isabs(a.build) else os.path.join(ROOT, a.build)
+    binary = os.path.join(build, "bin", "cheetah-run")
+    cfg_path = a.config if os.path.isabs(a.config) else os.path.join(ROOT, a.config)
+    try:
+        cfg = Config(os.path.relpath(cfg_path, ROOT) if cfg_path.startswith(ROOT) else cfg_path)
+        exps = select(cfg, a.only)
+    except ConfigError as e:
+        print(f"experiments.py: {e}", file=sys.stderr)
+        return 2
+    if a.list:
+        for e in exps:
+            print(f"{e.name:28s} {' '.join(e.args)}")
+        return 0
+    outdir = a.work or os.path.join(build, "experiments")
+    os.makedirs(outdir, exist_ok=True)
+    info = {"date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), "commit": git_describe(),
+            "binary": os.path.relpath(binary, ROOT), "jobs": a.jobs,
+            "load": " ".join(f"{x:.1f}" for x in os.getloadavg())}
+    if not a.report_only:
+        if not os.access(binary, os.X_OK):
+            print(f"experiments.py: {os.path.relpath(binary, ROOT)} is missing (make BUILD={a.build})",
+                  file=sys.stderr)
+            return 2
+        if not a.pass_lines:
+            print(f"running {len(exps)} experiments, {a.jobs} at a time ({os.path.relpath(outdir, ROOT)})",
+                  flush=True)
+        t0 = time.time()
+        fresh = run_all(cfg, exps, binary, outdir, a.jobs, a.pass_lines)
+        if not a.pass_lines:
+            print(f"done in {time.time() - t0:.0f} s", flush=True)
+    else:
+        fresh = {}
+    records = {e.name: fresh.get(e.name) or load_record(outdir, e.name) for e in cfg.experiments}
+    failed = any(evaluate(e, records.get(e.name))[0] == "FAIL" for e in exps)
+    if not a.no_report:
+        info_path = os.path.join(outdir, "run_info.json")
+        if a.report_only and os.path.exists(info_path):
+            with open(info_path) as f:
+                info = json.load(f)
+        elif not a.report_only:
+            with open(info_path, "w") as f:
+                json.dump(info, f)
+        counts = write_report(cfg, records, os.path.join(ROOT, a.out) if not os.path.isabs(a.out) else a.out,
+                              os.path.join(ROOT, a.plots) if not os.path.isabs(a.plots) else a.plots, info)
+        print(f"wrote {a.out}: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    return 1 if (a.strict and failed) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

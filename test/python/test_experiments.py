@@ -1,0 +1,324 @@
+"""scripts/experiments.py on canned data (no simulation): the experiment files load and cover the must-show
+list of issue 6, bad files are refused naming file and key, criteria, verdicts, metrics derived from a trace,
+the report and its plots, and the run plumbing against a stand-in cheetah-run."""
+import json
+import math
+import os
+import stat
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import experiments as ex  # noqa: E402
+
+TRACE_COLS = ["t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "yaw_rate", "vx_cmd", "vy_cmd",
+              "yaw_rate_cmd", "mode", "fallback", "solve_ms"] + [
+    f"{c}{i}" for i in range(4) for c in ("fx", "fy", "fz", "stance")]
+GOOD = {"fell": False, "time_to_fall_s": -1, "vx_rmse": 0.05, "vy_rmse": 0.02, "yaw_rate_rmse": 0.1,
+        "max_abs_roll_deg": 1.0, "max_abs_pitch_deg": 1.5, "mean_abs_roll_deg": 0.4, "mean_abs_pitch_deg": 0.5,
+        "recovered": True, "recovery_time_s": 0.8, "rpc_solves": 500, "rpc_rate_hz_median": 90.0,
+        "solve_ms_median": 9.0, "solve_ms_p99": 20.0, "fallback_fraction": 0.02, "est_pos_err_m": 0.03,
+        "est_vel_rmse": 0.02, "real_time_factor": 1.5, "distance_m": 4.0, "duration_s": 10.0}
+
+
+def write_trace(path, rows):
+    with open(path, "w") as f:
+        f.write(",".join(TRACE_COLS) + "\n")
+        for r in rows:
+            f.write(",".join(str(r.get(c, 0.0)) for c in TRACE_COLS) + "\n")
+
+
+def trot_rows(duration=6.0, dt=0.005, vx_cmd=0.0, yaw_rate_cmd=0.0):
+    rows = []
+    for k in range(int(duration / dt)):
+        t = k * dt
+        phase = (t % 0.5) < 0.25
+        r = {"t": t, "z": 0.29, "vx": vx_cmd, "vx_cmd": vx_cmd, "yaw_rate_cmd": yaw_rate_cmd,
+             "yaw_rate": yaw_rate_cmd, "roll": 0.01 * math.sin(20 * t), "pitch": 0.005, "mode": 3,
+             "solve_ms": 8.0 + 4 * math.sin(t) if k % 2 == 0 else 0.0}
+        for leg in range(4):
+            st = phase if leg in (0, 3) else not phase
+            r[f"stance{leg}"] = int(st)
+            r[f"fz{leg}"] = 45.0 if st else 0.0
+        rows.append(r)
+    return rows
+
+
+def drop_rows(t_touch=0.38, t_still=1.2, duration=4.0, dt=0.005):
+    rows = []
+    for k in range(int(duration / dt)):
+        t = k * dt
+        if t < t_touch:
+            vz, z = -9.81 * t, 1.0 - 0.5 * 9.81 * t * t
+        elif t < t_still:
+            vz, z = 0.4 * math.sin(30 * t), 0.27
+        else:
+            vz, z = 0.0, 0.29
+        rows.append({"t": t, "z": z, "vz": vz, "roll": 0.02 if t > t_still else 0.3})
+    return rows
+
+
+def cfg_file(tmp_path, text, name="e.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+# ----------------------------------------------------------------------------------------- the real files
+def test_experiment_set_covers_the_issue():
+    cfg = ex.Config(os.path.join(ROOT, ex.DEFAULT_CONFIG))
+    args = {e.name: " ".join(e.args) for e in cfg.experiments}
+    gaits = {e.args[e.args.index("--gait") + 1] for e in cfg.experiments if e.group == "gaits"}
+    assert gaits == {"stand", "amble", "walking_trot", "trot", "running_trot", "pace", "bound", "rotary_gallop",
+                     "pronk"}
+    rates = {e.rate_hz for e in cfg.experiments if e.group == "rate"}
+    assert {10, 20, 40, 80, "free"} <= rates
+    joined = "\n".join(args.values())
+    for needle in ("--timeline 0:0.5", "1.4:0:0", ":0:0:2,", "--vy 1.0", "13.5", "--drop 0.71",
+                   "rough_6cm", "slippery_ramp_drop", "--terrain compliant", "--terrain shaking",
+                   "--model-scale 2.0", "--model-scale 0.1", "--robot cheetah3 --gait stand",
+                   "--robot cheetah3 --gait trot --vx 1.0"):
+        assert needle in joined, needle
+    for e in cfg.experiments:  # every scenario file exists and every gait row runs 10 s
+        if "--scenario" in e.args:
+            assert os.path.exists(os.path.join(ROOT, e.args[e.args.index("--scenario") + 1])), e.name
+        if e.group == "gaits":
+            assert e.args[e.args.index("--duration") + 1] == "10"
+            assert ("--vx 0.5" in args[e.name]) != (e.name == "gait_stand")
+    turn = cfg.get("turn_2rad")
+    assert {c.text for c in turn.criteria} >= {"mean_abs_roll_deg < 1", "mean_abs_pitch_deg < 1"}
+    assert {"max_abs_roll_deg <= 5", "max_abs_pitch_deg <= 5"} <= {c.text for c in cfg.get("velocity_steps").criteria}
+    assert "recovery_time_s <= 2.5" in {c.text for c in cfg.get("push_13.5_hip_lateral").criteria}
+    assert "settled_s <= 2.0" in {c.text for c in cfg.get("drop_1m").criteria}
+    tests = ex.Config(os.path.join(ROOT, "config", "experiments", "closed_loop.yaml"))
+    assert len(tests.experiments) >= 5
+
+
+@pytest.mark.parametrize("text, key", [
+    ("experiments: [{name: a, args: --gait stand, colour: red}]", "experiments[0].colour"),
+    ("experiments: [{name: a, pass: ['speed > 1']}]", "experiments[0].pass[0]"),
+    ("experiments: [{name: a, pass: [\"__import__('os')\"]}]", "experiments[0].pass[0]"),
+    ("experiments: [{name: a, pass: ['fell.real']}]", "experiments[0].pass[0]"),
+    ("experiments: [{name: a, pass: ['not fell ==']}]", "experiments[0].pass[0]"),
+    ("experiments: [{name: a}, {name: a}]", "experiments[1].name"),
+    ("experiments: [{name: a, args: --json}]", "experiments[0].args"),
+    ("experiments: [{name: a, show: [speed]}]", "experiments[0].show[0]"),
+    ("experiments: [{name: a, pass: not-a-list}]", "experiments[0].pass"),
+    ("groups: {g: G}\nexperiments: [{name: a, group: h}]", "experiments[0].group"),
+    ("experiments: [{name: a}]\nplots: {grf: {experiment: b}}", "plots.grf.experiment"),
+    ("experiments: [{name: a}]\nplots: {gfr: {}}", "plots.gfr"),
+    ("experiment: []", "experiment"),
+    ("experiments: []", "experiments"),
+])
+def test_bad_files_name_file_and_key(tmp_path, text, key):
+    path = cfg_file(tmp_path, text)
+    with pytest.raises(ex.ConfigError) as e:
+        ex.Config(path)
+    assert str(e.value).startswith(f"{path}: key '{key}'"), str(e.value)
+
+
+def test_missing_or_broken_file(tmp_path):
+    with pytest.raises(ex.ConfigError, match="cannot read"):
+        ex.Config(str(tmp_path / "nope.yaml"))
+    with pytest.raises(ex.ConfigError, match="not valid YAML"):
+        ex.Config(cfg_file(tmp_path, "experiments: [a, {"))
+    assert ex.main(["--config", str(tmp_path / "nope.yaml"), "--list"]) == 2
+
+
+# ---------------------------------------------------------------------------------------------- criteria
+def test_criteria():
+    m = dict(GOOD, fell=True, time_to_fall_s=3.5)
+    assert ex.Criterion("not fell", "k").evaluate(GOOD) == (True, "")
+    ok, why = ex.Criterion("not fell", "k").evaluate(m)
+    assert not ok and "fell at 3.50 s" in why
+    assert ex.Criterion("max(max_abs_roll_deg, max_abs_pitch_deg) <= 1.5", "k").evaluate(GOOD)[0]
+    assert not ex.Criterion("max(max_abs_roll_deg, max_abs_pitch_deg) < 1.5", "k").evaluate(GOOD)[0]
+    assert ex.Criterion("est_pos_err_m <= 0.05 * distance_m", "k").evaluate(GOOD)[0]
+    assert not ex.Criterion("est_pos_err_m <= 0.005 * distance_m", "k").evaluate(GOOD)[0]
+    assert ex.Criterion("recovered and recovery_time_s <= 2.5", "k").evaluate(GOOD)[0]
+    assert ex.Criterion("0 < abs(-vx_rmse) / 2 < 0.03 or fell", "k").evaluate(GOOD)[0]
+    ok, why = ex.Criterion("settled_s <= 2", "k").evaluate(dict(GOOD, settled_s=None))
+    assert not ok and "settled_s not measured" in why
+    ok, why = ex.Criterion("vx_rmse <= 0.01", "k").evaluate(GOOD)
+    assert "vx_rmse = 0.050 m/s" in why
+
+
+# ---------------------------------------------------------------------------------------------- verdicts
+def test_verdicts(tmp_path):
+    cfg = ex.Config(cfg_file(tmp_path, """
+experiments:
+  - {name: a, pass: ["not fell", "vx_rmse <= 0.1"]}
+  - {name: b, pass: []}
+  - {name: c, pass: ["settled_s <= 2"]}
+"""))
+    a, b, c = cfg.experiments
+    assert ex.evaluate(a, {"rc": 0, "metrics": GOOD})[0] == "PASS"
+    status, why, m = ex.evaluate(a, {"rc": 3, "metrics": dict(GOOD, fell=True, time_to_fall_s=2.0)})
+    assert status == "FAIL" and why == ["not fell (fell at 2.00 s)"]
+    # A run that could not be carried out fails even though its (empty) metrics say "not fallen".
+    status, why, _ = ex.evaluate(a, {"rc": 1, "metrics": dict(GOOD), "stderr": ["cheetah-run: no such robot"]})
+    assert status == "FAIL" and "run error: cheetah-run: no such robot" in why[0]
+    assert ex.evaluate(a, {"rc": -1, "metrics": None, "stderr": ["timed out"]})[0] == "FAIL"
+    assert ex.evaluate(b, {"rc": 3, "metrics": dict(GOOD, fell=True)})[0] == "INFO"
+    assert ex.evaluate(a, {"name": "a", "skipped": "needs cheetah-run --x"})[:2] == ("SKIP", ["needs cheetah-run --x"])
+    assert ex.evaluate(a, None)[0] == "NOT RUN"
+    trace = tmp_path / "c.csv"
+    write_trace(trace, drop_rows())
+    assert ex.evaluate(c, {"rc": 0, "metrics": GOOD, "trace": str(trace)})[0] == "PASS"
+    write_trace(trace, drop_rows(t_still=3.5))
+    assert ex.evaluate(c, {"rc": 0, "metrics": GOOD, "trace": str(trace)})[0] == "FAIL"
+
+
+def test_json_line_parsing():
+    assert ex.parse_json_line('warming up\n{"fell": false, "vx_rmse": 0.1}\n')["vx_rmse"] == 0.1
+    assert ex.parse_json_line("no json here\n") is None
+    assert ex.parse_json_line('{"fell": tru\n') is None
+
+
+def test_derived_metrics_of_a_drop(tmp_path):
+    path = tmp_path / "d.csv"
+    write_trace(path, drop_rows(t_touch=0.38, t_still=1.2))
+    d = ex.derive_metrics(ex.read_trace(str(path)))
+    assert d["touchdown_s"] == pytest.approx(0.38, abs=0.01)
+    assert d["settled_s"] == pytest.approx(1.2, abs=0.01)
+    # Still in the air at rest is not "standing again": the height must hold for the whole window.
+    write_trace(path, [r for r in drop_rows(t_touch=0.38, t_still=3.5) if r["t"] < 4.0])
+    assert ex.derive_metrics(ex.read_trace(str(path)))["settled_s"] is None
+    assert ex.derive_metrics(None) == {"settled_s": None, "touchdown_s": None}
+    assert ex.read_trace(str(tmp_path / "absent.csv")) is None
+
+
+# ------------------------------------------------------------------------------------------------ report
+def canned_set(tmp_path, with_plans=False):
+    cfg_path = cfg_file(tmp_path, """
+groups: {basic: Basic, rate: Rates}
+experiments:
+  - {name: trot, group: basic, args: --gait trot --duration 6, pass: ["not fell"], show: [vx_rmse],
+     thesis: "GRFs Fig. 5-8"}
+  - {name: turn, group: basic, args: --gait trot --duration 6, pass: ["mean_abs_roll_deg < 0.1"],
+     show: [mean_abs_roll_deg], thesis: "0.47 deg"}
+  - {name: r10, group: rate, args: --rpc-rate-hz 10 --duration 10, pass: [], show: [fell], rate_hz: 10,
+     thesis: "unstable"}
+  - {name: rfree, group: rate, args: --duration 10, pass: ["not fell"], show: [rpc_rate_hz_median],
+     rate_hz: free}
+  - {name: never, group: basic, pass: ["not fell"]}
+plots:
+  grf: {experiment: trot, from_s: 2.0, cycles: 3, period_s: 0.5}
+  footsteps: {experiment: trot, at_vx: 0.0}
+  velocity: {experiment: trot}
+  turn_rate: {experiment: turn}
+  solve_time: {standing: trot, trotting: turn}
+  solve_rate: {group: rate}
+""")
+    work = tmp_path / "work"
+    work.mkdir()
+    for name, metrics, rows in (("trot", GOOD, trot_rows()), ("turn", GOOD, trot_rows(yaw_rate_cmd=2.0)),
+                                ("r10", dict(GOOD, fell=True, time_to_fall_s=2.6), None),
+                                ("rfree", GOOD, None)):
+        rec = {"name": name, "rc": 3 if metrics["fell"] else 0, "metrics": metrics, "stderr": []}
+        if rows:
+            write_trace(work / f"{name}.csv", rows)
+            rec["trace"] = str(work / f"{name}.csv")
+        if with_plans and name == "trot":
+            with open(work / "trot.plans.jsonl", "w") as f:
+                for k, t in enumerate((2.0, 2.1, 2.3)):
+                    st = [1, 0, 0, 1] if k < 2 else [0, 1, 1, 0]
+                    f.write(json.dumps({
+                        "t": t, "feet_W": [[0.2, -0.1, 0], [0.2, 0.1, 0], [-0.2, -0.1, 0], [-0.2, 0.1, 0]],
+                        "stance": st, "com_W": [[0.01 * j, 0, 0.29] for j in range(4)],
+                        "segments": [{"dt": 0.05, "contact": [1, 1, 1, 1],
+                                      "r_W": [[0.2 + 0.02 * j, -0.1, 0], [0.2, 0.1, 0], [-0.2, -0.1, 0],
+                                              [-0.2, 0.1, 0]]} for j in range(3)]}) + "\n")
+            rec["plan_trace"] = str(work / "trot.plans.jsonl")
+        (work / f"{name}.json").write_text(json.dumps(rec))
+    return cfg_path, work
+
+
+def test_report_from_canned_runs(tmp_path):
+    cfg_path, work = canned_set(tmp_path, with_plans=True)
+    out, plots = tmp_path / "docs" / "results.md", tmp_path / "docs" / "plots"
+    rc = ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--out", str(out),
+                  "--plots", str(plots)])
+    assert rc == 0
+    md = out.read_text()
+    assert "**2 PASS, 1 FAIL, 1 INFO, 1 NOT RUN of 5 rows.**" in md
+    assert "## Basic" in md and "## Rates" in md
+    row = next(line for line in md.splitlines() if line.startswith("| turn "))
+    assert "0.47 deg" in row and "**FAIL**" in row and "mean roll 0.40 deg" in row and "90 Hz, 2% heuristics" in row
+    assert "fell at 2.60 s" in next(line for line in md.splitlines() if line.startswith("| r10 "))
+    for png in ("grf_trot.png", "footsteps.png", "velocity_tracking.png", "turn_rate_tracking.png",
+                "solve_time.png", "solve_rate_stability.png"):
+        data = (plots / png).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n", png
+        assert f"](plots/{png})" in md
+    assert "Not drawn" not in md
+    assert ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--strict", "--out", str(out),
+                    "--plots", str(plots), "--only", "turn", "--no-report"]) == 1
+
+
+def test_missing_plot_data_is_named(tmp_path):
+    cfg = ex.Config(cfg_file(tmp_path, """
+experiments: [{name: a}]
+plots: {footsteps: {experiment: a}, grf: {experiment: a}}
+"""))
+    made, missing = ex.make_plots(cfg, {"a": {"rc": 0, "metrics": GOOD}}, str(tmp_path / "p"))
+    assert made == []
+    assert dict(missing) == {
+        "Predicted footsteps and CoM (Fig. 5-9)": "needs `cheetah-run --plan-trace FILE` (predicted CoM and "
+                                                  "footsteps of every plan); not available in this cheetah-run",
+        "Ground reaction forces over three trot cycles (Fig. 5-8)": "trace lacks data (no trace of a)"}
+
+
+# -------------------------------------------------------------------------------------------------- runs
+STANDIN = r"""#!/usr/bin/env python3
+import sys
+a = sys.argv[1:]
+if "--help" in a:
+    sys.stderr.write("usage: cheetah-run [--gait NAME] [--json] [--trace FILE.csv]\n")
+    sys.exit(2)
+if "--robot" in a:
+    sys.stderr.write("cheetah-run: config/controller/x.yaml: cannot open controller file\n")
+    print('{"fell": false}')
+    sys.exit(1)
+with open(a[a.index("--trace") + 1], "w") as f:
+    f.write("t,z\n0,0.29\n")
+fell = "--vx" in a
+print("starting")
+print('{"fell": %s, "time_to_fall_s": %s, "vx_rmse": 0.05, "distance_m": 0.01, "rpc_solves": 10}'
+      % ("true" if fell else "false", "2.5" if fell else "-1"))
+sys.exit(3 if fell else 0)
+"""
+
+
+def test_runs_against_a_standin(tmp_path, capsys):
+    build = tmp_path / "build"
+    (build / "bin").mkdir(parents=True)
+    binary = build / "bin" / "cheetah-run"
+    binary.write_text(STANDIN)
+    binary.chmod(binary.stat().st_mode | stat.S_IXUSR)
+    cfg_path = cfg_file(tmp_path, """
+experiments:
+  - {name: stands, args: --gait stand --duration 1, pass: ["not fell", "distance_m <= 0.05"]}
+  - {name: falls, args: --gait trot --vx 0.5 --duration 1, pass: ["not fell"]}
+  - {name: broken, args: --robot x --duration 1, pass: ["not fell"]}
+  - {name: later, args: --gait-at 1:pace, requires: --gait-at, pass: ["not fell"]}
+""")
+    work = tmp_path / "work"
+    rc = ex.main(["--build", str(build), "--config", cfg_path, "--work", str(work), "--pass-lines", "--no-report"])
+    assert rc == 0
+    lines = sorted(capsys.readouterr().out.splitlines())
+    assert lines == ["FAIL broken: run error: cheetah-run: config/controller/x.yaml: cannot open controller file",
+                     "FAIL falls: not fell (fell at 2.50 s)", "PASS stands",
+                     "SKIP later: needs cheetah-run --gait-at"]
+    rec = json.loads((work / "stands.json").read_text())
+    assert rec["cmd"][1:] == ["--gait", "stand", "--duration", "1", "--json", "--trace", str(work / "stands.csv")]
+    assert rec["trace"] and rec["rc"] == 0
+    # The stored runs rebuild the report; a missing binary is one clear error.
+    out = tmp_path / "r.md"
+    assert ex.main(["--build", str(build), "--config", cfg_path, "--work", str(work), "--report-only",
+                    "--out", str(out), "--plots", str(tmp_path / "p")]) == 0
+    assert "1 PASS, 2 FAIL, 1 SKIP of 4 rows" in out.read_text()
+    assert ex.main(["--build", str(tmp_path / "none"), "--config", cfg_path, "--work", str(work)]) == 2
+    assert "cheetah-run is missing" in capsys.readouterr().err

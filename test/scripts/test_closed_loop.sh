@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Short closed-loop runs of the whole stack through cheetah-run (controller, simulator, leg boards, simulated
+# solver latency), judged on simulator truth: stands, trots in place, trots 0.5 m/s within a tracking error
+# bound, recovers from a 13.5 N s push, switches gait.  The runs and their criteria are in
+# config/experiments/closed_loop.yaml; scripts/experiments.py runs them two at a time and prints the lines.
+set -u
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+cd "$ROOT"
+BUILD_DIR="${CHEETAH_BUILD:-$ROOT/${BUILD:-build}}"
+if [[ ! -x "$BUILD_DIR/bin/cheetah-run" ]]; then
+    echo "SKIP closed_loop: needs $BUILD_DIR/bin/cheetah-run (make)"
+    exit 0
+fi
+WORK="$(mktemp -d)"
+trap 'rm -rf "$WORK"' EXIT
+python3 scripts/experiments.py --build "$BUILD_DIR" --config config/experiments/closed_loop.yaml \
+    --work "$WORK" --jobs 2 --pass-lines --no-report
