@@ -129,6 +129,11 @@ bench: all
 demo: all
 	@bash scripts/run_sim.sh --script config/operator/demo.yaml --summary
 
+# The thesis experiments through cheetah-run, two at a time -> docs/results.md, docs/plots/ (EXPERIMENTS_ARGS:
+# e.g. --only 'push_*', --report-only, --jobs 1; see scripts/experiments.py).
+experiments: $(BUILD)/bin/cheetah-run
+	@python3 scripts/experiments.py --build $(BUILD) $(EXPERIMENTS_ARGS)
+
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/cheetahrpc
 	install -m 0755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/
