@@ -7,7 +7,9 @@
 #   --script FILE        operator script (YAML timeline); the run ends when the script does
 #   --keyboard           drive from this terminal (the operator runs in the foreground; q quits)
 #   --duration S         stop after S seconds of wall time (needed without --script/--keyboard)
-#   --lockstep           the simulator waits for the leg boards every step; the script follows sim time
+#   --lockstep           the simulator waits for the leg boards every step, the boards wait for the
+#                        controller's commands, the controller ticks on the simulator clock; the script
+#                        follows sim time
 #   --log                record every channel with lcm-logger into the run folder (run.lcmlog)
 #   --lcm-url URL        default udpm://239.255.76.67:7667?ttl=0 (this host only)
 #   --can MODE           the CAN transport between the controller and the leg boards: fallback (default:
@@ -15,6 +17,10 @@
 #                        see docs/vcan.md), or a first-bus address such as socketcan:can0 or udp:can4@17610
 #                        (legs FR, FL, BR, BL take it and the next three numbers)
 #   --legboards N        1: one `cheetah-legboard --leg all` (default); 4: one process per leg
+#   --no-rt              do not start the simulator and the leg boards with SCHED_FIFO (by default they
+#                        get priority 60 and 65 through chrt when the system permits it, below the
+#                        controller's loop at 80 and its solver at 70; without permission they run at
+#                        normal priority and a note says so)
 #   --json               print one JSON object (the summary) on stdout, messages on stderr
 #   --summary            print the human-readable summary (the default without --json)
 #   --run-dir DIR        where logs go (default runs/<timestamp>)
@@ -41,6 +47,7 @@ LOG=0
 CAN="fallback"
 LEGBOARDS=1
 JSON=0
+RT=1
 RUN_DIR=""
 READY_TIMEOUT=30
 STOP_TIMEOUT="${RUN_SIM_STOP_TIMEOUT:-5}"   # seconds a process gets between SIGTERM and SIGKILL
@@ -65,6 +72,7 @@ while [[ $# -gt 0 ]]; do
         --can) need_value "$@"; CAN="$2"; shift 2 ;;
         --legboards) need_value "$@"; LEGBOARDS="$2"; shift 2 ;;
         --json) JSON=1; shift ;;
+        --no-rt) RT=0; shift ;;
         --summary) shift ;;
         --run-dir) need_value "$@"; RUN_DIR="$2"; shift 2 ;;
         --build) need_value "$@"; BUILD_DIR="$2"; shift 2 ;;
@@ -217,21 +225,31 @@ fi
 
 LOCKSTEP_ARG=()
 [[ $LOCKSTEP -eq 1 ]] && LOCKSTEP_ARG=(--lockstep)
+# Real-time priority for the simulator and the boards: on a loaded machine a 1 kHz loop at normal priority
+# falls behind (the controller asks for SCHED_FIFO itself).
+SIM_RT=() BOARD_RT=()
+if [[ $RT -eq 1 ]]; then
+    if command -v chrt >/dev/null && chrt -f 60 true 2>/dev/null; then
+        SIM_RT=(chrt -f 60) BOARD_RT=(chrt -f 65)
+    else
+        say "note: SCHED_FIFO not permitted here (needs root, CAP_SYS_NICE or an rtprio limit); the simulator and leg boards run at normal priority"
+    fi
+fi
 # shellcheck disable=SC2086  # the *_ARGS strings are word-split on purpose
-start cheetah-sim "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
+start cheetah-sim "${SIM_RT[@]}" "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
 wait_ready cheetah-sim
 if [[ "$LEGBOARDS" == "1" ]]; then
-    start cheetah-legboard "$LEGBOARD" --leg all --can "$CAN_ADDR" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+    start cheetah-legboard "${BOARD_RT[@]}" "$LEGBOARD" --leg all --can "$CAN_ADDR" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
     wait_ready cheetah-legboard
 else
     i=0
     for leg in FR FL BR BL; do
-        start "cheetah-legboard-$leg" "$LEGBOARD" --leg "$leg" --can "$(leg_can_addr $i)" --lcm-url "$LCM_URL" $LEGBOARD_ARGS
+        start "cheetah-legboard-$leg" "${BOARD_RT[@]}" "$LEGBOARD" --leg "$leg" --can "$(leg_can_addr $i)" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
         i=$((i + 1))
     done
     for leg in FR FL BR BL; do wait_ready "cheetah-legboard-$leg"; done
 fi
-start cheetah-ctrl "$CTRL" --can "$CAN_ADDR" --lcm-url "$LCM_URL" $CTRL_ARGS
+start cheetah-ctrl "$CTRL" --can "$CAN_ADDR" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $CTRL_ARGS
 wait_ready cheetah-ctrl
 
 T_START=$(date +%s.%N)

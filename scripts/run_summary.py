@@ -7,7 +7,9 @@
 
 Metrics (keys of the JSON):
   fell                 trunk tilt above --max-tilt (rad), or the CoM below --fall-height after it had been
-                       above --stand-height (so starting on the ground is not a fall); null without SIM_TRUTH
+                       above --stand-height while CONTROLLER_STATUS said stand or locomotion (so starting on
+                       the ground, or sinking before the controller runs, is not a fall); null without
+                       SIM_TRUTH
   distance_m           horizontal path length of the CoM; displacement_m: start to end, straight
   vx_rmse              RMS of (forward body velocity - commanded vx) over samples in locomotion mode, each
                        truth sample paired with the last operator command received before it;
@@ -31,6 +33,7 @@ import cheetah_lcm  # noqa: E402
 
 SUMMARY_CHANNELS = ("SIM_TRUTH", "OPERATOR_CMD", "CONTROLLER_STATUS", "RPC_PLAN")
 MODE_LOCOMOTION = 3
+BALANCING_MODES = (2, 3)  # operator_command_t MODE_STAND, MODE_LOCOMOTION
 
 
 def yaw_of(q):
@@ -96,7 +99,9 @@ class RunCollector:
             self.path += math.hypot(p[0] - self.last_p[0], p[1] - self.last_p[1])
         self.last_p, self.truth_t1 = p, m.utime
         self.rtf.append(m.real_time_factor)
-        if p[2] >= self.stand_height:
+        # "Up" counts once the controller stands the robot: a robot that sinks while nobody controls it yet
+        # (the simulator starts before the controller) has not fallen.
+        if p[2] >= self.stand_height and self.status is not None and self.status.mode in BALANCING_MODES:
             self.was_up = True
         tilt = tilt_of(q)
         if not self.fell and tilt > self.max_tilt:

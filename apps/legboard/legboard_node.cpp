@@ -57,6 +57,11 @@ struct Board {
   double last_sim_wall_s = -1.0;   // wall time of the last simulator message
   int64_t last_sim_utime = -1;
   double last_tick_wall_s = 0.0;
+  // lockstep: the step waiting for the controller's commands
+  bool pending = false;
+  double pending_since_s = 0.0, pending_dt = 0.0, last_frames_wall_s = -1.0;
+  int64_t pending_utime = 0, pending_step = 0;
+  uint64_t frames_at_answer = 0, frames_seen = 0;
 };
 
 struct Node::Impl {
@@ -89,12 +94,45 @@ struct Node::Impl {
     b.last_sim_utime = m.utime;
     b.last_sim_wall_s = now_s();
     b.last_tick_wall_s = b.last_sim_wall_s;
+    if (opt.lockstep_wait_s > 0.0) {
+      b.pending = true;
+      b.pending_since_s = b.last_sim_wall_s;
+      b.pending_dt = dt;
+      b.pending_utime = m.utime;
+      b.pending_step = m.step;
+      try_answer(b, b.last_sim_wall_s);
+      return;
+    }
     step(b, dt);
+    answer(b, m.utime, m.step);
+  }
+
+  void answer(Board& b, int64_t utime, int64_t step_no) {
     cheetah::motor_torque_t out{};
-    out.utime = m.utime;
-    out.step = m.step;
+    out.utime = utime;
+    out.step = step_no;
     legboard_joint_torque(b.board, out.tau);
     lcm->publish("LEG_TORQUE_" + std::string(hw::leg_name(b.leg)), &out);
+  }
+
+  // Lockstep: answers the pending step once three frames came since the last answer, after the wait, or at
+  // once when no controller has been heard for 0.5 s.
+  void try_answer(Board& b, double now) {
+    if (!b.pending) return;
+    legboard_status s;
+    legboard_get_status(b.board, &s);
+    if (s.frames_rx != b.frames_seen) {
+      b.frames_seen = s.frames_rx;
+      b.last_frames_wall_s = now;
+    }
+    const bool commanded = s.frames_rx >= b.frames_at_answer + 3;
+    const bool controller_gone = b.last_frames_wall_s < 0 || now - b.last_frames_wall_s > 0.5;
+    if (!commanded && !controller_gone && now - b.pending_since_s < opt.lockstep_wait_s) return;
+    b.pending = false;
+    step(b, b.pending_dt);
+    legboard_get_status(b.board, &s);
+    b.frames_at_answer = b.frames_seen = s.frames_rx;
+    answer(b, b.pending_utime, b.pending_step);
   }
 
   bool bus_failed = false;
@@ -205,6 +243,8 @@ int Node::run(int stop_fd) {
       if (b.last_sim_wall_s < 0 || now - b.last_sim_wall_s > I.opt.sim_silence_s)
         next_tick = std::min(next_tick, b.last_tick_wall_s + I.opt.free_run_dt_s);
     if (I.lcm) next_tick = std::min(next_tick, next_status);
+    for (const Board& b : I.boards)
+      if (b.pending) next_tick = std::min(next_tick, b.pending_since_s + I.opt.lockstep_wait_s);
     const int wait_ms = std::max(0, static_cast<int>(std::ceil((next_tick - now) * 1000.0)));
     const int pr = poll(fds.data(), fds.size(), wait_ms);
     if (pr < 0 && errno != EINTR) {
@@ -226,6 +266,7 @@ int Node::run(int stop_fd) {
       } else if (fds[first_bus + k].revents & (POLLIN | POLLERR)) {
         if (legboard_poll(b.board) < 0) I.report_bus_error(b);
       }
+      I.try_answer(b, now);
     }
     if (I.lcm && now >= next_status) {
       for (const Board& b : I.boards) I.publish_status(b);

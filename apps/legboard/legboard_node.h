@@ -1,7 +1,8 @@
 // The leg-board process: one or four boards, each on its own CAN bus, fed shaft state by the simulator
 // over LCM (SIM_LEG_<leg>, cheetah::motor_state_t) and answering every physics step with its joint
 // torques (LEG_TORQUE_<leg>, cheetah::motor_torque_t, same step number), plus diagnostics at 10 Hz
-// (LEGBOARD_STATUS_<leg>).  Without simulator messages the boards keep ticking at 1 kHz on the wall clock,
+// (LEGBOARD_STATUS_<leg>).  With lockstep_wait_s the answer waits for the controller's commands, so a
+// lockstep simulator advances with the controller in the loop.  Without simulator messages the boards keep ticking at 1 kHz on the wall clock,
 // with the last shaft state (still shafts), so a bus can be tested on its own.
 #pragma once
 
@@ -23,6 +24,9 @@ struct NodeOptions {
   double free_run_dt_s = 0.001;        // tick without a simulator
   double sim_silence_s = 0.05;         // simulator considered gone after this
   double status_period_s = 0.1;
+  // Lockstep (> 0): a simulator step is answered only once the controller's command frames for it (three
+  // since the previous answer) have arrived, or after this long; without frames for 0.5 s it answers at once.
+  double lockstep_wait_s = 0.0;
 };
 
 // Buses of `--leg all` from one address: a trailing number N gives N..N+3 (can0 -> can0..can3); a

@@ -1,6 +1,6 @@
 // cheetah-legboard: firmware-like leg boards on CAN, fed by the simulator over LCM.
 //   cheetah-legboard --leg FR|FL|BR|BL|all --can socketcan:can0|udp:<bus> [--robot FILE] [--lcm-url URL|none]
-//                    [--firmware v1|v2] [--reply-dlc 6|7]
+//                    [--firmware v1|v2] [--reply-dlc 6|7] [--lockstep [--lockstep-wait-ms N]]
 #include <cstdio>
 #include <string>
 
@@ -36,6 +36,10 @@ cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
     if (mc_firmware_parse(fw->c_str(), &o.actuators.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
   }
   o.actuators.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
+  // --lockstep: answer each simulator step after the controller's commands for it (see legboard_node.h).
+  const bool lockstep = args.flag("--lockstep");
+  const double wait_ms = args.number("--lockstep-wait-ms", 50.0, 1.0, 10000.0);
+  if (lockstep) o.lockstep_wait_s = wait_ms * 1e-3;
   const auto url = args.value("--lcm-url");
   if (url && *url == "none") {
     o.lcm_url.clear();

@@ -1,0 +1,55 @@
+// The cheetah-ctrl process: the locomotion controller between LCM (IMU, operator command in; state
+// estimate, contact estimate, RPC plan and controller status out) and the four legs on CAN.
+//  - real time (default): a PeriodicLoop at rate_hz on the monotonic clock (clock_nanosleep to absolute
+//    deadlines), SCHED_FIFO asked for the loop thread, the controller's clock is the wall clock;
+//  - lockstep: one tick per simulator IMU sample, the controller's clock is the IMU's utime (the simulator
+//    clock), RPC plans are released after their measured latency on that clock (SimClockRpcScheduler).
+// Channels: SIM_IMU (imu_t), OPERATOR_CMD (operator_command_t) in, both validated and bad ones counted;
+// STATE_ESTIMATE and CONTACT_ESTIMATE at estimate_rate_hz of controller time, RPC_PLAN per new plan,
+// CONTROLLER_STATUS at status_rate_hz of wall time.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/controller/control_core.h"
+#include "apps/hw_bridge/actuator_config.h"
+
+namespace cheetah::ctrl_app {
+
+struct NodeOptions {
+  std::string robot_file = "config/robots/mini_cheetah.yaml";
+  std::string controller_file;           // empty: config/controller/<robot name>.yaml
+  std::vector<std::string> can;          // four bus addresses, FR FL BR BL
+  std::string lcm_url;
+  bool lockstep = false;
+  double rate_hz = 1000.0;
+  double estimate_rate_hz = 250.0;
+  double status_rate_hz = 10.0;
+  int rt_priority = 80;                  // 0: do not ask for SCHED_FIFO
+  int solver_priority = 70;              // SCHED_FIFO of the RPC solver thread (0: normal; needs rt_priority)
+  double duration_s = 0.0;               // > 0: stop after this much controller time (tests)
+  CoreOptions core;
+  hw::ActuatorOptions actuators;
+  can_mem_hub* mem_hub = nullptr;        // for mem: CAN addresses (tests)
+};
+
+class ControllerNode {
+ public:
+  explicit ControllerNode(const NodeOptions& opt);  // throws std::runtime_error with one line
+  ~ControllerNode();
+  ControllerNode(const ControllerNode&) = delete;
+  ControllerNode& operator=(const ControllerNode&) = delete;
+
+  // What runs, after "READY ".
+  std::string describe() const;
+  // Runs until stop_fd is readable (or the duration).  Returns 0, or 1 on a fatal error (one line on stderr).
+  int run(int stop_fd);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cheetah::ctrl_app

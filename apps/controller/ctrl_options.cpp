@@ -1,0 +1,60 @@
+// Command line of cheetah-ctrl (see ctrl_options.h).
+#include "apps/controller/ctrl_options.h"
+
+#include "apps/common/cli_args.h"
+#include "apps/controller/can_legs.h"
+
+namespace cheetah::ctrl_app {
+
+const char* const kCtrlUsage =
+    "usage: cheetah-ctrl [--can ADDR] [options]\n"
+    "  --can ADDR             first leg bus: udp:can0 (default; legs FR FL BR BL on can0..can3, the UDP\n"
+    "                         fallback bus), socketcan:can0 or socketcan:vcan0, udp:bus4@17610, or four\n"
+    "                         addresses separated by commas\n"
+    "  --lcm-url URL          default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --lockstep             one tick per SIM_IMU sample on the simulator clock (with cheetah-sim --lockstep)\n"
+    "  --robot FILE           default config/robots/mini_cheetah.yaml\n"
+    "  --controller FILE      default config/controller/<robot>.yaml\n"
+    "  --rate-hz F            control loop rate (default 1000)\n"
+    "  --rt-priority N        SCHED_FIFO priority asked for the loop (default 80; 0: do not ask)\n"
+    "  --solver-priority N    SCHED_FIFO priority of the RPC solver thread (default 70, below the loop's;\n"
+    "                         0: normal priority)\n"
+    "  --estimate-rate-hz F   STATE_ESTIMATE / CONTACT_ESTIMATE rate (default 250)\n"
+    "  --status-rate-hz F     CONTROLLER_STATUS rate (default 10)\n"
+    "  --heartbeat-timeout-s S  operator silence before stop-and-stand (default 0.5)\n"
+    "  --leg-silent-ms N      a leg without replies this long -> damping (default 20, at most 50)\n"
+    "  --imu-timeout-ms N     no IMU sample this long -> damping (default 50)\n"
+    "  --firmware v1|v2       motor-controller ranges (default v2)\n"
+    "  --duration S           stop after S s of controller time\n"
+    "Prints READY when running; SIGINT/SIGTERM stop it (damping, then motor mode off).\n";
+
+NodeOptions parse_ctrl_options(int argc, const char* const* argv) {
+  apps::CliArgs args(argc, argv);
+  NodeOptions o;
+  const std::string can = args.value("--can").value_or("udp:can0");
+  try {
+    o.can = leg_bus_addresses(can);
+  } catch (const std::exception& e) {
+    throw apps::CliError(e.what());
+  }
+  o.lcm_url = args.lcm_url();
+  o.lockstep = args.flag("--lockstep");
+  o.robot_file = args.value("--robot").value_or(o.robot_file);
+  o.controller_file = args.value("--controller").value_or("");
+  o.rate_hz = args.number("--rate-hz", 1000.0, 50.0, 10000.0);
+  o.rt_priority = static_cast<int>(args.integer("--rt-priority", 80, 0, 99));
+  o.solver_priority = static_cast<int>(args.integer("--solver-priority", 70, 0, 99));
+  o.estimate_rate_hz = args.number("--estimate-rate-hz", 250.0, 1.0, 10000.0);
+  o.status_rate_hz = args.number("--status-rate-hz", 10.0, 0.5, 1000.0);
+  o.core.heartbeat_timeout_s = args.number("--heartbeat-timeout-s", 0.5, 0.05, 60.0);
+  o.core.leg_silent_s = args.number("--leg-silent-ms", 20.0, 2.0, 50.0) * 1e-3;
+  o.core.imu_timeout_s = args.number("--imu-timeout-ms", 50.0, 2.0, 10000.0) * 1e-3;
+  if (const auto fw = args.value("--firmware")) {
+    if (mc_firmware_parse(fw->c_str(), &o.actuators.firmware) != 0) throw apps::CliError("--firmware " + *fw + ": expected v1 or v2");
+  }
+  o.duration_s = args.number("--duration", 0.0, 0.0, 1e6);
+  args.finish();
+  return o;
+}
+
+}  // namespace cheetah::ctrl_app
