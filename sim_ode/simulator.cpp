@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -83,6 +84,7 @@ struct Simulator::World {
   std::vector<double> heights;
   int hf_samples = 0;
   dBodyID platform = nullptr;
+  dGeomID ray = nullptr;  // surface_height() probe, in no space
   Eigen::Vector3d platform_rest_W = Eigen::Vector3d::Zero();
   // Per-step contact bookkeeping (preallocated).
   std::array<dJointFeedback, kMaxFootContacts> feedback{};
@@ -220,6 +222,7 @@ Simulator::~Simulator() {
   if (w_) {
     dJointGroupDestroy(w_->contact_group);
     for (dGeomID g : w_->terrain_geoms) dGeomDestroy(g);
+    if (w_->ray) dGeomDestroy(w_->ray);
     if (w_->heightfield) dGeomHeightfieldDataDestroy(w_->heightfield);
     dSpaceDestroy(w_->robot_space);
     dSpaceDestroy(w_->terrain_space);
@@ -316,6 +319,8 @@ void Simulator::build() {
     add_terrain(geom);
   }
 
+  w.ray = dCreateRay(nullptr, 1.0);
+
   // ---- robot, built at the origin with q = 0 so that every hinge angle reads 0 there ----
   w.trunk = dBodyCreate(w.world);
   set_body_mass(w.trunk, model_.trunk, Eigen::Vector3d::Zero());
@@ -397,6 +402,22 @@ double Simulator::terrain_height(double x, double y) const {
   }
   if (s.platform.enabled && std::abs(x) <= s.platform.size_m.x() / 2 && std::abs(y) <= s.platform.size_m.y() / 2)
     h = std::max(h, s.platform.top_z_m);
+  return h;
+}
+
+double Simulator::surface_height(double x, double y) const {
+  constexpr double kTop = 1e3;
+  World& w = *w_;
+  dGeomRaySetLength(w.ray, 2 * kTop);
+  dGeomRaySet(w.ray, x, y, kTop, 0.0, 0.0, -1.0);
+  dGeomRaySetFirstContact(w.ray, 0);
+  dGeomRaySetClosestHit(w.ray, 1);
+  double h = -std::numeric_limits<double>::infinity();
+  for (dGeomID g : w.terrain_geoms) {
+    dContactGeom c[kMaxContactsPerPair];
+    const int n = dCollide(w.ray, g, kMaxContactsPerPair, c, sizeof(dContactGeom));
+    for (int i = 0; i < n; ++i) h = std::max(h, static_cast<double>(c[i].pos[2]));
+  }
   return h;
 }
 
@@ -664,28 +685,30 @@ StepStatus Simulator::step(const double tau[12]) {
 
 bool Simulator::check_finite_and_bounded() {
   World& w = *w_;
-  auto check = [&](dBodyID b, const std::string& name) {
+  auto check = [&](dBodyID b, auto name) {
     const Eigen::Vector3d p = vec(dBodyGetPosition(b)), v = vec(dBodyGetLinearVel(b)),
                           om = vec(dBodyGetAngularVel(b));
+    const bool finite = p.allFinite() && v.allFinite() && om.allFinite();
+    if (finite && v.norm() <= options_.max_speed_m_s && om.norm() <= options_.max_angular_speed_rad_s)
+      return true;
+    // Only a failure formats a message: the good path neither allocates nor prints.
     std::ostringstream os;
-    os << "diverged at step " << truth_.step << " (t = " << truth_.time_s << " s): body '" << name << "' ";
-    if (!p.allFinite() || !v.allFinite() || !om.allFinite()) {
+    os << "diverged at step " << truth_.step << " (t = " << truth_.time_s << " s): body '" << name() << "' ";
+    if (!finite) {
       os << "has a non-finite state";
     } else if (v.norm() > options_.max_speed_m_s) {
       os << "moves at " << v.norm() << " m/s (limit " << options_.max_speed_m_s << ")";
-    } else if (om.norm() > options_.max_angular_speed_rad_s) {
-      os << "spins at " << om.norm() << " rad/s (limit " << options_.max_angular_speed_rad_s << ")";
     } else {
-      return true;
+      os << "spins at " << om.norm() << " rad/s (limit " << options_.max_angular_speed_rad_s << ")";
     }
     error_ = os.str();
     return false;
   };
-  if (!check(w.trunk, "trunk")) return false;
+  if (!check(w.trunk, [] { return std::string("trunk"); })) return false;
   static const char* const kLink[3] = {"abad", "thigh", "shank"};
   for (int l = 0; l < w.num_legs; ++l)
     for (int j = 0; j < 3; ++j)
-      if (!check(w.links[l][j], model_.legs[l].name + " " + kLink[j])) return false;
+      if (!check(w.links[l][j], [&] { return model_.legs[l].name + " " + kLink[j]; })) return false;
   return true;
 }
 

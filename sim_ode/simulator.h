@@ -141,8 +141,12 @@ class Simulator {
   const std::string& last_error() const { return error_; }
   double total_mass_kg() const;            // mass of all simulated bodies (rotor inertia adds no mass)
   int64_t clamped_torque_count() const { return clamped_torques_; }
-  // Terrain height under (x, y) [m] (the top of whatever is there; the platform at rest).
+  // Terrain height under (x, y) [m] (the top of whatever is there; the platform at rest).  Analytic; on a
+  // rough height field the highest sample of the cell (conservative, used to place the robot).
   double terrain_height(double x, double y) const;
+  // The surface ODE collides with under (x, y) [m]: a vertical ray cast on the terrain geometry as it is now
+  // (the platform where it has moved to; the height field's triangles).  -inf where nothing is hit.
+  double surface_height(double x, double y) const;
   // Joint angles of a stance with the trunk `height_m` above the feet' contact surface, feet under the hips.
   std::array<double, 12> stance_joint_angles(double height_m) const;
 

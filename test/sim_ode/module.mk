@@ -1,5 +1,6 @@
-# Simulator tests: physics sanity, scenario files.
+# Simulator tests: physics sanity, terrain and materials, joints, disturbances and sensors, scenario files.
 TEST_BINS += $(BUILD)/test/test_sim_ode
-TEST_SIM_ODE_OBJS := $(BUILD)/obj/test/sim_ode/test_sim_physics.o $(BUILD)/obj/test/sim_ode/test_scenario.o
+TEST_SIM_ODE_OBJS := $(addprefix $(BUILD)/obj/test/sim_ode/,test_sim_physics.o test_sim_terrain.o \
+                     test_sim_dynamics.o test_scenario.o)
 $(BUILD)/test/test_sim_ode: $(TEST_SIM_ODE_OBJS) $(SIM_A) $(LIB_A)
 	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(GTEST_LIBS)

@@ -59,10 +59,7 @@ SlideResult slide(double deg, double mu, FrictionModel fm, double seconds) {
   SimOptions opt;
   opt.with_legs = false;
   Simulator sim(mini_cheetah(), sc, 1, opt);
-  const double a = sc.slope_angle_rad, half = mini_cheetah().trunk_size.z() / 2;
-  const Eigen::Vector3d n(-std::sin(a), 0, std::cos(a)), down_slope(-std::cos(a), 0, -std::sin(a));
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitY()));
-  sim.set_configuration(n * (half - 1e-4), Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()), {});
+  const Eigen::Vector3d down_slope = sim::testing::rest_trunk_on_slope(sim, sc.slope_angle_rad, 0.0);
   const Eigen::Vector3d p0 = sim.truth().p_W;
   const int steps = static_cast<int>(seconds / sim.dt_s());
   double s_mid = 0, t_mid = 0, v_mid = 0;
@@ -282,14 +279,7 @@ TEST(SimPhysics, FixedBaseLegAccelerationMatchesJointSpaceInertiaWithReflectedRo
   // Dry friction opposes the motion from rest: subtract it.
   Eigen::Vector3d tau_net = tau_leg;
   for (int j = 0; j < 3; ++j) tau_net[j] -= std::copysign(leg.dry_friction[j], qdd[j]);
-  // The simulator carries the knee's reflected rotor inertia on the shank body (docs/physics.md), so beyond
-  // the model's diagonal N^2 I_rotor it also appears in the hip row and the hip-knee coupling.
-  Eigen::Matrix3d M = leg_mass_matrix(leg, qa);
-  const double r_knee = leg.gear_ratio[2] * leg.gear_ratio[2] * leg.rotor_inertia[2];
-  M(1, 1) += r_knee;
-  M(1, 2) += r_knee;
-  M(2, 1) += r_knee;
-  const Eigen::Vector3d expected = M.ldlt().solve(tau_net);
+  const Eigen::Vector3d expected = sim::testing::sim_leg_mass_matrix(leg, qa).ldlt().solve(tau_net);
   EXPECT_LT((qdd - expected).norm(), 0.02 * expected.norm()) << qdd.transpose() << " vs " << expected.transpose();
 }
 
