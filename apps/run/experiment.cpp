@@ -61,10 +61,12 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     control::SimulatedLatencyOptions lat;
     lat.fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
     lat.rate_hz = o.rpc_rate_hz;
+    lat.max_latency_s = rcfg.max_solve_time_s;
     control::ControllerConfig ccfg_run = ccfg;
     ccfg_run.rpc_body_scale = o.model_scale;
     auto sched = std::make_unique<control::SimulatedLatencyRpcScheduler>(
-        control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale), lat);
+        control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale, /*simulated_time=*/true),
+        lat);
     control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched));
 
     const GaitDef* gait = find_gait(o.gait);
@@ -164,8 +166,14 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       }
       if (on_tick) {
         TraceRow row{ts.t, ts.p_W, ts.v_W, ts.rpy, ts.yaw_rate, ts.v_cmd_B, ts.yaw_rate_cmd, {}, tel.scheduled_stance,
-                     static_cast<int>(tel.mode), ts.fallback, solve_ms};
-        for (int i = 0; i < 4; ++i) row.f_cmd_W[i] = tel.leg[i].f_W;
+                     static_cast<int>(tel.mode), ts.fallback, solve_ms, ctrl.estimate().p_W, ctrl.estimate().v_W,
+                     ctrl.estimate().rpy};
+        for (int i = 0; i < 4; ++i) {
+          row.f_cmd_W[i] = tel.leg[i].f_W;
+          row.contact_true[i] = tr.contact[i];
+          row.foot_z[i] = tr.p_foot_W[i].z();
+          row.fz_true[i] = tr.f_foot_W[i].z();
+        }
         on_tick(row);
       }
       if (metrics.fell() && tr.time_s > metrics.summary().time_to_fall_s + 0.5) break;  // nothing more to learn
@@ -173,6 +181,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     metrics.set_real_time_factor(wall > 0 ? sim.time_s() / wall : 0.0);
     res.summary = metrics.summary();
+    res.summary.rpc_failures = static_cast<long>(ctrl.rpc().stats().failures);
   } catch (const std::exception& e) {
     res.error = e.what();
   }

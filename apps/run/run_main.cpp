@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
     }
     trace << "t,x,y,z,vx,vy,vz,roll,pitch,yaw,yaw_rate,vx_cmd,vy_cmd,yaw_rate_cmd,mode,fallback,solve_ms";
     for (int i = 0; i < 4; ++i) trace << ",fx" << i << ",fy" << i << ",fz" << i << ",stance" << i;
+    trace << ",x_est,y_est,z_est,vx_est,vy_est,vz_est,roll_est,pitch_est,yaw_est";
+    for (int i = 0; i < 4; ++i) trace << ",contact" << i << ",foot_z" << i << ",fz_true" << i;
     trace << "\n";
   }
   long n = 0;
@@ -35,6 +37,9 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 4; ++i)
       trace << "," << row.f_cmd_W[i].x() << "," << row.f_cmd_W[i].y() << "," << row.f_cmd_W[i].z() << ","
             << row.stance[i];
+    for (const Eigen::Vector3d* v : {&row.p_est_W, &row.v_est_W, &row.rpy_est})
+      trace << "," << v->x() << "," << v->y() << "," << v->z();
+    for (int i = 0; i < 4; ++i) trace << "," << row.contact_true[i] << "," << row.foot_z[i] << "," << row.fz_true[i];
     trace << "\n";
   });
   if (!r.error.empty()) {

@@ -161,6 +161,7 @@ std::string RunMetrics::to_json(const Summary& s) {
   o << "\"recovered\": " << (s.recovered ? "true" : "false") << ", ";
   num("recovery_time_s", s.recovery_time_s);
   o << "\"rpc_solves\": " << s.rpc_solves << ", ";
+  o << "\"rpc_failures\": " << s.rpc_failures << ", ";
   num("rpc_rate_hz_median", s.rpc_rate_hz_median);
   num("solve_ms_median", s.solve_ms_median);
   num("solve_ms_p99", s.solve_ms_p99);

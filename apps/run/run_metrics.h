@@ -49,6 +49,7 @@ class RunMetrics {
     bool recovered = true;
     double recovery_time_s = 0.0;
     long rpc_solves = 0;
+    long rpc_failures = 0;      // solves that did not reach IPOPT success (their plans were not used)
     double rpc_rate_hz_median = 0, solve_ms_median = 0, solve_ms_p99 = 0;
     double fallback_fraction = 0;
     double est_pos_err_m = 0, est_vel_rmse = 0;

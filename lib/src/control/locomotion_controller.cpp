@@ -48,12 +48,15 @@ const char* mode_name(Mode m) {
 
 std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
                                                       const HeuristicParams& heuristics, bool start_thread,
-                                                      double body_scale) {
+                                                      double body_scale, bool simulated_time) {
   rpc::RpcBuilderContext ctx = rpc::make_builder_context(model, rpc_config, heuristics);
   for (auto& hip : ctx.physics.hip_B) hip.head<2>() *= body_scale;
   rpc::RpcThreadOptions opt = rpc::thread_options_from_config(rpc_config);
   opt.start_thread = start_thread;
-  auto backend = rpc::make_ipopt_backend(model.num_legs(), rpc_config);
+  opt.thread_cpu_clock = simulated_time;
+  rpc::RpcConfig backend_config = rpc_config;
+  if (simulated_time) backend_config.max_cpu_time_s = std::max(1.0, 20 * rpc_config.max_cpu_time_s);
+  auto backend = rpc::make_ipopt_backend(model.num_legs(), backend_config);
   return std::make_unique<rpc::RpcSolverThread>(std::move(ctx), std::move(backend), opt);
 }
 
@@ -184,7 +187,9 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     r.num_legs = kLegs;
     for (int i = 0; i < kLegs; ++i) {
       r.leg_phase[i] = gait_.leg(i).phase;
-      r.p_foot_W[i] = est.foot_W[i];
+      // The NLP's feet are contact points on the ground; the estimate tracks the foot sphere centres.
+      // The NLP's feet are contact points on the ground; the estimate tracks the foot sphere centres.
+      r.p_foot_W[i] = est.foot_W[i] - Eigen::Vector3d(0, 0, model_.legs[i].foot_radius);
       r.foot_in_contact[i] = stance[i];
       r.f_applied_W[i] = stance[i] ? tel_.leg[i].f_W : Eigen::Vector3d::Zero();
     }
@@ -228,9 +233,16 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     if (stance[i]) {
       if (tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
       const Eigen::Vector3d tau = J.transpose() * (-(R.transpose() * tel_.leg[i].f_W));
+      // Joint damping towards the motion of a foot that stays put on the ground (not towards rest, which would
+      // brake the robot with a force the NLP does not know about): v_foot,B = -R^T v - omega x p_foot,B.
+      const Eigen::Vector3d p_foot_B = foot_position_body(leg, q);
+      const Eigen::Vector3d v_rel_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
+      Eigen::Vector3d qd_stance = Eigen::Vector3d::Zero();
+      const Eigen::FullPivLU<Eigen::Matrix3d> lu_st(J);
+      if (lu_st.rank() == 3) qd_stance = lu_st.solve(v_rel_B);
       for (int j = 0; j < 3; ++j) {
         out->q_des[3 * i + j] = q[j];
-        out->qd_des[3 * i + j] = 0.0;
+        out->qd_des[3 * i + j] = clamp(qd_stance[j], -leg.qd_max[j], leg.qd_max[j]);
         out->kp[3 * i + j] = 0.0;
         out->kd[3 * i + j] = cfg_.stance_kd;
         out->tau_ff[3 * i + j] = tau[j];
@@ -249,7 +261,8 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     double b, db;
     bezier_blend(s, &b, &db);
     const Eigen::Vector3d& p0 = liftoff_W_[i];
-    const Eigen::Vector3d p1 = tel_.leg[i].footstep_W;
+    // The footstep is a contact point; the trajectory is the foot sphere centre's.
+    const Eigen::Vector3d p1 = tel_.leg[i].footstep_W + Eigen::Vector3d(0, 0, leg.foot_radius);
     Eigen::Vector3d p_des_W = p0 + b * (p1 - p0);
     Eigen::Vector3d v_des_W = (db / T) * (p1 - p0);
     // Height: up and down halves, each a Bezier blend.

@@ -66,10 +66,12 @@ struct ControllerTelemetry {
   std::string message;                    // last notable event
 };
 
-// Builds the RPC solver thread for a robot (the caller wraps it in a scheduler).
+// Builds the RPC solver thread for a robot (the caller wraps it in a scheduler).  simulated_time: solve times
+// are measured on the solving thread's CPU clock and IPOPT gets no time limit of its own (the simulated-latency
+// scheduler drops late plans in simulated time).
 std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
                                                       const HeuristicParams& heuristics, bool start_thread,
-                                                      double body_scale = 1.0);
+                                                      double body_scale = 1.0, bool simulated_time = false);
 
 class LocomotionController {
  public:

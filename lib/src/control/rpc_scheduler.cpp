@@ -37,20 +37,21 @@ void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
   ++stats_.requests;
   const auto t0 = std::chrono::steady_clock::now();
   const bool ok = solver_->solve_blocking(r, pending_.get());
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  stats_.last_solve_ms = wall_s * 1e3;
-  if (!ok || !(pending_->status == 0 || pending_->status == 1)) {
+  // The solve's own measured time (the solver's clock: CPU time when built for simulated time).
+  const double solve_s = ok ? pending_->solve_time_s
+                            : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.last_solve_ms = solve_s * 1e3;
+  const double latency =
+      std::max(opt_.min_latency_s, opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s : solve_s);
+  // A failed or late solve still occupies the solver for its duration: the next request waits as long.
+  release_t_ = r.t + std::min(latency, opt_.max_latency_s);
+  has_pending_ = true;
+  if (!ok || !(pending_->status == 0 || pending_->status == 1) || latency > opt_.max_latency_s) {
     ++stats_.failures;
-    // A failed solve still occupies the solver for its duration: the next request waits as long.
-    release_t_ = r.t + std::max(opt_.min_latency_s, opt_.fixed_latency_s >= 0 ? opt_.fixed_latency_s : wall_s);
-    has_pending_ = true;
     pending_ok_ = false;
     return;
   }
-  const double latency = opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s : wall_s;
-  release_t_ = r.t + std::max(opt_.min_latency_s, latency);
   pending_->id = ++next_id_;
-  has_pending_ = true;
   pending_ok_ = true;
 }
 

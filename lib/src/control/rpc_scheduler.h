@@ -4,8 +4,8 @@
 //    background on the wall clock; the newest request wins.
 //  - SimulatedLatencyRpcScheduler: the in-process runner (DESIGN §3).  A solve runs synchronously when it is
 //    requested, its wall time is measured, and the plan is released only when the SIMULATED clock reaches
-//    t_request + latency, the latency being the measured solve time or a fixed value; a forced solve rate
-//    spaces the requests.  Stability against solve rate (thesis §5.6) is reproducible this way however fast
+//    t_request + latency, the latency being the solve's CPU time (the solver thread's CPU clock, so that a
+//    loaded host does not change the result) or a fixed value; a forced solve rate spaces the requests.  Stability against solve rate (thesis §5.6) is reproducible this way however fast
 //    or slow the host is.
 #pragma once
 
@@ -52,6 +52,7 @@ struct SimulatedLatencyOptions {
   double fixed_latency_s = -1.0;  // < 0: use each solve's measured wall time
   double rate_hz = 0.0;           // > 0: at most this many requests per simulated second
   double min_latency_s = 0.001;   // never faster than one control tick
+  double max_latency_s = 0.05;    // a solve slower than this is dropped (the heuristics carry on), thesis 5.3
 };
 
 class SimulatedLatencyRpcScheduler final : public RpcScheduler {

@@ -2,9 +2,23 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 
 namespace cheetah::rpc {
+namespace {
+
+// Seconds on the wall clock, or on this thread's CPU clock.
+double now_s(bool thread_cpu) {
+  if (thread_cpu) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
 
 int ipopt_status_slot(int status) {
   for (int i = 0; i < static_cast<int>(kIpoptStatusCodes.size()); ++i)
@@ -157,7 +171,7 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
   const double t_start = r.t + delay;
   shifted_warm_start(previous_, problem_, t_start, &guess_);
 
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = now_s(options_.thread_cpu_clock);
   bool ok = false;
   try {
     ok = backend_->solve(problem_, &guess_, &solution_);
@@ -165,7 +179,7 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
   } catch (const std::exception& e) {
     *error = std::string("solver threw: ") + e.what();
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed = now_s(options_.thread_cpu_clock) - t0;
   *solve_time_s = elapsed;
   solve_time_.update(elapsed);
   {

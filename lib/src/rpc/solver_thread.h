@@ -73,6 +73,9 @@ struct RpcThreadOptions {
   double solve_time_filter_alpha = 0.2;
   double solve_time_initial_s = 0.01;
   bool start_thread = true;          // false: only solve_blocking() is used
+  // Measure solve times with the solving thread's CPU clock instead of the wall clock.  For simulated time
+  // (cheetah-run): the solve time then does not depend on how loaded the host is.
+  bool thread_cpu_clock = false;
 };
 
 // Options from the RPC config file.
