@@ -24,7 +24,7 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-build}
 accel=${VCAN_ACCEL:-auto}
 script=scripts/vcan/guest-tests.sh
-timeout_s=${VCAN_TIMEOUT:-300}
+timeout_s=${VCAN_TIMEOUT:-480}
 keep=0 quiet=0
 while (($#)); do
   case $1 in
@@ -70,7 +70,10 @@ bash scripts/vcan/build-initramfs.sh "$kdir" "$run/initramfs.cpio" ||
   printf 'VCAN_BUILD=%q\n' "$build"
   printf 'VCAN_SCRIPT=%q\n' "$script"
   printf 'VCAN_OUT=/dev/shm/vcan-out\n'
-  printf 'export VCAN_REPO VCAN_BUILD VCAN_SCRIPT VCAN_OUT\n'
+  # The python3 of this shell (a pyenv or venv one has the project's packages: cantools, python-can);
+  # the guest's PATH alone would find the system one.
+  printf 'VCAN_PYTHON=%q\n' "$(python3 -c 'import sys; print(sys.executable)' 2>/dev/null || echo python3)"
+  printf 'export VCAN_REPO VCAN_BUILD VCAN_SCRIPT VCAN_OUT VCAN_PYTHON\n'
 } > "$run/out/guest.env"
 : > "$run/out/results.txt"
 

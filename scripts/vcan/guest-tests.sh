@@ -5,9 +5,12 @@
 # $VCAN_OUT/results.txt) and exits with the number of failures.
 #   VCAN_BUILD  absolute build folder with bin/ (programs that are not built are skipped)
 #   VCAN_OUT    the writable results share (default /dev/shm/vcan-out)
+#   VCAN_PYTHON the python3 to run (default python3 on PATH)
 set -uo pipefail
 out=${VCAN_OUT:-/dev/shm/vcan-out}
 build=${VCAN_BUILD:-$PWD/build}
+py=${VCAN_PYTHON:-python3}   # the host's python3 with the project's packages (cantools, python-can)
+[[ -x $py ]] || py=python3
 work=$(mktemp -d "${TMPDIR:-/tmp}/vcan-work.XXXXXX")
 fails=0
 pids=()
@@ -66,17 +69,25 @@ if dump_until vcan0 "$work/peer.log" 123:7FF 10 cansend vcan0 123#DEADBEEF &&
 else
   report FAIL cansend_seen_by_candump "candump saw: $(head -c 200 "$work/peer.log")"
 fi
+# relay <log> <tag> [prefix]: reports the PASS/FAIL lines of a program's output (names get the prefix),
+# echoes the other lines with the tag; sets relayed to the number of result lines.
+relay() {
+  local log=$1 tag=$2 prefix=${3:-} line name
+  relayed=0
+  while IFS= read -r line; do
+    line=${line%$'\r'}
+    case $line in
+      "PASS "*) report PASS "$prefix${line#PASS }"; relayed=$((relayed + 1)) ;;
+      "FAIL "*) name=${line#FAIL }; report FAIL "$prefix${name%%:*}" "${name#*: }"; relayed=$((relayed + 1)) ;;
+      "SKIP "*) name=${line#SKIP }; report SKIP "$prefix${name%%:*}" "${name#*: }"; relayed=$((relayed + 1)) ;;
+      *) echo "  $tag| $line" ;;
+    esac
+  done < "$log"
+}
 timeout 120 python3 scripts/vcan/can_raw_check.py vcan1 vcan2 > "$work/af_can.log" 2>&1
 rc=$?
-n=0
-while IFS= read -r line; do
-  case $line in
-    "PASS "*) report PASS "${line#PASS }"; n=$((n + 1)) ;;
-    "FAIL "*) name=${line#FAIL }; report FAIL "${name%%:*}" "${name#*: }"; n=$((n + 1)) ;;
-    *) echo "  af_can| $line" ;;
-  esac
-done < "$work/af_can.log"
-(( n > 0 )) || report FAIL python_af_can "can_raw_check.py exited $rc with no result lines"
+relay "$work/af_can.log" af_can
+(( relayed > 0 )) || report FAIL python_af_can "can_raw_check.py exited $rc with no result lines"
 
 # --- the project's programs ----------------------------------------------------
 . scripts/vcan/project-tests.sh

@@ -8,6 +8,7 @@ lcm_url='udpm://239.255.76.67:7667?ttl=0'
 
 if [[ ! -x $legboard ]]; then
   for t in legboard_enter_motor_mode legboard_replies_all_motors legboard_ignores_other_ids \
+           python_can_enter_motor_mode python_can_dbc_command python_can_one_reply_each can_decode_live_socketcan \
            candump_log_decodes legboard_all_legs_four_buses; do
     report SKIP "$t" "${legboard#$PWD/} is not built"
   done
@@ -55,30 +56,25 @@ else
   # Reply timeouts with slack for software emulation (the default is 200 ms).
   timeout 120 "$can_check" --can socketcan:vcan0 --timeout-ms 2000 > "$work/can_check.log" 2>&1
   rc=$?
-  n=0
-  while IFS= read -r line; do
-    line=${line%$'\r'}
-    case $line in
-      "PASS "*) report PASS "can_check/${line#PASS }"; n=$((n + 1)) ;;
-      "FAIL "*) report FAIL "can_check/${line#FAIL }"; n=$((n + 1)) ;;
-      *) echo "  can_check| $line" ;;
-    esac
-  done < "$work/can_check.log"
-  check can_check_exit "exit status $rc, $n result lines" test "$rc" = 0 -a "$n" -gt 0
+  relay "$work/can_check.log" can_check can_check/
+  check can_check_exit "exit status $rc, $relayed result lines" test "$rc" = 0 -a "$relayed" -gt 0
 fi
 
+# python-can and cantools as an independent peer of the board (DBC-encoded command, DBC-decoded replies),
+# can_decode.py --live reading the same bus through python-can, then the candump log of the whole run
+# decoded by can_decode.py and compared field by field with cantools, all in one python process (under
+# emulation a python start with cantools costs seconds to a minute).
 if [[ -x $legboard ]]; then
-  cansend vcan0 001#FFFFFFFFFFFFFFFD; sleep 0.5
+  cansend vcan0 001#FFFFFFFFFFFFFFFD   # an exit-motor-mode frame in the log too
   if [[ ! -f $decoder ]]; then
     report SKIP candump_log_decodes "$decoder is not written yet"
   else
-    frames=$(grep -c ' vcan0 ' "$work/run.log")
+    timeout 240 "$py" scripts/vcan/dbc_peer.py vcan0 docs/mini_cheetah_motor.dbc --motor 2 --decode-log "$work/run.log" \
+      > "$work/dbc_peer.log" 2>&1
+    rc=$?
     cp "$work/run.log" "$out/candump-run.log" 2>/dev/null
-    if timeout 60 python3 "$decoder" "$work/run.log" > "$work/decode.log" 2>&1 && (( frames > 0 )); then
-      report PASS candump_log_decodes
-    else
-      report FAIL candump_log_decodes "$frames frames; decoder: $(tail -n 3 "$work/decode.log" | tr '\n' ' ')"
-    fi
+    relay "$work/dbc_peer.log" dbc_peer
+    (( relayed > 0 )) || report FAIL candump_log_decodes "dbc_peer.py exited $rc with no result lines: $(tail -n 2 "$work/dbc_peer.log" | tr '\n' ' ')"
   fi
   kill "$lb_pid" 2>/dev/null; wait "$lb_pid" 2>/dev/null
 

@@ -300,3 +300,24 @@ def test_live_run_over_the_udp_fallback(tmp_path):
     out = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "can_decode.py"), "--quiet", "--compare-dbc",
                           str(live_log)], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and ", 0 mismatches" in out.stdout, out.stdout + out.stderr
+
+
+@pytest.mark.parametrize("firmware", ["v2", "v1"])
+def test_cantools_command_line_decodes_the_recorded_log(firmware):
+    """`candump -L ... | python3 -m cantools decode --no-strict DBC` (docs/can.md): every command and reply of
+    the motors decodes; the 6-byte replies need --no-strict as the DBC's reply carries the 7th byte."""
+    with open(LOGS[firmware]) as f:
+        lines = f.read().splitlines()
+    out = subprocess.run([sys.executable, "-m", "cantools", "decode", "--no-strict", "-s", DBC[firmware]],
+                         input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    decoded = out.stdout.splitlines()
+    assert len(decoded) == len(lines)
+    for line, dec in zip(lines, decoded):
+        f = can_decode.parse_line(line)
+        kind = can_decode.decode(f, firmware)["kind"]
+        if kind in ("command", "special") and f.can_id in (1, 2, 3):
+            assert ":: MOTOR_CMD_%d_" % f.can_id in dec, dec
+        elif kind == "reply":
+            assert ":: MOTOR_REPLY(motor_id: %d," % f.data[0] in dec, dec
+            assert ("headroom:" in dec) == (len(f.data) == 7), dec
