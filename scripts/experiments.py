@@ -47,6 +47,7 @@ METRICS = {
     "recovered": ("recovered", None),
     "recovery_time_s": ("recovery", "{:.2f} s"),
     "rpc_solves": ("solves", "{:d}"),
+    "rpc_failures": ("failed solves", "{:d}"),
     "rpc_rate_hz_median": ("solve rate", "{:.0f} Hz"),
     "solve_ms_median": ("solve median", "{:.1f} ms"),
     "solve_ms_p99": ("solve p99", "{:.1f} ms"),
@@ -168,10 +169,12 @@ class Experiment:
 
 
 class Config:
-    def __init__(self, path):
-        self.path = path
+    def __init__(self, path, shown_as=None):
+        """Loads `path`; messages name the file as `shown_as` (default: the path)."""
+        self.path, file = (shown_as or path), path
+        path = self.path
         try:
-            with open(path) as f:
+            with open(file) as f:
                 data = yaml.safe_load(f)
         except OSError as e:
             raise ConfigError(f"{path}: cannot read: {e.strerror}")
@@ -357,6 +360,8 @@ def evaluate(exp, rec, trace=None):
         return "FAIL", [f"run error: {why}"], m
     if m.get("fell") is False:
         m["time_to_fall_s"] = None
+    if m.get("recovered") is False:   # cheetah-run prints -1
+        m["recovery_time_s"] = None
     if trace is None and rec.get("trace"):
         trace = read_trace(os.path.join(ROOT, rec["trace"]))
     m.update(derive_metrics(trace, exp.settle_from_s))
@@ -386,7 +391,7 @@ def ours_cell(exp, metrics):
     parts = []
     for k in exp.show:
         v = metrics.get(k)
-        if k == "time_to_fall_s" and v is None:
+        if k == "time_to_fall_s":   # said by the leading "fell at" of a run that fell
             continue
         parts.append(format_value(k, v, metrics) if k == "fell" else f"{METRICS[k][0]} {format_value(k, v)}")
     if metrics.get("fell") and "fell" not in exp.show:
@@ -400,8 +405,9 @@ def rpc_cell(metrics):
         return ""
     if not metrics["rpc_solves"]:
         return f"no solve arrived, {format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics"
+    failed = f", {metrics['rpc_failures']} failed" if metrics.get("rpc_failures") else ""
     return (f"{format_value('rpc_rate_hz_median', metrics.get('rpc_rate_hz_median'))}, "
-            f"{format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics")
+            f"{format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics{failed}")
 
 
 # --------------------------------------------------------------------------------------------------- plots
@@ -417,9 +423,15 @@ def _rows_between(trace, t0, t1):
     return [i for i, t in enumerate(trace["t"]) if t0 <= t <= t1]
 
 
-def plot_grf(trace, path, from_s, cycles, period_s):
+def plot_grf(trace, path, from_s, cycles, period_s, fell_at=None):
+    """Commanded forces per leg and the contact schedule over `cycles` gait cycles from from_s; when the run
+    fell before the end of that window, the window ends 0.2 s before the fall."""
     plt = _plt()
-    idx = _rows_between(trace, from_s, from_s + cycles * period_s)
+    t0, note = from_s, ""
+    if fell_at is not None and fell_at - 0.2 < from_s + cycles * period_s:
+        t0 = max(trace["t"][0], fell_at - 0.2 - cycles * period_s)
+        note = f"\n(window moved to end 0.2 s before the fall at {fell_at:.2f} s)"
+    idx = _rows_between(trace, t0, t0 + cycles * period_s)
     if len(idx) < 3:
         return "the trace does not cover the window"
     t = [trace["t"][i] for i in idx]
@@ -430,7 +442,8 @@ def plot_grf(trace, path, from_s, cycles, period_s):
         ax.set_ylabel(f"f{comp} [N]")
         ax.grid(alpha=0.3)
     axes[0].legend(ncol=4, fontsize=8)
-    axes[0].set_title(f"Commanded ground reaction forces, {cycles} trot cycles in place (thesis Fig. 5-8)")
+    axes[0].set_title(f"Commanded ground reaction forces, {cycles} trot cycles in place (thesis Fig. 5-8){note}",
+                      fontsize=10)
     for leg in range(4):
         st = [trace[f"stance{leg}"][i] for i in idx]
         axes[3].fill_between(t, leg + 0.1, leg + 0.9, where=[s > 0.5 for s in st], step="post", color=f"C{leg}")
@@ -443,8 +456,12 @@ def plot_grf(trace, path, from_s, cycles, period_s):
     return None
 
 
-def plot_tracking(trace, path, kind):
+def plot_tracking(trace, path, kind, fell_at=None):
+    """Velocity or yaw-rate against its command, with roll and pitch; a run that fell is cut 0.2 s after."""
     plt = _plt()
+    if fell_at is not None:
+        n = len(_rows_between(trace, trace["t"][0], fell_at + 0.2))
+        trace = {k: v[:n] for k, v in trace.items()}
     t = trace["t"]
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     if kind == "velocity":
@@ -464,6 +481,10 @@ def plot_tracking(trace, path, kind):
     b.plot(t, [math.degrees(p) for p in trace["pitch"]], label="pitch")
     b.set_ylabel("[deg]")
     b.set_xlabel("t [s]")
+    if fell_at is not None:
+        for ax in (a, b):
+            ax.axvline(fell_at, color="r", lw=1.2, label=f"fell at {fell_at:.2f} s" if ax is a else None)
+        b.set_ylim(-30, 30)
     for ax in (a, b):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
@@ -511,7 +532,7 @@ def plot_solve_rate(points, path):
     for label, rate, survived, duration, fell in points:
         ax.plot([rate], [survived], "x" if fell else "o", color="r" if fell else "g", ms=8)
         ax.annotate(label, (rate, survived), textcoords="offset points", xytext=(4, 4), fontsize=7)
-    ax.set_xlabel("RPC solve rate [Hz] (forced, or median when free-running)")
+    ax.set_xlabel("RPC solve rate reached [Hz] (median)")
     ax.set_ylabel("time upright [s]  (o upright at the end, x fell)")
     ax.set_title("Stability against solve rate, trot 0.5 m/s")
     ax.set_ylim(0, max(p[3] for p in points) * 1.1)
@@ -609,9 +630,13 @@ def make_plots(cfg, records, plots_dir):
             raise ValueError(f"no trace of {name}")
         return tr
 
+    def fell_at(name):
+        m = (records.get(name) or {}).get("metrics") or {}
+        return m.get("time_to_fall_s") if m.get("fell") else None
+
     def grf(p, out):
         return plot_grf(need(p["experiment"]), out, float(p.get("from_s", 5.0)), int(p.get("cycles", 3)),
-                        float(p.get("period_s", 0.5)))
+                        float(p.get("period_s", 0.5)), fell_at(p["experiment"]))
 
     def footsteps(p, out):
         rec = records.get(p["experiment"]) or {}
@@ -634,18 +659,18 @@ def make_plots(cfg, records, plots_dir):
             if not m or rec.get("rc") not in (0, 3):
                 continue
             dur = float(e.args[e.args.index("--duration") + 1]) if "--duration" in e.args else m["duration_s"]
-            rate = m.get("rpc_rate_hz_median", 0.0) if e.rate_hz == "free" else float(e.rate_hz)
+            rate = m.get("rpc_rate_hz_median") or 0.0   # what was reached (a forced rate is an upper bound)
             survived = m["time_to_fall_s"] if m.get("fell") else dur
-            pts.append((f"{e.rate_hz} Hz" if e.rate_hz != "free" else f"free ({rate:.0f} Hz)", rate, survived,
-                        dur, bool(m.get("fell"))))
+            pts.append((f"forced {e.rate_hz} Hz" if e.rate_hz != "free" else "free", rate, survived, dur,
+                        bool(m.get("fell"))))
         return plot_solve_rate(pts, out)
 
     attempt("grf", "grf_trot.png", "Ground reaction forces over three trot cycles (Fig. 5-8)", grf)
     attempt("footsteps", "footsteps.png", "Predicted footsteps and CoM (Fig. 5-9)", footsteps)
     attempt("velocity", "velocity_tracking.png", "Velocity tracking (Fig. 5-10)",
-            lambda p, out: plot_tracking(need(p["experiment"]), out, "velocity"))
+            lambda p, out: plot_tracking(need(p["experiment"]), out, "velocity", fell_at(p["experiment"])))
     attempt("turn_rate", "turn_rate_tracking.png", "Turn-rate tracking (Fig. 5-11)",
-            lambda p, out: plot_tracking(need(p["experiment"]), out, "turn"))
+            lambda p, out: plot_tracking(need(p["experiment"]), out, "turn", fell_at(p["experiment"])))
     attempt("solve_time", "solve_time.png", "Solve time by situation (Fig. 6-13)", solve_time)
     attempt("solve_rate", "solve_rate_stability.png", "Stability against forced solve rate", solve_rate)
     return made, missing
@@ -679,11 +704,12 @@ def write_report(cfg, records, out_md, plots_dir, info):
             status, reasons, m = evaluate(e, records.get(e.name))
             counts[status] = counts.get(status, 0) + 1
             crit = "; ".join(c.text for c in e.criteria) or "(none: thesis expects a fall)"
-            ours = ours_cell(e, m) if status not in ("NOT RUN", "SKIP") else ""
+            carried_out = status not in ("NOT RUN", "SKIP") and not (reasons and reasons[0].startswith("run error"))
+            ours = ours_cell(e, m) if carried_out else ""
             result = f"**{status}**" if status in ("PASS", "FAIL") else status
             if reasons:
                 result += ": " + "; ".join(reasons)
-            rpc = rpc_cell(m) if status not in ("NOT RUN", "SKIP") else ""
+            rpc = rpc_cell(m) if carried_out else ""
             lines.append(f"| {md_cell(e.title)} | `{md_cell(crit)}` | {md_cell(ours)} | {md_cell(rpc)} | "
                          f"{md_cell(e.thesis)} | {md_cell(result)} |")
         sections.append("\n".join(lines))
@@ -698,8 +724,10 @@ def write_report(cfg, records, out_md, plots_dir, info):
         f"- Generated {info.get('date', '?')}, commit {info.get('commit', '?')}, binary `{info.get('binary', '?')}`, "
         f"{info.get('jobs', '?')} runs at a time, load average {info.get('load', '?')} at the start.",
         "- Every number is measured from simulator truth (`cheetah-run --json`, `apps/run/run_metrics.cpp`). "
-        "Solver latency is simulated from the measured wall time of each solve, so solve times and rates "
-        "depend on this machine and its load; the thesis ran on the robot's 2nd-gen Core i7.",
+        "Solver latency is simulated: a plan is applied its measured solve time after its request (cheetah-run "
+        "measures the solver thread's CPU time), so solve times and rates depend on this machine's CPU; the "
+        "thesis ran on the robot's 2nd-gen Core i7. The RPC column gives the median solve rate, the share of "
+        "control ticks run on heuristics and the solves dropped.",
         "- *settled_s* / *touchdown_s* are derived from the per-tick trace by the harness: standing again = "
         f"velocity error < {SETTLE['vel_err']} m/s, |vz| < {SETTLE['vz']} m/s, tilt < {SETTLE['tilt_deg']} deg "
         f"and height within {SETTLE['dz']} m, held for {SETTLE['window_s']} s.",
@@ -787,7 +815,7 @@ def main(argv=None):
     binary = os.path.join(build, "bin", "cheetah-run")
     cfg_path = a.config if os.path.isabs(a.config) else os.path.join(ROOT, a.config)
     try:
-        cfg = Config(os.path.relpath(cfg_path, ROOT) if cfg_path.startswith(ROOT) else cfg_path)
+        cfg = Config(cfg_path, os.path.relpath(cfg_path, ROOT) if cfg_path.startswith(ROOT + os.sep) else None)
         exps = select(cfg, a.only)
     except ConfigError as e:
         print(f"experiments.py: {e}", file=sys.stderr)

@@ -193,25 +193,25 @@ experiments:
   # expects a fall, so those rows carry no verdict (INFO): they show where our controller stops stepping.
   - {name: rate_10hz, title: "Forced 10 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 10, pass: [],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 10}
+     show: [fell, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 10}
   - {name: rate_15hz, title: "Forced 15 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 15, pass: [],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 15}
+     show: [fell, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 15}
   - {name: rate_20hz, title: "Forced 20 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 20, pass: ["not fell"],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 20}
+     show: [fell, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 20}
   - {name: rate_30hz, title: "Forced 30 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 30, pass: ["not fell"],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 30}
+     show: [fell, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 30}
   - {name: rate_40hz, title: "Forced 40 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 40, pass: ["not fell", "vx_rmse <= 0.25"],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 40}
+     show: [fell, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 40}
   - {name: rate_60hz, title: "Forced 60 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 60, pass: ["not fell", "vx_rmse <= 0.25"],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 60}
+     show: [fell, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 60}
   - {name: rate_80hz, title: "Forced 80 Hz solves, trot 0.5 m/s", group: rate,
      args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 80, pass: ["not fell", "vx_rmse <= 0.25"],
-     show: [fell, time_to_fall_s, vx_rmse, fallback_fraction, rpc_rate_hz_median],
+     show: [fell, vx_rmse, fallback_fraction],
      thesis: "good (> 40 Hz); 60-80 Hz typical on the robot", rate_hz: 80}
   - {name: rate_free, title: "Free-running solves (simulated latency = measured solve time), trot 0.5 m/s",
      group: rate, args: --gait trot --vx 0.5 --duration 10, pass: ["not fell", "rpc_rate_hz_median >= 40"],
