@@ -11,6 +11,8 @@ swing:
   kp: 25.0           # [N m/rad] joint impedance to the swing trajectory
   kd: 0.8            # [N m s/rad]
   height: 0.07       # [m] apex above the lift-off/touchdown line
+  omega: 0.0         # [rad/s] Cartesian foot feedback (2.23); 0: the joint impedance alone
+  zeta: 0.8          # damping ratio of that feedback
 command:
   max_accel: 1.0     # [m/s^2] ramp of the velocity command
   max_yaw_accel: 4.0 # [rad/s^2]

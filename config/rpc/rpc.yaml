@@ -5,7 +5,7 @@ horizon:
   num_segments: 10            # N
 weights:                      # W_k = diag(Q, R) (3.15)
   Q_p: [1.0e2, 1.0e2, 5.0e3]          # position x, y, z
-  Q_theta: [1.0e3, 1.0e3, 5.0e2]      # roll, pitch, yaw
+  Q_theta: [3.0e3, 3.0e3, 5.0e2]      # roll, pitch, yaw
   Q_pdot: [5.0e2, 5.0e2, 1.0e2]       # velocity
   Q_thetadot: [1.0e1, 1.0e1, 5.0e1]   # angular rates
   R_foot: [5.0e2, 5.0e2, 0.0]         # world foot position vs heuristic footstep

@@ -28,6 +28,8 @@ ControllerConfig parse_controller_config(const std::string& text, const std::str
   c.swing_kp = r.number(sw, "swing", "kp", 0, 5000);
   c.swing_kd = r.number(sw, "swing", "kd", 0, 500);
   c.swing_height_m = r.number(sw, "swing", "height", 0.0, 1.0);
+  c.swing_omega = r.number(sw, "swing", "omega", 0.0, 500.0);
+  c.swing_zeta = r.number(sw, "swing", "zeta", 0.0, 10.0);
   c.max_accel_mps2 = r.number(cmd, "command", "max_accel", 0.01, 100);
   c.max_yaw_accel_rps2 = r.number(cmd, "command", "max_yaw_accel", 0.01, 100);
   c.max_speed_mps = r.number(cmd, "command", "max_speed", 0.0, 20);

@@ -18,6 +18,9 @@ struct ControllerConfig {
   // operational-space feed-forward.
   double swing_kp = 25.0, swing_kd = 0.8;
   double swing_height_m = 0.07;
+  // Cartesian swing feedback at the control rate (2.21, 2.23): natural frequency and damping ratio of the
+  // foot; 0 leaves the feedback to the joint impedance above.
+  double swing_omega = 0.0, swing_zeta = 0.8;
   // Command handling.
   double max_accel_mps2 = 1.0;        // ramp of the commanded velocity
   double max_yaw_accel_rps2 = 4.0;

@@ -33,6 +33,17 @@ void bezier_blend(double s, double* b, double* db) {
   *db = 6.0 * s * (1.0 - s);
 }
 
+LegControllerParams leg_params(const ControllerConfig& c) {
+  LegControllerParams p;
+  p.omega_swing = c.swing_omega;
+  p.zeta_swing = c.swing_zeta;
+  p.kp_joint_swing = c.swing_kp;
+  p.kd_joint_swing = c.swing_kd;
+  p.kd_joint_stance = c.stance_kd;
+  p.kd_safe = c.damping_kd;
+  return p;
+}
+
 }  // namespace
 
 const char* mode_name(Mode m) {
@@ -70,7 +81,8 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
       estimator_(model),
       gait_(kLegs),
       switch_policy_(rpc_config),
-      filter_(rpc_config.force_smoothing_tau_s, rpc_config.footstep_smoothing_tau_s) {
+      filter_(rpc_config.force_smoothing_tau_s, rpc_config.footstep_smoothing_tau_s),
+      legs_(model, leg_params(config)) {
   if (model.num_legs() != kLegs) throw std::invalid_argument("the locomotion controller needs a four-legged model");
   if (!rpc_) throw std::invalid_argument("the locomotion controller needs an RPC scheduler");
   for (auto& hip : ctx_.physics.hip_B) hip.head<2>() *= cfg_.rpc_body_scale;
@@ -228,71 +240,44 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     const LegParams& leg = model_.legs[i];
     const Eigen::Vector3d q(in.q[3 * i], in.q[3 * i + 1], in.q[3 * i + 2]);
     const Eigen::Vector3d qd(in.qd[3 * i], in.qd[3 * i + 1], in.qd[3 * i + 2]);
-    const Eigen::Matrix3d J = foot_jacobian(leg, q);
     const LegSchedule ls = gait_.leg(i);
+    LegReference ref;
     if (stance[i]) {
       if (tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
-      const Eigen::Vector3d tau = J.transpose() * (-(R.transpose() * tel_.leg[i].f_W));
-      // Joint damping towards the motion of a foot that stays put on the ground (not towards rest, which would
-      // brake the robot with a force the NLP does not know about): v_foot,B = -R^T v - omega x p_foot,B.
+      // Stance (2.24): the ground force, plus joint damping towards the motion of a foot that stays put (not
+      // towards rest, which would brake the robot with a force the NLP does not know about).
+      ref.mode = LegMode::kStance;
+      ref.f_grf_B = R.transpose() * tel_.leg[i].f_W;
       const Eigen::Vector3d p_foot_B = foot_position_body(leg, q);
-      const Eigen::Vector3d v_rel_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
-      Eigen::Vector3d qd_stance = Eigen::Vector3d::Zero();
-      const Eigen::FullPivLU<Eigen::Matrix3d> lu_st(J);
-      if (lu_st.rank() == 3) qd_stance = lu_st.solve(v_rel_B);
-      for (int j = 0; j < 3; ++j) {
-        out->q_des[3 * i + j] = q[j];
-        out->qd_des[3 * i + j] = clamp(qd_stance[j], -leg.qd_max[j], leg.qd_max[j]);
-        out->kp[3 * i + j] = 0.0;
-        out->kd[3 * i + j] = cfg_.stance_kd;
-        out->tau_ff[3 * i + j] = tau[j];
-      }
+      ref.v_ref_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
       was_stance_[i] = true;
-      continue;
-    }
-    // Swing: from the lift-off point to the chosen footstep, apex swing_height above the straight line.
-    if (was_stance_[i]) {
-      liftoff_W_[i] = est.foot_W[i];
-      swing_time_[i] = ls.swing_duration_s;
-      was_stance_[i] = false;
-    }
-    const double T = std::max(0.05, swing_time_[i]);
-    const double s = clamp(ls.subphase, 0.0, 1.0);
-    double b, db;
-    bezier_blend(s, &b, &db);
-    const Eigen::Vector3d& p0 = liftoff_W_[i];
-    // The footstep is a contact point; the trajectory is the foot sphere centre's.
-    const Eigen::Vector3d p1 = tel_.leg[i].footstep_W + Eigen::Vector3d(0, 0, leg.foot_radius);
-    Eigen::Vector3d p_des_W = p0 + b * (p1 - p0);
-    Eigen::Vector3d v_des_W = (db / T) * (p1 - p0);
-    // Height: up and down halves, each a Bezier blend.
-    const double z_apex = std::max(p0.z(), p1.z()) + cfg_.swing_height_m;
-    double hb, hdb;
-    if (s < 0.5) {
-      bezier_blend(2 * s, &hb, &hdb);
-      p_des_W.z() = p0.z() + hb * (z_apex - p0.z());
-      v_des_W.z() = 2 * hdb / T * (z_apex - p0.z());
     } else {
-      bezier_blend(2 * s - 1, &hb, &hdb);
-      p_des_W.z() = z_apex + hb * (p1.z() - z_apex);
-      v_des_W.z() = 2 * hdb / T * (p1.z() - z_apex);
+      // Swing: Bezier from the lift-off point to the chosen footstep (world frame), expressed relative to the
+      // body for the leg controller.  Footsteps are contact points; the trajectory is the sphere centre's.
+      const Eigen::Vector3d target_W = tel_.leg[i].footstep_W + Eigen::Vector3d(0, 0, leg.foot_radius);
+      if (was_stance_[i]) {
+        swing_[i].set(est.foot_W[i], target_W, cfg_.swing_height_m, std::max(0.05, ls.swing_duration_s));
+        was_stance_[i] = false;
+      } else {
+        swing_[i].set_target(target_W);
+      }
+      const SwingSample sw = swing_[i].at(ls.subphase);
+      const Eigen::Vector3d p_B = R.transpose() * (sw.p - est.p_W);
+      ref.mode = LegMode::kSwing;
+      ref.p_ref_B = p_B;
+      ref.v_ref_B = R.transpose() * (sw.v - est.v_W) - est.omega_B.cross(p_B);
+      ref.a_ref_B = R.transpose() * sw.a;
     }
-    const Eigen::Vector3d p_des_hip = R.transpose() * (p_des_W - est.p_W) - leg.hip_B;
-    const Eigen::Vector3d p_B = R.transpose() * (p_des_W - est.p_W);
-    const Eigen::Vector3d v_des_B = R.transpose() * (v_des_W - est.v_W) - est.omega_B.cross(p_B);
-    Eigen::Vector3d q_des;
-    inverse_kinematics(leg, p_des_hip, &q_des);
-    Eigen::Vector3d qd_des = Eigen::Vector3d::Zero();
-    const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
-    if (lu.rank() == 3) qd_des = lu.solve(v_des_B);
+    cheetah::LegCommand lc;
+    legs_.update_leg(i, ref, q, qd, R, &lc);  // a fault yields its passive command; finalize() checks again
     for (int j = 0; j < 3; ++j) {
-      out->q_des[3 * i + j] = q_des[j];
-      out->qd_des[3 * i + j] = clamp(qd_des[j], -leg.qd_max[j], leg.qd_max[j]);
-      out->kp[3 * i + j] = cfg_.swing_kp;
-      out->kd[3 * i + j] = cfg_.swing_kd;
-      out->tau_ff[3 * i + j] = 0.0;
+      const JointCommand& c = lc.joint[j];
+      out->q_des[3 * i + j] = c.q_des;
+      out->qd_des[3 * i + j] = clamp(c.qd_des, -leg.qd_max[j], leg.qd_max[j]);
+      out->kp[3 * i + j] = c.kp;
+      out->kd[3 * i + j] = c.kd;
+      out->tau_ff[3 * i + j] = c.tau_ff;
     }
-    (void)qd;
   }
   tel_.fallback = any_fallback;
   if (any_fallback) ++tel_.fallback_ticks;

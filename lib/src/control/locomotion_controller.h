@@ -19,6 +19,8 @@
 #include "estimation/state_estimator.h"
 #include "gait/gait_scheduler.h"
 #include "heuristics/heuristic_params.h"
+#include "legctl/leg_controller.h"
+#include "legctl/swing_trajectory.h"
 #include "model/robot_model.h"
 #include "rpc/gait_switch_policy.h"
 #include "rpc/problem_builder.h"
@@ -116,8 +118,8 @@ class LocomotionController {
   std::array<double, 12> q_mode_start_{}, q_stand_{};
   std::array<double, 4> t_leg_valid_{};
   std::array<bool, 4> was_stance_{{true, true, true, true}};
-  std::array<Eigen::Vector3d, 4> liftoff_W_{};
-  std::array<double, 4> swing_time_{};
+  LegController legs_;
+  std::array<SwingTrajectory, 4> swing_{};
   double height_des_ = 0.0;
   const GaitDef* current_gait_ = nullptr;
 };
