@@ -18,7 +18,7 @@ enum class LegAction { kSwing = 0, kStance = 1, kSeekGround = 2 };
 
 struct GaitEventParams {
   double early_min_swing_subphase = 0.25;  // ignore contact right after lift-off
-  double late_grace_s = 0.010;             // estimated contact may trail the schedule by this much
+  double late_grace_s = 0.015;             // estimated contact may trail the schedule by this much [s]
 };
 
 struct GaitEventState {

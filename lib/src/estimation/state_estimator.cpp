@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace cheetah {
 
@@ -11,7 +12,9 @@ StateEstimator::StateEstimator(const RobotModel& model, const StateEstimatorPara
       orientation_(params.orientation),
       kf_(model, params.kf),
       contact_(params.contact) {
+  if (model.num_legs() != 4) throw std::invalid_argument("StateEstimator: needs a four-legged model");
   for (auto& f : fsm_) f = GaitEventFsm(params.events);
+  for (int i = 0; i < 4; ++i) force_observer_[i] = LegForceObserver(model.legs[i], params.force_observer);
   reset(Eigen::Vector3d(0.0, 0.0, model.nominal_body_height), Eigen::Vector3d::Zero(),
         Eigen::Quaterniond::Identity());
 }
@@ -21,6 +24,7 @@ void StateEstimator::reset(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_
   orientation_.reset(quat_WB);
   kf_.reset(p_W, v_W);
   for (auto& f : fsm_) f.reset();
+  for (auto& o : force_observer_) o.reset();
   est_ = StateEstimate{};
   a_lin_W_.setZero();
   est_.quat_WB = quat_WB.normalized();
@@ -38,6 +42,8 @@ bool StateEstimator::update(const StateEstimatorInput& in) {
     if (!std::isfinite(in.subphase[i])) return false;
   // 1. Orientation (keeps its state on bad input).
   const OrientationFilter orientation_before = orientation_;
+  const std::array<LegForceObserver, 4> observers_before = force_observer_;
+  const std::array<GaitEventFsm, 4> fsm_before = fsm_;
   const bool compensate = params_.accel_compensation_tau_s > 0.0;
   if (!orientation_.update(in.dt, in.omega_B, in.accel_B, &in.quat_WB_imu, compensate ? &a_lin_W_ : nullptr))
     return false;
@@ -49,8 +55,14 @@ bool StateEstimator::update(const StateEstimatorInput& in) {
   for (int i = 0; i < 4; ++i) {
     const LegParams& leg = model_.legs[i];
     const Eigen::Vector3d q(in.q[3 * i], in.q[3 * i + 1], in.q[3 * i + 2]);
+    const Eigen::Vector3d qd(in.qd[3 * i], in.qd[3 * i + 1], in.qd[3 * i + 2]);
     const Eigen::Vector3d tau(in.tau[3 * i], in.tau[3 * i + 1], in.tau[3 * i + 2]);
-    next.f_grf_W[i] = estimate_foot_force_W(leg, q, tau, R);
+    if (params_.use_force_observer) {
+      force_observer_[i].update(in.dt, q, qd, tau, in.accel_B);  // inputs checked above
+      next.f_grf_W[i] = estimate_foot_force_W(leg, q, -force_observer_[i].tau_ext(), R);
+    } else {
+      next.f_grf_W[i] = estimate_foot_force_W(leg, q, tau, R);
+    }
     const double foot_z = est_.p_W.z() + (R * foot_position_body(leg, q)).z();
     next.foot_height[i] = foot_z - (params_.kf.ground_height + leg.foot_radius);
     contact_.update_leg(in.scheduled_stance[i], in.subphase[i], next.foot_height[i], next.f_grf_W[i].z(),
@@ -66,6 +78,8 @@ bool StateEstimator::update(const StateEstimatorInput& in) {
   // 5. Position / velocity.
   if (!kf_.update(in.dt, R, orientation_.omega_B(), in.accel_B, in.q.data(), in.qd.data(), trust.data())) {
     orientation_ = orientation_before;
+    force_observer_ = observers_before;
+    fsm_ = fsm_before;
     return false;
   }
   next.quat_WB = orientation_.quat_WB();

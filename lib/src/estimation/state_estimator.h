@@ -1,7 +1,7 @@
 // The estimation pipeline of one control tick, in the order the controller needs it:
 //   1. orientation filter (2.11-2.13)                                       -> R_WB, omega_B
-//   2. foot force from joint torques (J^T f = tau) and foot height from the kinematics and the last body
-//      position estimate
+//   2. foot force from joint torques through the leg dynamics (momentum observer, leg_force_observer.h;
+//      J^T f = tau_ext) and foot height from the kinematics and the last body position estimate
 //   3. probabilistic contact fusion (2.28-2.38) with the schedule's phase prior
 //   4. event-based gait FSM (Fig. 2-9): normal / early contact / late contact
 //   5. linear Kalman filter (2.14-2.19) with the foot trust ramped from the fused contact probability
@@ -14,6 +14,7 @@
 
 #include "estimation/contact_estimator.h"
 #include "estimation/gait_event_fsm.h"
+#include "estimation/leg_force_observer.h"
 #include "estimation/orientation_filter.h"
 #include "estimation/position_velocity_kf.h"
 #include "model/robot_model.h"
@@ -25,6 +26,9 @@ struct StateEstimatorParams {
   PositionVelocityKFParams kf;
   ContactEstimatorParams contact;
   GaitEventParams events;
+  LegForceObserverParams force_observer;
+  // false: the static estimate f_grf = -(J^T)^-1 tau (reads back the commanded force of a leg in the air).
+  bool use_force_observer = true;
   // Foot trust for the Kalman filter from the fused contact probability P: 0 below trust_zero_probability,
   // 1 above trust_full_probability, linear between.  (A planted foot at exactly its contact height scores
   // P(c | p_z) = 1/2 in (2.33), so P itself is too soft a weight for the swing inflation.)
@@ -41,7 +45,8 @@ struct StateEstimatorInput {
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();       // gyro [rad/s]
   Eigen::Vector3d accel_B = Eigen::Vector3d(0, 0, 9.81);   // accelerometer specific force [m/s^2]
   Eigen::Quaterniond quat_WB_imu = Eigen::Quaterniond::Identity();  // used with use_imu_quaternion
-  std::array<double, 12> q{}, qd{}, tau{};                 // joints, 3*leg + joint [rad, rad/s, N m]
+  std::array<double, 12> q{}, qd{}, tau{};                 // joints, 3*leg + joint [rad, rad/s, N m];
+                                                           // tau: the torque the motors apply
   std::array<bool, 4> scheduled_stance{{true, true, true, true}};
   std::array<double, 4> subphase{{0.5, 0.5, 0.5, 0.5}};    // of the scheduled stance / swing, [0, 1]
 };
@@ -75,6 +80,7 @@ class StateEstimator {
   PositionVelocityKF kf_;
   ContactEstimator contact_;
   std::array<GaitEventFsm, 4> fsm_;
+  std::array<LegForceObserver, 4> force_observer_;
   StateEstimate est_;
   Eigen::Vector3d a_lin_W_ = Eigen::Vector3d::Zero();
 };

@@ -12,7 +12,7 @@ namespace {
 
 void check_params(const LegControllerParams& p) {
   const double v[] = {p.omega_swing, p.zeta_swing, p.kp_joint_swing, p.kd_joint_swing, p.kd_joint_stance,
-                      p.kd_safe, p.kp_max, p.kd_max};
+                      p.kd_safe, p.kp_max, p.kd_max, p.friction_speed_rad_s};
   for (double x : v)
     if (!(x >= 0.0) || !std::isfinite(x))
       throw std::invalid_argument("LegControllerParams: gains must be finite and >= 0");
@@ -115,6 +115,8 @@ bool LegController::update_leg(int leg, const LegReference& ref, const Eigen::Ve
       Eigen::Vector3d q_ik;
       if (inverse_kinematics(L, ref.p_ref_B - L.hip_B, &q_ik) && q_ik.allFinite()) q_des = q_ik;
       qd_des = joint_rate(J, ref.v_ref_B);
+      if (params_.feedforward && params_.friction_speed_rad_s > 0.0)
+        tau += leg_joint_friction(L, qd_des, params_.friction_speed_rad_s);
       kp_joint = params_.kp_joint_swing;
       kd_joint = params_.kd_joint_swing;
       break;

@@ -5,7 +5,7 @@
 // Swing (body-frame reference p_ref, v_ref, a_ref):
 //   tau_FF = J^T Lambda (a_ref - Jdot qd) + C qd + G                                      (2.20)
 //   tau_FB = J^T [Kp (p_ref - p) + Kd (v_ref - v)]                                         (2.21)
-//   tau    = tau_FF + tau_FB                                                               (2.22)
+//   tau    = tau_FF + tau_FB (+ the model's joint friction at qd_des, see friction_speed_rad_s)  (2.22)
 //   Kp_jj = omega_swing^2 Lambda_jj(q),  Kd_jj = 2 zeta omega_swing Lambda_jj(q)           (2.23)
 //   Lambda = (J M^-1 J^T)^-1 with its eigenvalues capped at lambda_max_kg (near a straight knee Lambda is
 //   unbounded along the leg and the gains would be too), G and C qd from leg_dynamics.h.  The whole tau goes into tau_ff
@@ -43,6 +43,10 @@ struct LegControllerParams {
   double kd_max = 5.0;
   double lambda_max_kg = 5.0;     // cap of the operational-space inertia eigenvalues [kg]
   bool feedforward = true;        // include tau_FF (2.20) in swing
+  // Swing feed-forward also cancels the model's joint friction (viscous damping + Coulomb) at the reference
+  // joint rate qd_des (not the measured one, which would be positive feedback); the smoothing speed of the
+  // Coulomb term [rad/s].  0 disables.
+  double friction_speed_rad_s = 0.1;
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);
 };
 

@@ -1,5 +1,7 @@
 #include "legctl/leg_dynamics.h"
 
+#include <cmath>
+
 namespace cheetah {
 
 void leg_link_coms_hip(const LegParams& leg, const Eigen::Vector3d& q, Eigen::Vector3d com[3]) {
@@ -31,20 +33,47 @@ Eigen::Vector3d leg_gravity_torque(const LegParams& leg, const Eigen::Vector3d& 
   return G;
 }
 
-Eigen::Vector3d leg_coriolis_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd) {
+namespace {
+
+// dM/dq_k by central differences of leg_mass_matrix.
+void mass_matrix_partials(const LegParams& leg, const Eigen::Vector3d& q, Eigen::Matrix3d dM[3]) {
   const double h = 1e-6;
-  Eigen::Matrix3d dM[3];
   for (int k = 0; k < 3; ++k) {
     Eigen::Vector3d qp = q, qm = q;
     qp[k] += h;
     qm[k] -= h;
     dM[k] = (leg_mass_matrix(leg, qp) - leg_mass_matrix(leg, qm)) / (2.0 * h);
   }
-  // Mdot qd = sum_k dM_k qd_k qd;  1/2 d/dq_j (qd^T M qd) = 1/2 qd^T dM_j qd.
-  Eigen::Matrix3d Mdot = dM[0] * qd[0] + dM[1] * qd[1] + dM[2] * qd[2];
-  Eigen::Vector3d c = Mdot * qd;
-  for (int j = 0; j < 3; ++j) c[j] -= 0.5 * qd.dot(dM[j] * qd);
-  return c;
+}
+
+// 1/2 d/dq_j (qd^T M qd) = 1/2 qd^T dM_j qd.
+Eigen::Vector3d energy_gradient(const Eigen::Matrix3d dM[3], const Eigen::Vector3d& qd) {
+  Eigen::Vector3d g;
+  for (int j = 0; j < 3; ++j) g[j] = 0.5 * qd.dot(dM[j] * qd);
+  return g;
+}
+
+}  // namespace
+
+Eigen::Vector3d leg_coriolis_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd) {
+  Eigen::Matrix3d dM[3];
+  mass_matrix_partials(leg, q, dM);
+  // Mdot qd = sum_k dM_k qd_k qd.
+  const Eigen::Matrix3d Mdot = dM[0] * qd[0] + dM[1] * qd[1] + dM[2] * qd[2];
+  return Mdot * qd - energy_gradient(dM, qd);
+}
+
+Eigen::Vector3d leg_kinetic_energy_gradient(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd) {
+  Eigen::Matrix3d dM[3];
+  mass_matrix_partials(leg, q, dM);
+  return energy_gradient(dM, qd);
+}
+
+Eigen::Vector3d leg_joint_friction(const LegParams& leg, const Eigen::Vector3d& qd, double friction_speed_rad_s) {
+  Eigen::Vector3d f;
+  for (int j = 0; j < 3; ++j)
+    f[j] = leg.damping[j] * qd[j] + leg.dry_friction[j] * std::tanh(qd[j] / friction_speed_rad_s);
+  return f;
 }
 
 }  // namespace cheetah

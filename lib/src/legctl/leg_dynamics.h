@@ -19,5 +19,11 @@ Eigen::Vector3d leg_gravity_torque(const LegParams& leg, const Eigen::Vector3d& 
 // Velocity-product torque C(q, qd) qd = Mdot qd - 1/2 d/dq (qd^T M qd) [N m] (derivatives of M by central
 // differences of leg_mass_matrix).
 Eigen::Vector3d leg_coriolis_torque(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd);
+// Gradient of the kinetic energy in q, 1/2 d/dq (qd^T M qd) = Mdot qd - C qd [N m]: the term that, with G,
+// drives the generalized momentum p = M qd (p_dot = tau + tau_ext - G + this).
+Eigen::Vector3d leg_kinetic_energy_gradient(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd);
+// Joint friction of the model: viscous damping qd plus Coulomb friction F tanh(qd / speed) [N m], the torque
+// the joints take away from the motors.
+Eigen::Vector3d leg_joint_friction(const LegParams& leg, const Eigen::Vector3d& qd, double friction_speed_rad_s);
 
 }  // namespace cheetah
