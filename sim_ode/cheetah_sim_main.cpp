@@ -27,7 +27,7 @@ const char* const kUsage =
     "  --truth-rate-hz F      SIM_TRUTH rate (default 100)\n"
     "  --duration S           stop after S s of simulated time (default: run until quit)\n"
     "  --stand-test [S]       hold the nominal stance in-process for S s (default 5), print JSON, exit\n"
-    "  --bench                dWorldStep vs dWorldQuickStep real-time factors, print JSON lines, exit\n";
+    "  --bench                dWorldStep vs dWorldQuickStep (50, 20 iterations) real-time factors, print JSON lines, exit\n";
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "cheetah-sim: %s\n", msg.c_str());

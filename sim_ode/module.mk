@@ -8,3 +8,7 @@ $(BUILD)/bin/cheetah-sim: $(BUILD)/obj/sim_ode/cheetah_sim_main.o $(SIM_A) $(LIB
 	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(LINK_LCM)
 BENCH_CMDS += $(BUILD)/bin/cheetah-sim --bench
 -include $(BUILD)/obj/sim_ode/cheetah_sim_main.d
+# LCM's C++ coretypes decode doubles through an int64_t* cast: under -O2's strict aliasing a value-initialised
+# message (`motor_torque_t m{}`) decodes every double as 0 (measured with lcm 1.4 and GCC 12).  The process
+# decodes torques and pushes, so it is compiled without that assumption.
+$(BUILD)/obj/sim_ode/sim_process.o: CXXFLAGS += -fno-strict-aliasing

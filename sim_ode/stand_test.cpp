@@ -42,6 +42,14 @@ StandTestResult run_stand_test(const RobotModel& model, const Scenario& scenario
     }
     const Truth& t = sim.truth();
     r.max_penetration_m = std::max(r.max_penetration_m, t.max_penetration_m);
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(t.quat_WB[0], t.quat_WB[1], t.quat_WB[2], t.quat_WB[3]).normalized().toRotationMatrix();
+    const Eigen::Vector3d origin = t.p_W - R * model.trunk.com;
+    for (int l = 0; l < std::min(4, model.num_legs()); ++l) {
+      const Eigen::Vector3d q(t.q[3 * l], t.q[3 * l + 1], t.q[3 * l + 2]);
+      const Eigen::Vector3d fk = origin + R * foot_position_body(model.legs[l], q);
+      r.max_joint_error_m = std::max(r.max_joint_error_m, (t.p_foot_W[l] - fk).norm());
+    }
     if (k >= steps / 2) {
       double fz = 0.0;
       for (const auto& f : t.f_foot_W) fz += f.z();
@@ -70,33 +78,46 @@ std::string stand_test_json(const StandTestResult& r) {
 }
 
 std::string run_solver_bench(const RobotModel& model, const Scenario& scenario, double dt_s, double duration_s) {
+  struct Config {
+    StepSolver solver;
+    int iterations;
+    double dt;
+  };
+  const Config configs[] = {{StepSolver::kDantzig, 0, dt_s},        {StepSolver::kQuickStep, 50, dt_s},
+                            {StepSolver::kQuickStep, 20, dt_s},     {StepSolver::kDantzig, 0, dt_s / 2},
+                            {StepSolver::kQuickStep, 50, dt_s / 2}};
+  double rtf[5] = {0};
   std::ostringstream os;
-  double rtf[2][2] = {{0, 0}, {0, 0}};
-  const double dts[2] = {dt_s, dt_s / 2};
-  for (int d = 0; d < 2; ++d) {
-    for (int s = 0; s < 2; ++s) {
-      SimOptions opt;
-      opt.dt_s = dts[d];
-      opt.solver = s == 0 ? StepSolver::kDantzig : StepSolver::kQuickStep;
-      const StandTestResult r = run_stand_test(model, scenario, opt, duration_s);
-      rtf[d][s] = r.cpu_real_time_factor;
-      char buf[400];
-      std::snprintf(buf, sizeof buf,
-                    "{\"solver\": \"%s\", \"dt_s\": %g, \"bodies\": %d, \"real_time_factor\": %.1f, "
-                    "\"cpu_real_time_factor\": %.1f, "
-                    "\"cpu_us_per_step\": %.1f, \"trunk_height_m\": %.5f, \"max_penetration_m\": %.6f, "
-                    "\"force_balance_error\": %.5f, \"ok\": %s}\n",
-                    s == 0 ? "dWorldStep" : "dWorldQuickStep", dts[d], 1 + 3 * model.num_legs(),
-                    r.real_time_factor, r.cpu_real_time_factor, 1e6 * dts[d] / std::max(r.cpu_real_time_factor, 1e-9),
-                    r.trunk_height_m,
-                    r.max_penetration_m, r.force_balance_error, r.ok ? "true" : "false");
-      os << buf;
+  for (int c = 0; c < 5; ++c) {
+    SimOptions opt;
+    opt.dt_s = configs[c].dt;
+    opt.solver = configs[c].solver;
+    if (configs[c].iterations) opt.quickstep_iterations = configs[c].iterations;
+    const StandTestResult r = run_stand_test(model, scenario, opt, duration_s);
+    rtf[c] = r.cpu_real_time_factor;
+    char name[40];
+    if (configs[c].solver == StepSolver::kDantzig) {
+      std::snprintf(name, sizeof name, "dWorldStep");
+    } else {
+      std::snprintf(name, sizeof name, "dWorldQuickStep-%d", configs[c].iterations);
     }
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "{\"solver\": \"%s\", \"dt_s\": %g, \"bodies\": %d, \"real_time_factor\": %.1f, "
+                  "\"cpu_real_time_factor\": %.1f, \"cpu_us_per_step\": %.1f, \"trunk_height_m\": %.5f, "
+                  "\"max_penetration_m\": %.6f, \"force_balance_error\": %.5f, \"max_joint_error_m\": %.2e, "
+                  "\"ok\": %s}\n",
+                  name, configs[c].dt, 1 + 3 * model.num_legs(), r.real_time_factor, r.cpu_real_time_factor,
+                  1e6 * configs[c].dt / std::max(r.cpu_real_time_factor, 1e-9), r.trunk_height_m,
+                  r.max_penetration_m, r.force_balance_error, r.max_joint_error_m, r.ok ? "true" : "false");
+    os << buf;
   }
-  char buf[200];
+  const auto ratio = [&](int a, int b) { return rtf[a] / std::max(rtf[b], 1e-9); };
+  char buf[300];
   std::snprintf(buf, sizeof buf,
-                "{\"dt_s\": %g, \"cpu_rtf_quickstep_over_step\": %.2f, \"dt_half_cpu_rtf_quickstep_over_step\": %.2f}\n",
-                dt_s, rtf[0][1] / std::max(rtf[0][0], 1e-9), rtf[1][1] / std::max(rtf[1][0], 1e-9));
+                "{\"dt_s\": %g, \"cpu_rtf_quickstep50_over_step\": %.2f, \"cpu_rtf_quickstep20_over_step\": %.2f, "
+                "\"dt_half_cpu_rtf_quickstep50_over_step\": %.2f, \"cpu_rtf_step_dt_over_dt_half\": %.2f}\n",
+                dt_s, ratio(1, 0), ratio(2, 0), ratio(4, 3), ratio(0, 3));
   os << buf;
   return os.str();
 }

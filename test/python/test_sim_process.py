@@ -18,7 +18,7 @@ SIM = os.path.join(BUILD, "bin", "cheetah-sim")
 sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
 
 lcm = pytest.importorskip("lcm")
-from cheetah import motor_state_t, motor_torque_t, sim_control_t  # noqa: E402
+from cheetah import motor_state_t, motor_torque_t, sim_control_t, sim_truth_t  # noqa: E402
 
 LEGS = ("FR", "FL", "BR", "BL")
 
@@ -132,6 +132,83 @@ def test_lockstep_advances_only_on_answers_counts_timeouts_and_quits():
         assert stats["timeouts"] == 1
         assert stats["stale"] >= 1
         assert stats["malformed"] == 2
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
+def test_lockstep_truth_rate_push_and_reset():
+    url = lcm_url()
+    proc = start_sim(url, "--lockstep", "--lockstep-timeout-ms", "1500", "--truth-rate-hz", "100")
+    try:
+        c = Client(url)
+        truth = {}
+
+        def on_truth(channel, data):
+            m = sim_truth_t.decode(data)
+            truth[m.step] = m
+        c.lc.subscribe("SIM_TRUTH", on_truth)
+        n = 30
+        for k in range(n):
+            assert c.wait_step(k), "no state for step %d" % k
+            c.answer(k, tau=(0.0, 0.0, 0.0))
+        assert c.wait_step(n)
+        c.pump(0.1)
+        # 100 Hz at a 1 ms step: every tenth step, with the state of that step.
+        assert sorted(truth) == [0, 10, 20, 30], sorted(truth)
+        # Contact truth comes from a step's collisions: none yet at step 0.
+        assert all(sum(truth[k].contact) == 4 for k in (10, 20, 30))
+        weight = sum(truth[30].f_foot_W[3 * l + 2] for l in range(4))
+        assert weight > 1.0, weight  # zero torques: the robot sags, the feet still carry part of it
+        vx0 = truth[30].v_W[0]
+        # A run-time push along +x acts on the next step (2 N s on an 8.3 kg robot whose feet grip).
+        c.control(sim_control_t.CMD_PUSH, impulse=(2.0, 0.0, 0.0))
+        c.pump(0.1)
+        for k in range(n, n + 11):
+            assert c.wait_step(k), "no state for step %d" % k
+            c.answer(k, tau=(0.0, 0.0, 0.0))
+        assert c.wait_step(n + 11)
+        c.pump(0.1)
+        assert 40 in truth
+        assert truth[40].v_W[0] - vx0 > 0.05, (vx0, truth[40].v_W[0])
+        # Reset: back to step 0 and the initial pose.
+        c.control(sim_control_t.CMD_RESET)
+        c.states.clear()
+        truth.clear()
+        assert c.wait_step(0), "no state for step 0 after the reset"
+        c.pump(0.2)
+        assert 0 in truth and abs(truth[0].v_W[0]) < 1e-9
+        c.control(sim_control_t.CMD_QUIT)
+        rc, stats, err = finish(proc)
+        assert rc == 0, err
+        assert stats["steps"] == n + 11
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
+def test_lockstep_torques_reach_the_joints():
+    """Answered torques drive the joints (fixed base: knee +6 N m on every leg spins every knee up)."""
+    url = lcm_url()
+    proc = start_sim(url, "--lockstep", "--lockstep-timeout-ms", "1500", "--fixed-base", "--truth-rate-hz", "1000")
+    try:
+        c = Client(url)
+        truth = {}
+        c.lc.subscribe("SIM_TRUTH", lambda ch, data: truth.__setitem__(sim_truth_t.decode(data).step,
+                                                                        sim_truth_t.decode(data)))
+        n = 20
+        for k in range(n):
+            assert c.wait_step(k), "no state for step %d" % k
+            c.answer(k, tau=(0.0, 0.0, 6.0))
+        assert c.wait_step(n)
+        c.pump(0.1)
+        assert n in truth
+        # About tau / I_knee * t = 6 / 0.0065 * 0.02 s: tens of rad/s; gravity alone gives well under 1.
+        knee_rates = [truth[n].qd[3 * leg + 2] for leg in range(4)]
+        assert all(qd > 3.0 for qd in knee_rates), knee_rates
+        c.control(sim_control_t.CMD_QUIT)
+        rc, _, err = finish(proc)
+        assert rc == 0, err
     finally:
         if proc.poll() is None:
             proc.kill()
