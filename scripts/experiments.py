@@ -159,7 +159,12 @@ class Experiment:
         self.thesis = str(d.get("thesis", "-"))
         self.requires = d.get("requires")
         self.rate_hz = d.get("rate_hz")
-        self.settle_from_s = float(d.get("settle_from_s", 0.0))
+        if self.rate_hz is not None and self.rate_hz != "free" and (
+                isinstance(self.rate_hz, bool) or not isinstance(self.rate_hz, (int, float)) or self.rate_hz <= 0):
+            raise ConfigError(f"{key('rate_hz')}: expected a positive rate in Hz or free")
+        self.settle_from_s = d.get("settle_from_s", 0.0)
+        if isinstance(self.settle_from_s, bool) or not isinstance(self.settle_from_s, (int, float)):
+            raise ConfigError(f"{key('settle_from_s')}: expected a time in seconds")
         for flag in ("--json", "--trace"):
             if flag in self.args:
                 raise ConfigError(f"{key('args')}: {flag} is added by the harness")
@@ -171,8 +176,8 @@ class Experiment:
 class Config:
     def __init__(self, path, shown_as=None):
         """Loads `path`; messages name the file as `shown_as` (default: the path)."""
-        self.path, file = (shown_as or path), path
-        path = self.path
+        self.path = shown_as or path
+        file, path = path, self.path
         try:
             with open(file) as f:
                 data = yaml.safe_load(f)
@@ -681,13 +686,22 @@ def md_cell(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
+SOURCE_DIRS = ("lib", "apps", "sim_ode", "legboard", "config/controller", "config/rpc", "config/heuristics",
+               "config/robots", "config/scenarios")
+
+
 def git_describe():
+    """HEAD, and the source folders with uncommitted changes (the binary may have been built from them)."""
+    def git(*args):
+        return subprocess.run(["git"] + list(args), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                              timeout=10).stdout.decode()
     try:
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, stdout=subprocess.PIPE,
-                             stderr=subprocess.DEVNULL, timeout=10).stdout.decode().strip()
-        return sha or "unknown"
+        sha = git("rev-parse", "--short", "HEAD").strip() or "unknown"
+        dirty = sorted({os.path.dirname(line[3:].strip('"')) or line[3:]
+                        for line in git("status", "--porcelain", "--", *SOURCE_DIRS).splitlines()})
     except (OSError, subprocess.TimeoutExpired):
         return "unknown"
+    return sha + (f" plus uncommitted changes in {', '.join(dirty)}" if dirty else "")
 
 
 def write_report(cfg, records, out_md, plots_dir, info):
@@ -827,7 +841,8 @@ def main(argv=None):
     outdir = a.work or os.path.join(build, "experiments")
     os.makedirs(outdir, exist_ok=True)
     info = {"date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), "commit": git_describe(),
-            "binary": os.path.relpath(binary, ROOT), "jobs": a.jobs,
+            "binary": os.path.relpath(binary, ROOT) + (time.strftime(" (built %Y-%m-%d %H:%M)", time.localtime(
+                os.path.getmtime(binary))) if os.path.exists(binary) else ""), "jobs": a.jobs,
             "load": " ".join(f"{x:.1f}" for x in os.getloadavg())}
     if not a.report_only:
         if not os.access(binary, os.X_OK):

@@ -106,6 +106,8 @@ def test_experiment_set_covers_the_issue():
     ("experiments: [{name: a, args: --json}]", "experiments[0].args"),
     ("experiments: [{name: a, show: [speed]}]", "experiments[0].show[0]"),
     ("experiments: [{name: a, pass: not-a-list}]", "experiments[0].pass"),
+    ("experiments: [{name: a, rate_hz: fast}]", "experiments[0].rate_hz"),
+    ("experiments: [{name: a, settle_from_s: soon}]", "experiments[0].settle_from_s"),
     ("groups: {g: G}\nexperiments: [{name: a, group: h}]", "experiments[0].group"),
     ("experiments: [{name: a}]\nplots: {grf: {experiment: b}}", "plots.grf.experiment"),
     ("experiments: [{name: a}]\nplots: {gfr: {}}", "plots.gfr"),
