@@ -1,5 +1,5 @@
 // A simulation scenario: terrain, contact materials, sensor noise, the initial condition and a disturbance
-// schedule.  Loaded from config/scenarios/*.yaml (format in docs/physics.md); every error names the file and
+// schedule.  Loaded from config/scenarios/*.yaml (format in docs/sim.md); every error names the file and
 // the key.
 #pragma once
 
@@ -17,7 +17,7 @@ class ScenarioError : public std::runtime_error {
 };
 
 // Contact material.  Stiffness and damping are per contact point; they map to ODE's ERP/CFM as
-// ERP = h k / (h k + c), CFM = 1 / (h k + c) (h the time step), see docs/physics.md.
+// ERP = h k / (h k + c), CFM = 1 / (h k + c) (h the time step), see docs/sim.md.
 struct ContactMaterial {
   double mu = 0.6;                      // Coulomb friction coefficient
   double stiffness_N_per_m = 2.0e5;     // normal contact stiffness k

@@ -1,6 +1,6 @@
 // ODE multibody robot, terrain, contacts, disturbances and sensor synthesis.
 //
-// Modelling choices (details and numbers in docs/physics.md):
+// Modelling choices (details and numbers in docs/sim.md):
 //  - Reflected rotor inertia N^2 I_rotor is added to the child link's inertia about the joint axis.
 //  - Coulomb joint friction is an explicit regularised torque -F tanh(qd / w_s) by default (an ODE hinge motor
 //    with zero target speed and FMax = F, exact stiction, is the option kConstraint: it makes dWorldStep ~4x

@@ -34,7 +34,7 @@ class SimError : public std::runtime_error {
 };
 
 enum class StepSolver {
-  kDantzig,    // dWorldStep: exact LCP (Dantzig pivoting), the default (see docs/physics.md)
+  kDantzig,    // dWorldStep: exact LCP (Dantzig pivoting), the default (see docs/sim.md)
   kQuickStep,  // dWorldQuickStep: projected Gauss-Seidel with a fixed iteration count
 };
 

@@ -1,4 +1,4 @@
-# A kinematic platform under the robot, moving as A sin(2 pi f t) (the ground is 5 cm lower around it).
+# A kinematic platform under the robot, moving as A sin(2 pi f t) (the ground plane lies under the platform's travel).
 name: shaking
 terrain: {type: flat}
 ground: {mu: 0.6}
