@@ -64,10 +64,11 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     lat.max_latency_s = rcfg.max_solve_time_s;
     control::ControllerConfig ccfg_run = ccfg;
     ccfg_run.rpc_body_scale = o.model_scale;
-    auto sched = std::make_unique<control::SimulatedLatencyRpcScheduler>(
+    auto sched_owned = std::make_unique<control::SimulatedLatencyRpcScheduler>(
         control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale, /*simulated_time=*/true),
         lat);
-    control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched));
+    const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
+    control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched_owned));
 
     const GaitDef* gait = find_gait(o.gait);
     if (!gait) throw std::runtime_error("--gait: unknown gait '" + o.gait + "'");
@@ -182,6 +183,13 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     metrics.set_real_time_factor(wall > 0 ? sim.time_s() / wall : 0.0);
     res.summary = metrics.summary();
     res.summary.rpc_failures = static_cast<long>(ctrl.rpc().stats().failures);
+    const rpc::RpcThreadStats st = sched->solver().stats();
+    for (int i = 0; i < rpc::kNumStatusSlots; ++i)
+      if (st.status_counts[i] > 0 && (i >= static_cast<int>(rpc::kIpoptStatusCodes.size()) || rpc::kIpoptStatusCodes[i] > 1))
+        res.summary.rpc_status_failures[i < static_cast<int>(rpc::kIpoptStatusCodes.size())
+                                            ? rpc::ipopt_status_name(rpc::kIpoptStatusCodes[i]) : "Other"] +=
+            static_cast<long>(st.status_counts[i]);
+    path.stop(sim.time_s());  // leave motor mode, as the host side does on a real stop
   } catch (const std::exception& e) {
     res.error = e.what();
   }

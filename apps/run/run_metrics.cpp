@@ -162,6 +162,10 @@ std::string RunMetrics::to_json(const Summary& s) {
   num("recovery_time_s", s.recovery_time_s);
   o << "\"rpc_solves\": " << s.rpc_solves << ", ";
   o << "\"rpc_failures\": " << s.rpc_failures << ", ";
+  o << "\"rpc_status_failures\": {";
+  for (auto it = s.rpc_status_failures.begin(); it != s.rpc_status_failures.end(); ++it)
+    o << (it == s.rpc_status_failures.begin() ? "" : ", ") << "\"" << it->first << "\": " << it->second;
+  o << "}, ";
   num("rpc_rate_hz_median", s.rpc_rate_hz_median);
   num("solve_ms_median", s.solve_ms_median);
   num("solve_ms_p99", s.solve_ms_p99);

@@ -2,6 +2,9 @@
 // own estimate).  Fed once per control tick; summarised at the end as the JSON of `cheetah-run --json`.
 #pragma once
 
+#include <map>
+#include <string>
+
 #include <Eigen/Dense>
 #include <string>
 #include <vector>
@@ -50,6 +53,7 @@ class RunMetrics {
     double recovery_time_s = 0.0;
     long rpc_solves = 0;
     long rpc_failures = 0;      // solves that did not reach IPOPT success (their plans were not used)
+    std::map<std::string, long> rpc_status_failures;  // those failures by IPOPT status name
     double rpc_rate_hz_median = 0, solve_ms_median = 0, solve_ms_p99 = 0;
     double fallback_fraction = 0;
     double est_pos_err_m = 0, est_vel_rmse = 0;

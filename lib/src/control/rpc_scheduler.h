@@ -62,6 +62,7 @@ class SimulatedLatencyRpcScheduler final : public RpcScheduler {
   void request(const rpc::RpcRequest& r) override;
   const rpc::RpcPlan* poll(double t, bool* is_new) override;
   RpcSchedulerStats stats() const override { return stats_; }
+  const rpc::RpcSolverThread& solver() const { return *solver_; }
 
  private:
   std::unique_ptr<rpc::RpcSolverThread> solver_;
