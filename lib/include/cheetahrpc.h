@@ -8,6 +8,9 @@
 
 #include "cheetahrpc/common.h"
 #include "cheetahrpc/model.h"
+#include "cheetahrpc/estimation.h"
+#include "cheetahrpc/gait.h"
+#include "cheetahrpc/legctl.h"
 #include "cheetahrpc/rpc.h"
 
 #endif /* CHEETAHRPC_H */

@@ -3,8 +3,11 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <new>
+#include <stdexcept>
 #include <string>
 
 #include "cheetahrpc/common.h"
@@ -60,6 +63,38 @@ inline void require_finite(const double* v, std::size_t n, const char* name) {
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(v[i]))
       throw StatusError(CHEETAH_ERR_NOT_FINITE, std::string(name) + "[" + std::to_string(i) + "] is not finite");
+}
+
+// Copies a message into a caller's buffer err[errlen], NUL-terminated and truncated; nothing when err is NULL.
+inline void copy_message(const std::string& msg, char* err, std::size_t errlen) {
+  if (!err || errlen == 0) return;
+  const std::size_t n = msg.size() < errlen - 1 ? msg.size() : errlen - 1;
+  std::memcpy(err, msg.data(), n);
+  err[n] = '\0';
+}
+
+// A robot file for a new handle: CHEETAH_ERR_FILE when it cannot be opened, ModelError (CHEETAH_ERR_PARSE) when
+// it is malformed.
+inline RobotModel load_robot_file(const char* path) {
+  if (!std::ifstream(path).good()) throw StatusError(CHEETAH_ERR_FILE, std::string(path) + ": cannot open robot file");
+  return load_robot_model(path);
+}
+
+// The body of a cheetah_<thing>_create(..., err, errlen): guarded without a handle, the message of a failure
+// copied to err ("" on success); a constructor's std::invalid_argument is an argument error.
+template <class Body>
+cheetah_status create_guarded(char* err, std::size_t errlen, Body&& body) noexcept {
+  HandleBase scratch;
+  const cheetah_status s = guarded(&scratch, [&] {
+    require(err != nullptr || errlen == 0, CHEETAH_ERR_NULL_ARGUMENT, "err is NULL but errlen is not 0");
+    try {
+      return body();
+    } catch (const std::invalid_argument& e) {
+      throw StatusError(CHEETAH_ERR_INVALID_ARGUMENT, e.what());
+    }
+  });
+  copy_message(s == CHEETAH_OK ? std::string() : scratch.last_error, err, errlen);
+  return s;
 }
 
 }  // namespace cheetah::capi

@@ -72,6 +72,9 @@ class StateEstimator {
   // One tick.  Returns false on a non-finite input or dt <= 0; the estimate is then unchanged.
   bool update(const StateEstimatorInput& in);
   const StateEstimate& estimate() const { return est_; }
+  // Gyro bias estimate of the orientation filter [rad/s].
+  const Eigen::Vector3d& gyro_bias() const { return orientation_.gyro_bias(); }
+  const StateEstimatorParams& params() const { return params_; }
 
  private:
   const RobotModel& model_;
