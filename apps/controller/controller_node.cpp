@@ -28,6 +28,7 @@ namespace {
 constexpr const char* kProgram = "cheetah-ctrl";
 constexpr int kStartTimeoutMs = 50;   // motor-mode replies at start
 constexpr double kLockstepReplyWaitS = 0.005;
+constexpr double kLockstepSolverWaitS = 0.02;  // per tick, below the leg boards' 50 ms lockstep wait
 constexpr int kMaxMessagesPerTick = 200;  // a flood cannot starve the loop
 
 double now_wall_s() { return static_cast<double>(apps::monotonic_ns()) * 1e-9; }
@@ -233,8 +234,10 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   if (opt.rt_priority > 0 && opt.solver_priority > 0) solver_rt = apps::try_realtime(opt.solver_priority, false);
   std::unique_ptr<control::RpcScheduler> sched;
   if (opt.lockstep) {
-    sched = std::make_unique<SimClockRpcScheduler>(control::make_rpc_solver(I.model, rcfg, hp, true),
-                                                   rcfg.max_solve_time_s);
+    // Solve times on the solver thread's CPU clock: a loaded host slows the simulation, not the plans.
+    sched = std::make_unique<SimClockRpcScheduler>(
+        control::make_rpc_solver(I.model, rcfg, hp, true, 1.0, /*simulated_time=*/true), rcfg.max_solve_time_s,
+        kLockstepSolverWaitS);
   } else {
     sched = std::make_unique<control::ThreadedRpcScheduler>(control::make_rpc_solver(I.model, rcfg, hp, true));
   }

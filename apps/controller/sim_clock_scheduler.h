@@ -1,9 +1,11 @@
 // RPC plans on a simulated clock that may run slower or faster than the wall clock (the lockstep mode).
-// The solver thread solves in the background on the wall clock as on the robot, but a plan becomes visible
-// to the controller only when the controller's clock reaches t_request + its measured wall solve time, and
-// the next request is made only then: the solve latency in controller time is the real one, whatever the
-// simulation's speed (the ThreadedRpcScheduler would hand a slow simulation plans "early").  A solve the
-// thread drops (over the maximum solve time) frees the slot after 2 x that time on the wall clock.
+// The solver thread solves in the background as on the robot, but a plan becomes visible to the controller
+// only when the controller's clock reaches t_request + its measured solve time (the thread's CPU time when
+// the solver is built for simulated time), and the next request is made only then: the solve latency in
+// controller time is the solver's own, whatever the simulation's speed or the host's load (the
+// ThreadedRpcScheduler would hand a slow simulation plans "early").  A solve the thread drops (failed, or
+// over the maximum solve time) frees the slot as soon as the thread's statistics show it (checked every
+// 5 ms of wall time while waiting; after 10 x the maximum solve time at the latest).
 #pragma once
 
 #include <memory>
@@ -14,20 +16,28 @@ namespace cheetah::ctrl_app {
 
 class SimClockRpcScheduler final : public control::RpcScheduler {
  public:
+  // `wait_budget_s` > 0: once the controller's clock passes the request time plus the last solve time and
+  // the plan is not there, poll() waits up to this long (wall) per call for it, so the simulated clock cannot
+  // run away from a solver that a loaded host starves (lockstep: the simulation waits for the controller).
   // `wall_clock_s` reads the wall (monotonic) clock in seconds; null: the monotonic clock.
   SimClockRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> thread, double max_solve_time_s,
-                       double (*wall_clock_s)() = nullptr);
+                       double wait_budget_s = 0.0, double (*wall_clock_s)() = nullptr);
   bool wants_request(double t) const override;
   void request(const rpc::RpcRequest& r) override;
   const rpc::RpcPlan* poll(double t, bool* is_new) override;
   control::RpcSchedulerStats stats() const override;
+  rpc::RpcThreadStats thread_stats() const { return thread_->stats(); }
 
  private:
+  bool take_arrived();
+
   std::unique_ptr<rpc::RpcSolverThread> thread_;
-  double max_solve_time_s_;
+  double max_solve_time_s_, wait_budget_s_;
+  double request_t_ = 0.0, expected_solve_s_ = 0.01;
   double (*wall_)();
   bool in_flight_ = false, held_ = false, has_visible_ = false;
-  double request_wall_s_ = 0.0;
+  double request_wall_s_ = 0.0, next_check_wall_s_ = 0.0;
+  uint64_t finished_at_request_ = 0;
   std::unique_ptr<rpc::RpcPlan> held_plan_, visible_;
   uint64_t requests_ = 0, released_ = 0, abandoned_ = 0;
 };

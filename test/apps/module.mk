@@ -9,3 +9,10 @@ $(BUILD)/test/bench_periodic_loop: $(BUILD)/obj/test/apps/bench_periodic_loop.o 
 	$(link_cxx) -lpthread
 BENCH_CMDS += $(BUILD)/test/bench_periodic_loop
 bench: $(BUILD)/test/bench_periodic_loop
+
+# cheetah-ctrl's logic: options, operator link, messages, status, and the closed loop of the controller core
+# with the leg-board firmware over in-memory CAN around the simulator.
+TEST_BINS += $(BUILD)/test/test_ctrl_app
+$(BUILD)/test/test_ctrl_app: $(BUILD)/obj/test/apps/test_ctrl_app.o $(CTRL_OBJS) $(HW_BRIDGE_OBJS) $(APP_COMMON_OBJS) \
+                             $(LEGBOARD_A) $(SIM_A) $(LIB_A)
+	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(LINK_LCM) $(GTEST_LIBS) -lm
