@@ -41,6 +41,23 @@ LegCanConfig leg_can_config_for_leg(const LegParams& leg, const ActuatorOptions&
   return c;
 }
 
+bool motor_protocol_carries(const LegParams& leg, const ActuatorOptions& opt, std::string* why) {
+  mc_ranges r;
+  mc_ranges_for_firmware(opt.firmware, &r);
+  const double g_act = actuator_gear(leg);
+  static const char* const kJoint[3] = {"abad", "hip", "knee"};
+  for (int j = 0; j < kMotorsPerLeg; ++j) {
+    const double carried = r.t_max * leg.gear_ratio[j] / g_act;
+    if (leg.tau_max[j] > carried * (1.0 + 1e-9)) {
+      if (why)
+        *why = "leg " + leg.name + " " + kJoint[j] + ": joint torque limit " + std::to_string(leg.tau_max[j]) +
+               " N m is beyond the " + std::to_string(carried) + " N m the motor protocol carries";
+      return false;
+    }
+  }
+  return true;
+}
+
 int leg_index_from_name(const std::string& name) {
   static const char* const kNames[4] = {"FR", "FL", "BR", "BL"};
   for (int i = 0; i < 4; ++i)

@@ -3,6 +3,8 @@
 // (the actuator's own planetary stage, 6:1 on the Mini Cheetah).
 #pragma once
 
+#include <string>
+
 #include "apps/hw_bridge/leg_can_driver.h"
 #include "model/robot_model.h"
 
@@ -23,6 +25,10 @@ struct ActuatorOptions {
 legboard_params legboard_params_for_leg(const LegParams& leg, int leg_index, const ActuatorOptions& opt);
 LegCanConfig leg_can_config_for_leg(const LegParams& leg, const ActuatorOptions& opt);
 
+// Whether the motor protocol's torque field (t_max of the firmware's ranges, times each joint's output
+// linkage) carries the leg's joint torque limits.  The Mini Cheetah protocol does not carry Cheetah 3's
+// 230 N m joints.  On false, *why (if given) names the joint and both numbers.
+bool motor_protocol_carries(const LegParams& leg, const ActuatorOptions& opt, std::string* why = nullptr);
 // "FR" "FL" "BR" "BL" -> 0..3, else -1.
 int leg_index_from_name(const std::string& name);
 const char* leg_name(int leg_index);

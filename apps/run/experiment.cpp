@@ -56,6 +56,13 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     sim::Simulator sim(robot, scenario, static_cast<uint64_t>(o.seed));
     hw::ActuatorPathOptions apo;
     apo.ideal = o.ideal_actuators;
+    std::string why;
+    for (const LegParams& leg : robot.legs)
+      if (!apo.ideal && !hw::motor_protocol_carries(leg, apo.actuators, &why)) {
+        std::fprintf(stderr, "cheetah-run: %s (%s): ideal actuators instead of the leg boards\n", robot.name.c_str(),
+                     why.c_str());
+        apo.ideal = true;
+      }
     hw::ActuatorPath path(robot, apo);
 
     control::SimulatedLatencyOptions lat;

@@ -1,0 +1,27 @@
+# Locomotion controller of Cheetah 3 (45 kg): the Mini Cheetah file with joint gains scaled to the heavier legs
+# (about the ratio of the joint torque limits, 230 / 17).  One set of gains for every gait.  Units SI.
+stand_up:
+  time: 1.0          # [s] joint interpolation to the stance
+  kp: 500.0          # [N m/rad]
+  kd: 12.0           # [N m s/rad]
+damping:
+  kd: 25.0           # [N m s/rad] safe stop: damping only
+stance:
+  kd: 4.0            # [N m s/rad] joint damping added to J^T f
+swing:
+  kp: 300.0          # [N m/rad] joint impedance to the swing trajectory
+  kd: 8.0            # [N m s/rad]
+  height: 0.10       # [m] apex above the lift-off/touchdown line
+  omega: 0.0         # [rad/s] Cartesian foot feedback (2.23); 0: the joint impedance alone
+  zeta: 0.8          # damping ratio of that feedback
+command:
+  max_accel: 1.0     # [m/s^2] ramp of the velocity command
+  max_yaw_accel: 4.0 # [rad/s^2]
+  max_speed: 3.0     # [m/s]
+  max_yaw_rate: 3.0  # [rad/s]
+safety:
+  leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
+  max_tilt: 1.0      # [rad] beyond: damping (fallen)
+files:
+  rpc: config/rpc/cheetah3.yaml
+  heuristics: config/heuristics/cheetah3.yaml

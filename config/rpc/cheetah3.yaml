@@ -1,0 +1,37 @@
+# Regularized Predictive Control for Cheetah 3 (45 kg, 0.48 m stance): the Mini Cheetah file with force and height bounds of the larger robot.
+# real-time machinery (thesis chapters 3 and 5).  Every key is required.  Units SI.
+horizon:
+  dt_nominal: 0.05            # [s] nominal segment length (Algorithm 1)
+  num_segments: 10            # N
+weights:                      # W_k = diag(Q, R) (3.15)
+  Q_p: [1.0e2, 1.0e2, 5.0e3]          # position x, y, z
+  Q_theta: [3.0e3, 3.0e3, 5.0e2]      # roll, pitch, yaw
+  Q_pdot: [5.0e2, 5.0e2, 1.0e2]       # velocity
+  Q_thetadot: [1.0e1, 1.0e1, 5.0e1]   # angular rates
+  R_foot: [5.0e2, 5.0e2, 0.0]         # world foot position vs heuristic footstep
+  R_force: [1.0e-3, 1.0e-3, 1.0e-3]   # force vs heuristic force
+constraints:
+  mu: 0.5                     # friction coefficient assumed (3.22)
+  f_z_min: 1.0                # [N] minimum normal force in stance (3.21)
+  f_z_max: 1000.0              # [N] (Cheetah 3: 45 kg, up to ~2.3 m g on one leg)
+  tan_beta: 1.0               # kinematic cone (3.19), applied to the horizontal offset
+  p_z_min: 0.25                # [m]
+  p_z_max: 0.70                # [m]
+solver:
+  max_iterations: 100
+  max_cpu_time: 0.05          # [s] IPOPT's own limit
+  max_solve_time: 0.05        # [s] wall time after which a solution is dropped (thesis: 50 ms)
+  tol: 1.0e-6
+delay_compensation:           # (5.1)-(5.3)
+  filter_alpha: 0.2           # weight of the newest solve time in the running average
+  initial_solve_time: 0.01    # [s] before any solve was measured
+solution_filter:              # thesis 5.3
+  force_tau: 0.01             # [s] first-order smoothing of forces across solutions
+  footstep_tau: 0.02          # [s] first-order smoothing of swing footsteps across solutions
+gait_switch:                  # stand -> trot when pushed, back when settled (6.3.3)
+  trigger_speed: 0.3          # [m/s] horizontal CoM speed
+  trigger_tilt: 0.25          # [rad] roll or pitch
+  settle_speed: 0.1           # [m/s]
+  settle_tilt: 0.08           # [rad]
+  settle_time: 0.5            # [s] settled this long before standing again
+  recovery_gait: trot
