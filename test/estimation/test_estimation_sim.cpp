@@ -233,6 +233,7 @@ EventResult run_step(const sim::Scenario& sc, double assumed_ground_z) {
   int step = -1;  // swings begun
   bool was_stance = true, truth_prev = true;
   double seek_z = foot0_B.z(), t_liftoff = 1e9;
+  bool sched_checked = false;
   for (int k = 0; k < 1300; ++k) {
     const double t = k * s.dt_s();
     const LegSchedule ls = gait.leg(kLeg);
@@ -296,8 +297,10 @@ EventResult run_step(const sim::Scenario& sc, double assumed_ground_z) {
     const bool truth_contact = s.truth().contact[kLeg];
     if (step == 1 && t_now > t_liftoff + 0.05 && truth_contact && !truth_prev && out.t_true_td < 0)
       out.t_true_td = t_now;
-    if (step == 1 && out.t_sched_td > 0 && std::fabs(t_now - out.t_sched_td) < 0.5 * s.dt_s())
+    if (step == 1 && out.t_sched_td > 0 && !sched_checked) {  // the first tick of the scheduled stance
       out.truth_contact_at_sched = truth_contact;
+      sched_checked = true;
+    }
     truth_prev = truth_contact;
     for (int i = 1; i < 4; ++i)
       if (est.estimate().events[i].event != GaitEvent::kNormal) ++out.false_events;
@@ -333,6 +336,7 @@ TEST(ContactEstimationInSimulator, EarlyTouchdownOnRaisedBlock) {
   ASSERT_GT(r.t_true_td, 0.0);
   ASSERT_GT(r.t_sched_td, 0.0);
   EXPECT_LT(r.t_true_td, r.t_sched_td - 0.02);  // really early
+  EXPECT_TRUE(r.truth_contact_at_sched);
   ASSERT_GT(r.t_early, 0.0);
   EXPECT_GE(r.t_early, r.t_true_td);
   EXPECT_LE(r.t_early - r.t_true_td, 0.020);
