@@ -30,7 +30,9 @@ CC       ?= gcc
 OPT      ?= -O2 -g
 WARN     := -Wall -Wextra
 CPPFLAGS := -MMD -MP -Ilib/include -Ilib/src -I. -I$(BUILD)/lcmtypes/cpp -I$(BUILD)/lcmtypes/c
-CXXFLAGS := -std=c++17 $(OPT) $(WARN) -fPIC $(EXTRA_CXXFLAGS)
+# -fno-strict-aliasing: LCM's generated C++ decoders type-pun doubles; GCC 12 at -O2 decoded a value-initialised
+# message's doubles as 0 without it (see docs/sim.md).
+CXXFLAGS := -std=c++17 $(OPT) $(WARN) -fPIC -fno-strict-aliasing $(EXTRA_CXXFLAGS)
 CFLAGS   := -std=c99 $(OPT) $(WARN) -fPIC $(EXTRA_CFLAGS)
 LDFLAGS  := $(EXTRA_LDFLAGS)
 

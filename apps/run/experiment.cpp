@@ -39,6 +39,51 @@ CommandStep command_at(const RunOptions& o, double t) {
   return c;
 }
 
+void write_vec(std::ostream& os, const Eigen::Vector3d& v) {
+  os << "[" << v.x() << "," << v.y() << "," << v.z() << "]";
+}
+
+// One arriving plan as a JSON line: time, scheduled stance, estimated feet, predicted CoM path and per segment
+// its length, contacts, CoM-to-foot vectors r_W and foot positions p_W = CoM + r (thesis Fig. 5-9).
+void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const std::array<bool, 4>& stance,
+                     const StateEstimate& est) {
+  os << "{\"t\":" << t << ",\"t_start\":" << p.t_start << ",\"solve_ms\":" << p.solve_time_s * 1e3
+     << ",\"stance\":[";
+  for (int i = 0; i < 4; ++i) os << (i ? "," : "") << (stance[i] ? 1 : 0);
+  os << "],\"feet_W\":[";
+  for (int i = 0; i < 4; ++i) {
+    if (i) os << ",";
+    write_vec(os, est.foot_W[i]);
+  }
+  os << "],\"com_W\":[";
+  for (int k = 0; k <= p.num_segments; ++k) {
+    if (k) os << ",";
+    write_vec(os, p.x[k].head<3>());
+  }
+  os << "],\"segments\":[";
+  for (int k = 0; k < p.num_segments; ++k) {
+    os << (k ? "," : "") << "{\"dt\":" << p.dt[k] << ",\"contact\":[";
+    for (int i = 0; i < p.num_legs; ++i) os << (i ? "," : "") << static_cast<int>(p.contact[k][i]);
+    os << "],\"r_W\":[";
+    for (int i = 0; i < p.num_legs; ++i) {
+      if (i) os << ",";
+      write_vec(os, p.r_W[k][i]);
+    }
+    os << "],\"p_W\":[";
+    for (int i = 0; i < p.num_legs; ++i) {
+      if (i) os << ",";
+      write_vec(os, p.x[k].head<3>() + p.r_W[k][i]);
+    }
+    os << "],\"f_W\":[";
+    for (int i = 0; i < p.num_legs; ++i) {
+      if (i) os << ",";
+      write_vec(os, p.f_W[k][i]);
+    }
+    os << "]}";
+  }
+  os << "]}\n";
+}
+
 }  // namespace
 
 ExperimentResult run_experiment(const RunOptions& o, const std::function<void(const TraceRow&)>& on_tick) {
@@ -79,6 +124,16 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
 
     const GaitDef* gait = find_gait(o.gait);
     if (!gait) throw std::runtime_error("--gait: unknown gait '" + o.gait + "'");
+    std::vector<const GaitDef*> step_gaits;
+    for (const GaitStep& g : o.gait_steps) {
+      step_gaits.push_back(find_gait(g.gait));
+      if (!step_gaits.back()) throw std::runtime_error("--gait-at: unknown gait '" + g.gait + "'");
+    }
+    std::ofstream plans;
+    if (!o.plan_trace.empty()) {
+      plans.open(o.plan_trace);
+      if (!plans) throw std::runtime_error("--plan-trace: cannot write " + o.plan_trace);
+    }
 
     RunMetrics metrics(robot.nominal_body_height);
     std::vector<bool> push_done(o.pushes.size(), false);
@@ -109,10 +164,12 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       // Operator command.
       control::OperatorInput op;
       op.gait = gait;
+      for (std::size_t g = 0; g < o.gait_steps.size(); ++g)
+        if (t - o.start_s >= o.gait_steps[g].t_s) op.gait = step_gaits[g];
       op.body_height = o.body_height;
       const bool moving = t >= o.start_s;
       op.mode = moving ? control::Mode::kLocomotion : control::Mode::kStand;
-      if (o.gait == "stand") op.mode = control::Mode::kStand;
+      if (op.gait->is_static()) op.mode = control::Mode::kStand;
       const CommandStep cs = command_at(o, t - o.start_s);
       if (moving) {
         op.v_des_B = Eigen::Vector2d(cs.vx, cs.vy);
@@ -171,6 +228,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         last_plan = tel.plan->id;
         solve_ms = tel.plan->solve_time_s * 1e3;
         metrics.add_solve(tel.plan->t_request, solve_ms);
+        if (plans.is_open()) write_plan_line(plans, t, *tel.plan, tel.scheduled_stance, ctrl.estimate());
       }
       if (on_tick) {
         TraceRow row{ts.t, ts.p_W, ts.v_W, ts.rpy, ts.yaw_rate, ts.v_cmd_B, ts.yaw_rate_cmd, {}, tel.scheduled_stance,

@@ -29,7 +29,8 @@ std::string run_usage() {
          "                   [--timeline T:VX:VY:WZ,...] [--duration S] [--start S] [--terrain NAME]\n"
          "                   [--scenario FILE] [--push T:NS:AZ_DEG]... [--drop M] [--model-scale K]\n"
          "                   [--rpc-latency-ms X] [--rpc-rate-hz F] [--seed N] [--ideal-actuators]\n"
-         "                   [--controller FILE] [--body-height M] [--trace FILE.csv] [--json]\n";
+         "                   [--controller FILE] [--body-height M] [--trace FILE.csv] [--plan-trace FILE.jsonl]\n"
+         "                   [--gait-at T:GAIT]... [--json]\n";
 }
 
 RunOptions parse_run_options(int argc, const char* const* argv) {
@@ -38,6 +39,21 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   RunOptions o;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--gait-at" || a.rfind("--gait-at=", 0) == 0) {
+      std::string v;
+      if (a == "--gait-at") {
+        if (i + 1 >= argc) throw apps::CliError("--gait-at: expected T:GAIT");
+        v = argv[++i];
+      } else {
+        v = a.substr(10);
+      }
+      const auto f = split(v, ':');
+      if (f.size() != 2 || f[1].empty()) throw apps::CliError("--gait-at: expected T:GAIT, got '" + v + "'");
+      const double t = number_field(f[0], "--gait-at");
+      if (t < 0) throw apps::CliError("--gait-at: time must be >= 0");
+      o.gait_steps.push_back({t, f[1]});
+      continue;
+    }
     if (a == "--push" || a.rfind("--push=", 0) == 0) {
       std::string v;
       if (a == "--push") {
@@ -64,6 +80,7 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   if (auto v = args.value("--scenario")) o.scenario = *v;
   if (auto v = args.value("--controller")) o.controller_config = *v;
   if (auto v = args.value("--trace")) o.trace = *v;
+  if (auto v = args.value("--plan-trace")) o.plan_trace = *v;
   o.vx = args.number("--vx", 0.0, -5.0, 5.0);
   o.vy = args.number("--vy", 0.0, -5.0, 5.0);
   o.yaw_rate = args.number("--yaw-rate", 0.0, -6.0, 6.0);

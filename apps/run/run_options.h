@@ -19,6 +19,12 @@ struct CommandStep {
   double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
 };
 
+// From t_s (after the start of locomotion) on, the operator asks for this gait.
+struct GaitStep {
+  double t_s = 0.0;
+  std::string gait;
+};
+
 struct RunOptions {
   std::string robot = "mini_cheetah";        // config/robots/<robot>.yaml (or a path ending in .yaml)
   std::string gait = "trot";
@@ -38,6 +44,8 @@ struct RunOptions {
   bool ideal_actuators = false;
   bool json = false;
   std::string trace;                         // write a CSV trace here (for plots)
+  std::string plan_trace;                    // write every arriving RPC plan here, one JSON object per line
+  std::vector<GaitStep> gait_steps;          // --gait-at T:GAIT (repeatable): gait switches during the run
   double body_height = 0.0;                  // 0: nominal
 };
 
