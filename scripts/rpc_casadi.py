@@ -203,11 +203,12 @@ IPOPT_OPTIONS = {
 def solve_instance(inst, repeats=1):
     nlp, bounds, guess, unpack = build(inst)
     solver = ca.nlpsol("rpc", "ipopt", nlp, IPOPT_OPTIONS)
-    times = []
+    times, cpu_times = [], []
     sol = None
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         sol = solver(x0=guess, **bounds)
+        cpu_times.append((time.thread_time() - c0) * 1e3)
         times.append((time.perf_counter() - t0) * 1e3)
     stats = solver.stats()
     xs, rs, fs = unpack(sol["x"])
@@ -219,8 +220,25 @@ def solve_instance(inst, repeats=1):
         "cost": float(sol["f"]),
         "median_ms": float(np.median(times)),
         "p99_ms": float(np.percentile(times, 99)),
+        "cpu_median_ms": float(np.median(cpu_times)),
         "x": xs, "r_W": rs, "f_W": fs,
     }
+
+
+def solution_difference(inst, ours, cas):
+    """Largest differences between two solutions of one instance: states, stance footsteps [m], forces
+    relative to the robot's weight.  Swing footsteps enter no constraint and are compared too (both report the
+    optimum p_foot_ref - p)."""
+    x_a, x_b = np.array(ours["x"]), np.array(cas["x"])
+    r_a, r_b = np.array(ours["r_W"]), np.array(cas["r_W"])
+    f_a, f_b = np.array(ours["f_W"]), np.array(cas["f_W"])
+    weight = inst.mass * inst.g
+    return {"x": float(np.max(np.abs(x_a - x_b))), "r": float(np.max(np.abs(r_a - r_b))),
+            "f": float(np.max(np.abs(f_a - f_b)) / weight)}
+
+
+def relative_cost_difference(a, b):
+    return abs(a - b) / max(1.0, abs(b))
 
 
 def load(path):
@@ -229,27 +247,40 @@ def load(path):
 
 
 def compare(bench_bin, repeats):
+    """rpc-bench's instances solved by both, one after the other in this run: wall median / p99 and the
+    median CPU time of the solving thread (steadier than wall time on a shared machine), the ratios
+    CasADi / ours, and the agreement of the optima.  Returns 1 when they disagree or a solve failed."""
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([bench_bin, "--write-instances", tmp], check=True, stdout=subprocess.DEVNULL)
-        ours = json.loads(subprocess.run([bench_bin, "--json", "--repeats", str(repeats)], check=True,
-                                         stdout=subprocess.PIPE, text=True).stdout)
+        ours = json.loads(subprocess.run([bench_bin, "--json", "--repeats", str(repeats), "--write-solutions", tmp],
+                                         check=True, stdout=subprocess.PIPE, text=True).stdout)
         rows = []
         for r in ours:
-            cas = solve_instance(load(os.path.join(tmp, r["name"] + ".json")), repeats)
-            rows.append((r, cas))
-    print("%-20s %5s %9s %9s | %5s %9s %9s | %7s %7s %9s" % ("instance", "iter", "med[ms]", "p99[ms]", "iter",
-          "med[ms]", "p99[ms]", "ratio", "warm", "rel.cost"))
-    print("%-20s %25s | %25s | %s" % ("", "cheetah-rpc (IPOPT 3.11)", "CasADi (own IPOPT)", "CasADi / ours"))
-    worst = 0.0
-    for r, c in rows:
-        rel = abs(r["cost"] - c["cost"]) / max(1.0, abs(c["cost"]))
-        worst = max(worst, rel)
-        print("%-20s %5d %9.3f %9.3f | %5d %9.3f %9.3f | %6.2fx %6.2fx %9.1e" % (
-            r["name"], r["iterations"], r["median_ms"], r["p99_ms"], c["iterations"], c["median_ms"], c["p99_ms"],
-            c["median_ms"] / r["median_ms"], c["median_ms"] / r["warm_median_ms"], rel))
-    print("ratio: CasADi median over ours, cold start from the references; warm: over our warm re-solve "
-          "(previous solution and multipliers)")
-    return 0 if worst < 1e-4 else 1
+            inst = load(os.path.join(tmp, r["name"] + ".json"))
+            with open(os.path.join(tmp, r["name"] + ".solution.json")) as fh:
+                sol = json.load(fh)
+            cas = solve_instance(inst, repeats)
+            rows.append((r, cas, solution_difference(inst, sol, cas)))
+    print("%-19s %4s %8s %8s %8s | %4s %8s %8s %8s | %6s %6s %6s | %8s %8s" % (
+        "instance", "iter", "med", "p99", "cpu", "iter", "med", "p99", "cpu", "med", "cpu", "warm", "rel.cost",
+        "max|dx|"))
+    print("%-19s %31s | %31s | %20s |" % ("[ms]", "cheetah-rpc (IPOPT 3.11, C++)", "CasADi (its IPOPT, SX)",
+                                          "ratio CasADi / ours"))
+    worst, ok = 0.0, True
+    ratios = []
+    for r, c, d in rows:
+        rel = relative_cost_difference(r["cost"], c["cost"])
+        worst = max(worst, rel, d["x"], d["r"], d["f"])
+        ok = ok and r["status"] == 0 and c["success"]
+        ratios.append(c["cpu_median_ms"] / r["cpu_median_ms"])
+        print("%-19s %4d %8.3f %8.3f %8.3f | %4d %8.3f %8.3f %8.3f | %5.2fx %5.2fx %5.2fx | %8.1e %8.1e" % (
+            r["name"], r["iterations"], r["median_ms"], r["p99_ms"], r["cpu_median_ms"], c["iterations"],
+            c["median_ms"], c["p99_ms"], c["cpu_median_ms"], c["median_ms"] / r["median_ms"], ratios[-1],
+            c["median_ms"] / r["warm_median_ms"], rel, d["x"]))
+    print("cold start from the references on both sides; cpu = solving thread's CPU time; warm = CasADi's cold "
+          "median over our warm re-solve (previous solution and multipliers).  Geometric mean of the cpu ratio: "
+          "%.2fx" % float(np.exp(np.mean(np.log(ratios)))))
+    return 0 if ok and worst < 1e-4 else 1
 
 
 def main():

@@ -1,6 +1,7 @@
 // rpc-bench: solves the deterministic RPC instances (or instance files) and reports iterations, median / p99
 // solve time, IPOPT status and cost.
 //   rpc-bench [--repeats R] [--json] [--instance FILE]... [--write-instances DIR] [--write-solutions DIR]
+//   rpc-bench --closed-loop [--steps S] [--json]   solve sequences through the solver thread's pipeline (closed_loop.h)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -8,6 +9,9 @@
 
 #include "bench_instances.h"
 #include "bench_runner.h"
+#include "closed_loop.h"
+#include "heuristics/heuristic_params.h"
+#include "model/robot_model.h"
 
 using namespace cheetah::rpc;
 
@@ -16,9 +20,40 @@ namespace {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "rpc-bench: %s\nusage: rpc-bench [--repeats R] [--json] [--instance FILE]... "
-               "[--write-instances DIR] [--write-solutions DIR]\n",
+               "[--write-instances DIR] [--write-solutions DIR]\n       rpc-bench --closed-loop [--steps S] [--json]\n",
                msg);
   return 2;
+}
+
+// The closed-loop sequences with the shipped robot, RPC and heuristic files (run from the repository root).
+int run_closed_loop(bool as_json, int steps) {
+  RpcBuilderContext ctx;
+  try {
+    RpcConfig config = load_rpc_config("config/rpc/rpc.yaml");
+    config.max_cpu_time_s = 1e4;  // a measurement, not the real-time budget
+    ctx = make_builder_context(cheetah::load_robot_model("config/robots/mini_cheetah.yaml"), config,
+                               cheetah::load_heuristic_params("config/heuristics/mini_cheetah.yaml"));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rpc-bench: %s\n", e.what());
+    return 1;
+  }
+  std::vector<bench::SequenceResult> results;
+  std::string err;
+  for (bench::SequenceScenario sc : bench::sequence_scenarios()) {
+    if (steps > 0) sc.steps = steps;
+    bench::SequenceResult r;
+    if (!bench::run_sequence(ctx, sc, &r, &err)) {
+      std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
+      return 1;
+    }
+    results.push_back(r);
+  }
+  std::fputs(as_json ? bench::sequence_results_to_json(results).c_str()
+                     : bench::sequence_results_to_table(results).c_str(),
+             stdout);
+  for (const auto& r : results)
+    if (r.failures > 0) return 3;
+  return 0;
 }
 
 }  // namespace
@@ -28,11 +63,21 @@ int main(int argc, char** argv) {
   bool as_json = false;
   std::vector<std::string> files;
   std::string write_instances, write_solutions;
+  bool closed_loop = false;
+  int steps = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto next = [&]() -> const char* { return a + 1 < argc ? argv[++a] : nullptr; };
     if (arg == "--json") {
       as_json = true;
+    } else if (arg == "--closed-loop") {
+      closed_loop = true;
+    } else if (arg == "--steps") {
+      const char* v = next();
+      char* end = nullptr;
+      const long r = v ? std::strtol(v, &end, 10) : 0;
+      if (!v || *end != '\0' || r < 1 || r > 100000) return usage("--steps needs an integer in [1, 100000]");
+      steps = static_cast<int>(r);
     } else if (arg == "--repeats") {
       const char* v = next();
       char* end = nullptr;
@@ -58,6 +103,8 @@ int main(int argc, char** argv) {
       return usage(("unknown argument '" + arg + "'").c_str());
     }
   }
+
+  if (closed_loop) return run_closed_loop(as_json, steps);
 
   std::vector<RpcInstance> instances;
   std::string err;
@@ -90,7 +137,7 @@ int main(int argc, char** argv) {
   int max_segments = 1;
   for (const auto& inst : instances) max_segments = std::max(max_segments, inst.problem.num_segments());
   RpcSolverOptions options;
-  options.max_cpu_time_s = 1.0;  // a measurement, not the real-time budget: a loaded machine must not cut solves
+  options.max_cpu_time_s = 1e4;  // a measurement, not the real-time budget: a loaded machine must not cut solves
   RpcNlpSolver solver(4, max_segments, options);
   std::vector<bench::BenchResult> results;
   for (const auto& inst : instances) {

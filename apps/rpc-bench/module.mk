@@ -1,8 +1,10 @@
 # rpc-bench: the RPC NLP's deterministic instances, timing, and JSON instance files.
 BINS += $(BUILD)/bin/rpc-bench
 RPC_BENCH_OBJS := $(BUILD)/obj/apps/rpc-bench/main.o $(BUILD)/obj/apps/rpc-bench/bench_runner.o \
-                  $(BUILD)/obj/apps/rpc-bench/bench_instances.o
+                  $(BUILD)/obj/apps/rpc-bench/bench_instances.o $(BUILD)/obj/apps/rpc-bench/closed_loop.o
 $(BUILD)/bin/rpc-bench: $(RPC_BENCH_OBJS) $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL)
-# Our solve times next to the CasADi formulation's, on the same instances, in one run.
+# Our solve times next to the CasADi formulation's, on the same instances, in one run (exit 1 if they disagree).
 BENCH_CMDS += python3 scripts/rpc_casadi.py --compare --bench-bin $(BUILD)/bin/rpc-bench
+# Closed-loop solve sequences through the solver thread's pipeline (schedule moving, warm starts).
+BENCH_CMDS += $(BUILD)/bin/rpc-bench --closed-loop

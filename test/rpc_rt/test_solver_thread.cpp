@@ -80,10 +80,21 @@ RpcRequest request_at(const RpcBuilderContext& ctx, double t, const std::string&
   return r;
 }
 
+// request() refuses with kBusy while the worker holds the request slot for an instant (the control loop
+// tries again next tick); a test that needs its request taken does the same.
+RequestResult submit(RpcSolverThread& thread, const RpcRequest& r) {
+  RequestResult res = thread.request(r);
+  for (int i = 0; i < 100000 && res == RequestResult::kBusy; ++i) {
+    std::this_thread::yield();
+    res = thread.request(r);
+  }
+  return res;
+}
+
 // Waits (sleeping, bounded) until pred holds; a hang guard, not a timing assertion.
 template <class Pred>
 bool eventually(Pred pred) {
-  for (int i = 0; i < 5000; ++i) {
+  for (int i = 0; i < 20000; ++i) {  // 20 s at least: generous for ThreadSanitizer on a loaded machine
     if (pred()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -119,10 +130,10 @@ struct Rig {
 TEST(SolverThread, RequestReturnsWhileTheSolverIsBusy) {
   Rig rig;
   rig.close_gate();
-  EXPECT_EQ(rig.thread->request(request_at(rig.ctx, 1.0)), RequestResult::kAccepted);
+  EXPECT_EQ(submit(*rig.thread, request_at(rig.ctx, 1.0)), RequestResult::kAccepted);
   rig.wait_entered(1);  // the worker is inside the solve and cannot leave it
   // request() and poll() still return: neither waits for the solver.
-  EXPECT_EQ(rig.thread->request(request_at(rig.ctx, 1.001)), RequestResult::kAccepted);
+  EXPECT_EQ(submit(*rig.thread, request_at(rig.ctx, 1.001)), RequestResult::kAccepted);
   bool is_new = true;
   EXPECT_EQ(rig.thread->poll(&is_new), nullptr);
   EXPECT_FALSE(is_new);
@@ -133,10 +144,10 @@ TEST(SolverThread, RequestReturnsWhileTheSolverIsBusy) {
 TEST(SolverThread, PollGivesTheNewestPlanWithItsTimestamps) {
   Rig rig;
   rig.close_gate();
-  rig.thread->request(request_at(rig.ctx, 1.0));
+  submit(*rig.thread, request_at(rig.ctx, 1.0));
   rig.wait_entered(1);
-  rig.thread->request(request_at(rig.ctx, 2.0));  // superseded by the next one before the worker takes it
-  rig.thread->request(request_at(rig.ctx, 3.0));
+  submit(*rig.thread, request_at(rig.ctx, 2.0));  // superseded by the next one before the worker takes it
+  submit(*rig.thread, request_at(rig.ctx, 3.0));
   rig.open_gate();
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().published >= 2; }));
   bool is_new = false;
@@ -166,7 +177,7 @@ TEST(SolverThread, PredictsStateAndPhasesForwardByTheFilteredSolveTime) {
   Rig rig(o);
   RpcRequest r = request_at(rig.ctx, 5.0);
   r.x_hat[6] = 1.0;  // moving forward, weight supported: the prediction moves x by v * dt
-  ASSERT_EQ(rig.thread->request(r), RequestResult::kAccepted);
+  ASSERT_EQ(submit(*rig.thread, r), RequestResult::kAccepted);
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().published >= 1; }));
   const RpcPlan* p = rig.thread->poll();
   ASSERT_NE(p, nullptr);
@@ -191,7 +202,7 @@ TEST(SolverThread, LateSolutionsAreDroppedAndCounted) {
   o.max_solve_time_s = 0.005;
   Rig rig(o);
   rig.s->extra_time_s = 0.05;  // ten times the limit
-  rig.thread->request(request_at(rig.ctx, 1.0));
+  submit(*rig.thread, request_at(rig.ctx, 1.0));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().solves >= 1; }));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().timeouts >= 1; }));
   EXPECT_EQ(rig.thread->poll(), nullptr);  // nothing published: the heuristics carry on
@@ -201,7 +212,7 @@ TEST(SolverThread, LateSolutionsAreDroppedAndCounted) {
     std::lock_guard<std::mutex> lk(rig.s->mu);
     rig.s->extra_time_s = 0.0;
   }
-  rig.thread->request(request_at(rig.ctx, 2.0));
+  submit(*rig.thread, request_at(rig.ctx, 2.0));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().published >= 1; }));
   ASSERT_NE(rig.thread->poll(), nullptr);
 }
@@ -209,19 +220,19 @@ TEST(SolverThread, LateSolutionsAreDroppedAndCounted) {
 TEST(SolverThread, FailuresAreCountedByStatus) {
   Rig rig;
   rig.s->status = -1;  // Maximum_Iterations_Exceeded
-  rig.thread->request(request_at(rig.ctx, 1.0));
+  submit(*rig.thread, request_at(rig.ctx, 1.0));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().solves >= 1; }));
   {
     std::lock_guard<std::mutex> lk(rig.s->mu);
     rig.s->status = 2;  // Infeasible_Problem_Detected
   }
-  rig.thread->request(request_at(rig.ctx, 2.0));
+  submit(*rig.thread, request_at(rig.ctx, 2.0));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().solves >= 2; }));
   {
     std::lock_guard<std::mutex> lk(rig.s->mu);
     rig.s->internal_error = true;
   }
-  rig.thread->request(request_at(rig.ctx, 3.0));
+  submit(*rig.thread, request_at(rig.ctx, 3.0));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().solves >= 3; }));
   const RpcThreadStats st = rig.thread->stats();
   EXPECT_EQ(st.failures, 2u);
@@ -251,10 +262,10 @@ TEST(SolverThread, InvalidRequestsAreRefused) {
 
 TEST(SolverThread, WarmStartComesFromThePreviousSolution) {
   Rig rig;
-  rig.thread->request(request_at(rig.ctx, 1.0));
+  submit(*rig.thread, request_at(rig.ctx, 1.0));
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().published >= 1; }));
   RpcRequest r = request_at(rig.ctx, 1.02);
-  rig.thread->request(r);
+  submit(*rig.thread, r);
   ASSERT_TRUE(eventually([&] { return rig.thread->stats().published >= 2; }));
   std::lock_guard<std::mutex> lk(rig.s->mu);
   ASSERT_EQ(rig.s->last_warm.x.size(), rig.s->last_problem.dt.size() + 1);
@@ -269,9 +280,9 @@ TEST(SolverThread, ShutdownIsCleanInEveryState) {
   {  // a solve in progress and a request queued behind it
     Rig rig;
     rig.close_gate();
-    rig.thread->request(request_at(rig.ctx, 1.0));
+    submit(*rig.thread, request_at(rig.ctx, 1.0));
     rig.wait_entered(1);
-    rig.thread->request(request_at(rig.ctx, 2.0));
+    submit(*rig.thread, request_at(rig.ctx, 2.0));
     std::thread opener([&] {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       rig.open_gate();

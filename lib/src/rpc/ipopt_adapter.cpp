@@ -176,7 +176,7 @@ IpoptRunner::~IpoptRunner() = default;
 const std::vector<double>& IpoptRunner::x() const { return impl_->tnlp->x; }
 
 bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool same_structure, bool reuse_multipliers,
-                      IpoptRunResult* result, std::string* error) {
+                      bool primal_warm, IpoptRunResult* result, std::string* error) {
   Impl& s = *impl_;
   if (!s.initialized) {
     if (s.app->Initialize("") != Ipopt::Solve_Succeeded) {
@@ -194,8 +194,14 @@ bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool same_structu
     opt->SetNumericValue("warm_start_bound_push", 1e-6);
     opt->SetNumericValue("warm_start_mult_bound_push", 1e-6);
     opt->SetNumericValue("mu_init", 1e-4);
+    opt->SetStringValue("bound_mult_init_method", "constant");
+  } else if (primal_warm) {
+    // A primal point from the shifted previous solution is close to the optimum: a small barrier parameter.
+    opt->SetNumericValue("mu_init", 1e-3);
+    opt->SetStringValue("bound_mult_init_method", "mu-based");
   } else {
-    opt->SetNumericValue("mu_init", 0.1);
+    opt->SetNumericValue("mu_init", 1e-2);
+    opt->SetStringValue("bound_mult_init_method", "mu-based");
   }
   s.tnlp->nlp = &nlp;
   s.tnlp->x_init = x_init;

@@ -25,10 +25,11 @@ class IpoptRunner {
   ~IpoptRunner();
   // Solves from x_init.  same_structure: the NLP has exactly the sparsity of the previous run (then IPOPT's
   // algorithm objects and the symbolic factorization are kept).  With reuse_multipliers, the bound and
-  // constraint multipliers of the previous run start IPOPT's warm start.  Returns false with a message on an
-  // internal error.
+  // constraint multipliers of the previous run start IPOPT's warm start; primal_warm: x_init comes from a
+  // previous solution (a smaller initial barrier parameter).  Returns false with a message on an internal
+  // error.
   bool run(const RpcNlp& nlp, const double* x_init, bool same_structure, bool reuse_multipliers,
-           IpoptRunResult* result, std::string* error);
+           bool primal_warm, IpoptRunResult* result, std::string* error);
   // Primal solution of the last run (size n).
   const std::vector<double>& x() const;
 

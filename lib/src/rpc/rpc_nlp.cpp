@@ -48,6 +48,13 @@ RpcNlp::RpcNlp(int num_legs, int max_segments) : num_legs_(num_legs), max_segmen
   leg_rows_.reserve(static_cast<size_t>(std::max(0, max_segments * num_legs)));
   dyn_row_.reserve(static_cast<size_t>(std::max(0, max_segments)));
   any_stance_.reserve(static_cast<size_t>(std::max(0, max_segments)));
+  // Bounds scratch for pack() and reference_point(): the largest n and m a schedule can have.
+  const size_t n_max = static_cast<size_t>(std::max(0, max_segments * (12 + 6 * num_legs) + 12));
+  const size_t m_max = static_cast<size_t>(std::max(0, max_segments * (12 + 8 * num_legs)));
+  scratch_xl_.reserve(n_max);
+  scratch_xu_.reserve(n_max);
+  scratch_gl_.reserve(m_max);
+  scratch_gu_.reserve(m_max);
 }
 
 bool RpcNlp::configure(const RpcProblem& p, std::string* error) {
@@ -131,6 +138,10 @@ bool RpcNlp::configure(const RpcProblem& p, std::string* error) {
     }
   }
   m_ = row;
+  scratch_xl_.resize(static_cast<size_t>(n_));
+  scratch_xu_.resize(static_cast<size_t>(n_));
+  scratch_gl_.resize(static_cast<size_t>(m_));
+  scratch_gu_.resize(static_cast<size_t>(m_));
   nnz_jac_ = jacobian_impl(nullptr, nullptr, nullptr, nullptr);
   nnz_hess_ = hessian_impl(nullptr, 0.0, nullptr, nullptr, nullptr, nullptr);
   if (error) error->clear();
@@ -220,9 +231,8 @@ void RpcNlp::reference_point(double* x) const {
         x[ir(k, i, j)] = p.p_foot_ref_W[k][i][j] - x[ix(k, j)];
         x[iff(k, i, j)] = stance(k, i) ? p.f_ref_W[k][i][j] : 0.0;
       }
-  std::vector<double> xl(n_), xu(n_), gl(m_), gu(m_);
-  bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  for (int v = 0; v < n_; ++v) x[v] = std::min(std::max(x[v], xl[v]), xu[v]);
+  bounds(scratch_xl_.data(), scratch_xu_.data(), scratch_gl_.data(), scratch_gu_.data());
+  for (int v = 0; v < n_; ++v) x[v] = std::min(std::max(x[v], scratch_xl_[v]), scratch_xu_[v]);
 }
 
 bool RpcNlp::pack(const RpcSolution& s, double* x) const {
@@ -241,10 +251,9 @@ bool RpcNlp::pack(const RpcSolution& s, double* x) const {
       }
   for (int v = 0; v < n_; ++v)
     if (!std::isfinite(x[v])) return false;
-  std::vector<double> xl(n_), xu(n_), gl(m_), gu(m_);
-  bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  bounds(scratch_xl_.data(), scratch_xu_.data(), scratch_gl_.data(), scratch_gu_.data());
   for (int v = 0; v < n_; ++v)
-    if (xl[v] == xu[v]) x[v] = xl[v];
+    if (scratch_xl_[v] == scratch_xu_[v]) x[v] = scratch_xl_[v];
   return true;
 }
 

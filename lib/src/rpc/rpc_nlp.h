@@ -116,6 +116,9 @@ class RpcNlp {
   std::vector<LegRows> leg_rows_;   // [k * num_legs + leg]
   std::vector<int> dyn_row_;        // [k]: first dynamics row of segment k
   std::vector<uint8_t> any_stance_; // [k]
+  // Bounds of the configured problem, filled by pack() / reference_point() (reserved at construction, so
+  // a solve allocates nothing here).
+  mutable std::vector<double> scratch_xl_, scratch_xu_, scratch_gl_, scratch_gu_;
 };
 
 }  // namespace cheetah::rpc

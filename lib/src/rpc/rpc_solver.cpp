@@ -58,7 +58,9 @@ bool RpcNlpSolver::solve(const RpcProblem& problem, const RpcSolution* warm_star
   for (int i = 0; i < num_legs_; ++i) last_contact_[N * num_legs_ + i] = problem.foot_planted[i];
 
   IpoptRunResult res;
-  if (!runner_->run(*nlp_, x_init_.data(), same_schedule, primal_from_warm && same_schedule, &res, &last_error_)) return false;
+  if (!runner_->run(*nlp_, x_init_.data(), same_schedule, primal_from_warm && same_schedule, primal_from_warm, &res,
+                    &last_error_))
+    return false;
   derivative_check_passed_ = options_.derivative_check && !res.derivative_error;
   nlp_->unpack(runner_->x().data(), out);
   out->status = res.status;
