@@ -239,7 +239,9 @@ fi
 start cheetah-sim "${SIM_RT[@]}" "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
 wait_ready cheetah-sim
 if [[ "$LEGBOARDS" == "1" ]]; then
-    start cheetah-legboard "${BOARD_RT[@]}" "$LEGBOARD" --leg all --can "$CAN_ADDR" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
+    # the four buses listed (cheetah-legboard --leg all takes a list; it does not count up "@port" addresses)
+    ALL_BUSES="$(leg_can_addr 0),$(leg_can_addr 1),$(leg_can_addr 2),$(leg_can_addr 3)"
+    start cheetah-legboard "${BOARD_RT[@]}" "$LEGBOARD" --leg all --can "$ALL_BUSES" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
     wait_ready cheetah-legboard
 else
     i=0

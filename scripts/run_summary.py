@@ -7,7 +7,7 @@
 
 Metrics (keys of the JSON):
   fell                 trunk tilt above --max-tilt (rad), or the CoM below --fall-height after it had been
-                       above --stand-height while CONTROLLER_STATUS said stand or locomotion (so starting on
+                       above --stand-height while CONTROLLER_STATUS said stand-up, stand or locomotion (so starting on
                        the ground, or sinking before the controller runs, is not a fall); null without
                        SIM_TRUTH
   distance_m           horizontal path length of the CoM; displacement_m: start to end, straight
@@ -33,7 +33,7 @@ import cheetah_lcm  # noqa: E402
 
 SUMMARY_CHANNELS = ("SIM_TRUTH", "OPERATOR_CMD", "CONTROLLER_STATUS", "RPC_PLAN")
 MODE_LOCOMOTION = 3
-BALANCING_MODES = (2, 3)  # operator_command_t MODE_STAND, MODE_LOCOMOTION
+BALANCING_MODES = (1, 2, 3)  # operator_command_t MODE_STAND_UP, MODE_STAND, MODE_LOCOMOTION
 
 
 def yaw_of(q):

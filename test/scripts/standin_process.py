@@ -68,7 +68,7 @@ while not stop:
         next_pub += 0.01
         vx = cmd["vx"] if cmd["mode"] == 3 else 0.0
         x += vx * 0.01
-        if fault == "fall" and now - t0 > 1.0:
+        if fault == "fall" and cmd["mode"] == 3:  # falls while walking (a real fall: the controller was balancing)
             z = max(0.05, z - 0.01)
         step += 10
         m = sim_truth_t()

@@ -50,7 +50,7 @@ check ok_tracking_and_status 'awk -v r=$(json $TMP/ok.out "[\"vx_rmse_steady\"]"
 check ok_start_order 'sed -n "s/^run_sim.sh: \([a-z_-]*\) ready.*/\1 ready/p" $TMP/ok.err | tr "\n" " " | grep -q "run_summary ready cheetah-sim ready cheetah-legboard ready cheetah-ctrl ready cheetah-operator ready"' "$TMP/ok.err"
 check ok_logs_kept 'for f in cheetah-sim cheetah-legboard cheetah-ctrl cheetah-operator; do grep -q "^READY" $TMP/run_ok/$f.log || exit 1; done'
 check ok_operator_sent_final_stand 'grep -q "sent stop-and-stand" $TMP/run_ok/cheetah-operator.log'
-check ok_flags_passed 'grep -q "^legboard --leg all --can udp:can0 --lcm-url" $TMP/args.log && grep -q "^ctrl --can udp:can0" $TMP/args.log'
+check ok_flags_passed 'grep -q "^legboard --leg all --can udp:can0,udp:can1,udp:can2,udp:can3 --lcm-url" $TMP/args.log && grep -q "^ctrl --can udp:can0" $TMP/args.log'
 check ok_nothing_left nothing_left
 
 # 2. A missing binary is named before anything starts.
