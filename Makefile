@@ -128,8 +128,9 @@ test: all
 bench: all
 	@set -e; $(foreach c,$(BENCH_CMDS),echo "== $(c)"; $(c);)
 
+# DEMO_ARGS: extra run_sim.sh options, e.g. DEMO_ARGS=--lockstep on a loaded machine
 demo: all
-	@bash scripts/run_sim.sh --script config/operator/demo.yaml --summary
+	@bash scripts/run_sim.sh --build $(BUILD) --script config/operator/demo.yaml --summary $(DEMO_ARGS)
 
 # The thesis experiments through cheetah-run, two at a time -> docs/results.md, docs/plots/ (EXPERIMENTS_ARGS:
 # e.g. --only 'push_*', --report-only, --jobs 1; see scripts/experiments.py).
