@@ -156,10 +156,13 @@ stop_one() {
     local name="$1" pid="${PID[$1]}" waited=0
     [[ -n "${RC[$name]+x}" ]] && return
     if running "$pid"; then
+        # The logger runs in a process group of its own (it may be a wrapper around the real binary).
+        if [[ "$name" == "lcm-logger" ]]; then kill -TERM -- "-$pid" 2>/dev/null; fi
         kill -TERM "$pid" 2>/dev/null
         while running "$pid" && (( waited < STOP_TIMEOUT * 20 )); do sleep 0.05; waited=$((waited + 1)); done
         if running "$pid"; then
             say "$name did not exit within ${STOP_TIMEOUT} s of SIGTERM; killing it"
+            [[ "$name" == "lcm-logger" ]] && kill -KILL -- "-$pid" 2>/dev/null
             kill -KILL "$pid" 2>/dev/null
         fi
     fi
@@ -214,7 +217,7 @@ wait_ready() {
 # --- start ---------------------------------------------------------------------------------------------
 say "run folder $RUN_DIR"
 if [[ $LOG -eq 1 ]]; then
-    start lcm-logger lcm-logger -q -f --lcm-url="$LCM_URL" "$RUN_DIR/run.lcmlog"
+    start lcm-logger setsid lcm-logger -q -f --lcm-url="$LCM_URL" "$RUN_DIR/run.lcmlog"
     sleep 0.3
     running "${PID[lcm-logger]}" || { reap lcm-logger; say "lcm-logger failed to start (see $RUN_DIR/lcm-logger.log)"; exit 1; }
 else

@@ -86,12 +86,13 @@ run() {  # run NAME ARGS...
     echo $? > "$TMP/$name.rc"
 }
 json() { python3 -c "import json,sys; d=json.load(open('$1')); print(d$2)" 2>/dev/null; }
-nothing_left() { ! pgrep -f -- "--lcm-url udpm://239.255.76.67:$PORT" > /dev/null; }
+nothing_left() { ! pgrep -f -- "239.255.76.67:$PORT" > /dev/null; }  # the processes and lcm-logger
 
 # 3a. stand up, trot 5 s at 0.5 m/s, stop (config/operator/test.yaml), with a log for the NaN check.
 run trot --script config/operator/test.yaml --log
 check trot_processes_ok 'json $TMP/trot.json "[\"processes_ok\"]" | grep -qx True' "$TMP/trot.err"
-check trot_plans_flowed '[[ $(json $TMP/trot.json "[\"counts\"][\"RPC_PLAN\"]") -gt 20 ]]' "$TMP/run_trot/cheetah-ctrl.log"
+plans="$(sed -n 's/.*RPC [0-9]* requests, \([0-9]*\) plans applied.*/\1/p' "$TMP/run_trot/cheetah-ctrl.log")"
+check trot_plans_flowed '[[ -n "$plans" && $plans -gt 20 ]]' "$TMP/run_trot/cheetah-ctrl.log"
 check trot_no_nan '[[ $(json $TMP/trot.json "[\"nan_messages\"]") == 0 && $(json $TMP/trot.json "[\"bad_messages\"]") == 0 ]]' "$TMP/trot.json"
 if json $TMP/trot.json '["fell"]' | grep -qx False; then
     echo "PASS trot_did_not_fall"
