@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 #include "rpc/ipopt_backend.h"
 #include "rpc/mini_json.h"
@@ -31,6 +32,12 @@ StateVec plan_state_at(const RpcPlan& p, double tau) {
     t += p.dt[k];
   }
   return p.x[p.num_segments];
+}
+
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
 Eigen::Vector3d hip_under_body_W(const RpcBuilderContext& ctx, const StateVec& x, int leg, double ground_z) {
@@ -78,7 +85,7 @@ bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, Sequ
   std::vector<uint8_t> was_stance(static_cast<size_t>(L), 1);
   RpcPlan plan;
   bool have_plan = false;
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   double iters = 0.0;
   *out = SequenceResult{};
   out->name = sc.name;
@@ -103,7 +110,10 @@ bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, Sequ
       r.foot_in_contact[i] = st;
       r.f_applied_W[i] = have_plan ? plan.f_W[0][i] : Eigen::Vector3d::Zero();
     }
-    if (!thread.solve_blocking(r, &plan)) {
+    const double c0 = thread_cpu_ms();
+    const bool solved = thread.solve_blocking(r, &plan);
+    cpu_times.push_back(thread_cpu_ms() - c0);
+    if (!solved) {
       *error = sc.name + ": " + thread.last_error();
       return false;
     }
@@ -117,18 +127,19 @@ bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, Sequ
   out->mean_iterations = out->solves ? iters / out->solves : 0.0;
   out->median_ms = percentile(times, 0.5);
   out->p99_ms = percentile(times, 0.99);
+  out->cpu_median_ms = percentile(cpu_times, 0.5);
   return true;
 }
 
 std::string sequence_results_to_table(const std::vector<SequenceResult>& results) {
   std::string s;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%-20s %6s %6s %7s %9s %9s\n", "closed loop", "solves", "failed", "iter", "med[ms]",
-                "p99[ms]");
+  std::snprintf(buf, sizeof buf, "%-20s %6s %6s %7s %9s %9s %9s\n", "closed loop", "solves", "failed", "iter",
+                "med[ms]", "p99[ms]", "cpu[ms]");
   s += buf;
   for (const auto& r : results) {
-    std::snprintf(buf, sizeof buf, "%-20s %6d %6d %7.2f %9.3f %9.3f\n", r.name.c_str(), r.solves, r.failures,
-                  r.mean_iterations, r.median_ms, r.p99_ms);
+    std::snprintf(buf, sizeof buf, "%-20s %6d %6d %7.2f %9.3f %9.3f %9.3f\n", r.name.c_str(), r.solves,
+                  r.failures, r.mean_iterations, r.median_ms, r.p99_ms, r.cpu_median_ms);
     s += buf;
   }
   return s;
@@ -145,6 +156,7 @@ std::string sequence_results_to_json(const std::vector<SequenceResult>& results)
     w.key("mean_iterations"); w.number(r.mean_iterations);
     w.key("median_ms"); w.number(r.median_ms);
     w.key("p99_ms"); w.number(r.p99_ms);
+    w.key("cpu_median_ms"); w.number(r.cpu_median_ms);
     w.end_object();
   }
   w.end_array();

@@ -26,6 +26,7 @@ struct SequenceResult {
   int solves = 0, failures = 0;
   double mean_iterations = 0.0;
   double median_ms = 0.0, p99_ms = 0.0;  // wall time of the solves
+  double cpu_median_ms = 0.0;             // CPU time of the solving thread (pipeline included)
 };
 
 // The closed-loop scenarios: stand, trot in place, trot at 1 m/s, turn, a pushed stand-turned-trot.
