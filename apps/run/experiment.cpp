@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 
@@ -117,7 +118,8 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     control::ControllerConfig ccfg_run = ccfg;
     ccfg_run.rpc_body_scale = o.model_scale;
     auto sched_owned = std::make_unique<control::SimulatedLatencyRpcScheduler>(
-        control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale, /*simulated_time=*/true),
+        control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale, /*simulated_time=*/true,
+                                 lat.fixed_latency_s),
         lat);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
     control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched_owned));
@@ -254,6 +256,16 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         res.summary.rpc_status_failures[i < static_cast<int>(rpc::kIpoptStatusCodes.size())
                                             ? rpc::ipopt_status_name(rpc::kIpoptStatusCodes[i]) : "Other"] +=
             static_cast<long>(st.status_counts[i]);
+    if (std::getenv("CHEETAH_RUN_DEBUG")) {
+      std::fprintf(stderr, "solver: solves %lu successes %lu failures %lu internal %lu build %lu timeouts %lu:",
+                   (unsigned long)st.solves, (unsigned long)st.successes, (unsigned long)st.failures,
+                   (unsigned long)st.internal_errors, (unsigned long)st.build_errors, (unsigned long)st.timeouts);
+      for (int i = 0; i < static_cast<int>(rpc::kIpoptStatusCodes.size()); ++i)
+        if (st.status_counts[i]) std::fprintf(stderr, " [%d]=%lu", rpc::kIpoptStatusCodes[i], (unsigned long)st.status_counts[i]);
+      std::fprintf(stderr, "\n");
+    }
+    if (!sched->solver().last_error().empty())
+      std::fprintf(stderr, "cheetah-run: last failed solve: %s\n", sched->solver().last_error().c_str());
     path.stop(sim.time_s());  // leave motor mode, as the host side does on a real stop
   } catch (const std::exception& e) {
     res.error = e.what();

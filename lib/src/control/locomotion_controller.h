@@ -70,10 +70,12 @@ struct ControllerTelemetry {
 
 // Builds the RPC solver thread for a robot (the caller wraps it in a scheduler).  simulated_time: solve times
 // are measured on the solving thread's CPU clock and IPOPT gets no time limit of its own (the simulated-latency
-// scheduler drops late plans in simulated time).
+// scheduler drops late plans in simulated time).  fixed_latency_s >= 0: the delay compensation predicts by
+// exactly that (a forced latency), which makes a simulated run deterministic.
 std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
                                                       const HeuristicParams& heuristics, bool start_thread,
-                                                      double body_scale = 1.0, bool simulated_time = false);
+                                                      double body_scale = 1.0, bool simulated_time = false,
+                                                      double fixed_latency_s = -1.0);
 
 class LocomotionController {
  public:

@@ -140,7 +140,9 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
   std::lock_guard<std::mutex> core(core_mu_);
   const int F = r.num_legs;
   // (5.1-5.3): predict state and phases forward by the filtered solve time.
-  const double delay = options_.delay_compensation ? solve_time_.value() : 0.0;
+  const double delay = !options_.delay_compensation ? 0.0
+                      : options_.fixed_delay_s >= 0.0 ? options_.fixed_delay_s
+                                                      : solve_time_.value();
   local_ = r;
   StateVec x0 = r.x_hat;
   if (delay > 0.0) {

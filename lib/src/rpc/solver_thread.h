@@ -76,6 +76,9 @@ struct RpcThreadOptions {
   // Measure solve times with the solving thread's CPU clock instead of the wall clock.  For simulated time
   // (cheetah-run): the solve time then does not depend on how loaded the host is.
   bool thread_cpu_clock = false;
+  // >= 0: the delay compensation predicts by this fixed delay instead of the filtered measured solve time
+  // (a forced latency in simulated time: the run is then deterministic).
+  double fixed_delay_s = -1.0;
 };
 
 // Options from the RPC config file.
