@@ -145,7 +145,8 @@ install: all
 	install -d $(DESTDIR)$(PREFIX)/include/cheetahrpc
 	install -m 0644 lib/include/cheetahrpc.h $(DESTDIR)$(PREFIX)/include/
 	install -m 0644 lib/include/cheetahrpc/*.h $(DESTDIR)$(PREFIX)/include/cheetahrpc/
-	install -m 0644 $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	@# written for this PREFIX (the one in the build folder has the PREFIX of the build)
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@REQUIRES@|$(PKGS_CORE)|g' lib/cheetahrpc.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/cheetahrpc.pc
 	cp -r config $(DESTDIR)$(PREFIX)/share/cheetahrpc/
 	$(if $(BINS),install -m 0755 $(BINS) $(DESTDIR)$(PREFIX)/bin/)
 

@@ -7,9 +7,9 @@ weights:                      # W_k = diag(Q, R) (3.15)
   Q_p: [1.0e2, 1.0e2, 5.0e3]          # position x, y, z
   Q_theta: [3.0e3, 3.0e3, 5.0e2]      # roll, pitch, yaw
   Q_pdot: [5.0e2, 5.0e2, 1.0e2]       # velocity
-  Q_thetadot: [1.0e1, 1.0e1, 5.0e1]   # angular rates
+  Q_thetadot: [1.0e2, 1.0e2, 5.0e1]   # angular rates (damping: robust to 20 ms solver latency)
   R_foot: [5.0e2, 5.0e2, 0.0]         # world foot position vs heuristic footstep
-  R_force: [1.0e-3, 1.0e-3, 1.0e-3]   # force vs heuristic force
+  R_force: [3.0e-2, 3.0e-2, 3.0e-2]   # force vs heuristic force
 constraints:
   mu: 0.5                     # friction coefficient assumed (3.22)
   f_z_min: 1.0                # [N] minimum normal force in stance (3.21)
