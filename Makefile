@@ -128,7 +128,9 @@ test: all
 bench: all
 	@set -e; $(foreach c,$(BENCH_CMDS),echo "== $(c)"; $(c);)
 
-# DEMO_ARGS: extra run_sim.sh options, e.g. DEMO_ARGS=--lockstep on a loaded machine
+# DEMO_ARGS: run_sim.sh options; lockstep by default (the simulator waits for the controller, so a loaded
+# machine slows the run instead of changing it); `make demo DEMO_ARGS=` runs on the wall clock.
+DEMO_ARGS ?= --lockstep
 demo: all
 	@bash scripts/run_sim.sh --build $(BUILD) --script config/operator/demo.yaml --summary $(DEMO_ARGS)
 
