@@ -12,6 +12,10 @@
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 .SUFFIXES:
+# Build in parallel on every core by default (the two README commands are plain `make demo` / `make test`);
+# JOBS=1 for a serial build.
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+MAKEFLAGS += -j$(JOBS)
 
 BUILD   ?= build
 PREFIX  ?= /usr/local

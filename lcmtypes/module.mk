@@ -21,7 +21,7 @@ $(BUILD)/lcmtypes/c/%.o: $(LCM_STAMP)
 	$(CC) -std=c99 $(OPT) -fPIC -I$(BUILD)/lcmtypes/c $(call PKG_CFLAGS,lcm) -c $(BUILD)/lcmtypes/c/$*.c -o $@
 
 $(LCMTYPES_A): $(LCM_STAMP) $(LCM_C_OBJS)
-	@rm -f $@; ar rcs $@ $(LCM_C_OBJS)
+	@mkdir -p $(@D); rm -f $@; ar rcs $@ $(LCM_C_OBJS)
 
 $(LCMTYPES_JAR): $(LCM_STAMP)
 	@rm -rf $(BUILD)/lcmtypes/classes; mkdir -p $(BUILD)/lcmtypes/classes
