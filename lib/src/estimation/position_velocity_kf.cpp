@@ -55,7 +55,15 @@ bool PositionVelocityKF::update(double dt, const Eigen::Matrix3d& R_WB, const Ei
     const Eigen::Vector3d p_B = foot_position_body(leg, qi);
     const Eigen::Vector3d v_rel_B = omega_B.cross(p_B) + foot_jacobian(leg, qi) * qdi;
     z.segment<3>(3 * i) = R_WB * p_B;
-    z.segment<3>(12 + 3 * i) = R_WB * v_rel_B;
+    // A foot sphere rolling without slip: its centre (the tracked foot point) moves at w_shank x (r z_W) while
+    // the contact point stays put, so the planted centre is not at rest.  Without this the body velocity
+    // reads low by about w_shank r (7 % at 1 m/s on the Mini Cheetah).  Hip and knee turn about the
+    // abad-rotated y axis.
+    const Eigen::Vector3d y_abad(0.0, std::cos(qi[0]), std::sin(qi[0]));
+    const Eigen::Vector3d w_shank_W =
+        R_WB * (omega_B + qdi[0] * Eigen::Vector3d::UnitX() + (qdi[1] + qdi[2]) * y_abad);
+    const Eigen::Vector3d v_roll_W = w_shank_W.cross(Eigen::Vector3d(0.0, 0.0, leg.foot_radius));
+    z.segment<3>(12 + 3 * i) = R_WB * v_rel_B - v_roll_W;
     z(24 + i) = params_.ground_height + leg.foot_radius;
     inflate[i] = 1.0 + (1.0 - std::clamp(trust[i], 0.0, 1.0)) * params_.swing_noise_scale;
     r_diag.segment<3>(3 * i).setConstant(params_.foot_position_noise * params_.foot_position_noise * inflate[i]);
