@@ -236,8 +236,8 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   if (opt.lockstep) {
     // Solve times on the solver thread's CPU clock: a loaded host slows the simulation, not the plans.
     sched = std::make_unique<SimClockRpcScheduler>(
-        control::make_rpc_solver(I.model, rcfg, hp, true, 1.0, /*simulated_time=*/true), rcfg.max_solve_time_s,
-        kLockstepSolverWaitS);
+        control::make_rpc_solver(I.model, rcfg, hp, true, 1.0, /*simulated_time=*/true, opt.rpc_latency_s),
+        rcfg.max_solve_time_s, kLockstepSolverWaitS, nullptr, opt.rpc_latency_s);
   } else {
     sched = std::make_unique<control::ThreadedRpcScheduler>(control::make_rpc_solver(I.model, rcfg, hp, true));
   }

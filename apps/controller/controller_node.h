@@ -24,6 +24,7 @@ struct NodeOptions {
   std::vector<std::string> can;          // four bus addresses, FR FL BR BL
   std::string lcm_url;
   bool lockstep = false;
+  double rpc_latency_s = -1.0;  // lockstep: >= 0 forces the plan latency (runs repeat); < 0: each solve's CPU time
   double rate_hz = 1000.0;
   double estimate_rate_hz = 250.0;
   double status_rate_hz = 10.0;

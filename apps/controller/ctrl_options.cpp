@@ -13,6 +13,8 @@ const char* const kCtrlUsage =
     "                         addresses separated by commas\n"
     "  --lcm-url URL          default udpm://239.255.76.67:7667?ttl=0\n"
     "  --lockstep             one tick per SIM_IMU sample on the simulator clock (with cheetah-sim --lockstep)\n"
+    "  --rpc-latency-ms X     with --lockstep: plans apply X ms of simulator time after their request (a forced\n"
+    "                         latency: runs repeat); default: each solve's own CPU time\n"
     "  --robot FILE           default config/robots/mini_cheetah.yaml\n"
     "  --controller FILE      default config/controller/<robot>.yaml\n"
     "  --rate-hz F            control loop rate (default 1000)\n"
@@ -39,6 +41,7 @@ NodeOptions parse_ctrl_options(int argc, const char* const* argv) {
   }
   o.lcm_url = args.lcm_url();
   o.lockstep = args.flag("--lockstep");
+  o.rpc_latency_s = args.number("--rpc-latency-ms", -1.0, -1.0, 1000.0) * 1e-3;
   o.robot_file = args.value("--robot").value_or(o.robot_file);
   o.controller_file = args.value("--controller").value_or("");
   o.rate_hz = args.number("--rate-hz", 1000.0, 50.0, 10000.0);

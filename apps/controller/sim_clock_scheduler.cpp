@@ -17,10 +17,11 @@ uint64_t finished_solves(const rpc::RpcThreadStats& s) {
 }  // namespace
 
 SimClockRpcScheduler::SimClockRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> thread, double max_solve_time_s,
-                                           double wait_budget_s, double (*wall_clock_s)())
+                                           double wait_budget_s, double (*wall_clock_s)(), double fixed_latency_s)
     : thread_(std::move(thread)),
       max_solve_time_s_(max_solve_time_s),
       wait_budget_s_(wait_budget_s),
+      fixed_latency_s_(fixed_latency_s),
       wall_(wall_clock_s ? wall_clock_s : &monotonic_s),
       held_plan_(new rpc::RpcPlan),
       visible_(new rpc::RpcPlan) {}
@@ -44,7 +45,7 @@ bool SimClockRpcScheduler::take_arrived() {
   if (!arrived || !p) return false;
   *held_plan_ = *p;  // fixed-size copy
   held_ = true;
-  expected_solve_s_ = p->solve_time_s;
+  expected_solve_s_ = fixed_latency_s_ >= 0.0 ? fixed_latency_s_ : p->solve_time_s;
   return true;
 }
 
@@ -69,7 +70,8 @@ const rpc::RpcPlan* SimClockRpcScheduler::poll(double t, bool* is_new) {
       ++abandoned_;
     }
   }
-  if (held_ && t + 1e-12 >= held_plan_->t_request + held_plan_->solve_time_s) {
+  if (held_ && t + 1e-12 >= held_plan_->t_request + (fixed_latency_s_ >= 0.0 ? fixed_latency_s_
+                                                                                : held_plan_->solve_time_s)) {
     std::swap(held_plan_, visible_);
     held_ = false;
     in_flight_ = false;

@@ -20,8 +20,10 @@ class SimClockRpcScheduler final : public control::RpcScheduler {
   // the plan is not there, poll() waits up to this long (wall) per call for it, so the simulated clock cannot
   // run away from a solver that a loaded host starves (lockstep: the simulation waits for the controller).
   // `wall_clock_s` reads the wall (monotonic) clock in seconds; null: the monotonic clock.
+  // `fixed_latency_s` >= 0: a plan applies that long after its request instead of after its solve time.
   SimClockRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> thread, double max_solve_time_s,
-                       double wait_budget_s = 0.0, double (*wall_clock_s)() = nullptr);
+                       double wait_budget_s = 0.0, double (*wall_clock_s)() = nullptr,
+                       double fixed_latency_s = -1.0);
   bool wants_request(double t) const override;
   void request(const rpc::RpcRequest& r) override;
   const rpc::RpcPlan* poll(double t, bool* is_new) override;
@@ -33,6 +35,7 @@ class SimClockRpcScheduler final : public control::RpcScheduler {
 
   std::unique_ptr<rpc::RpcSolverThread> thread_;
   double max_solve_time_s_, wait_budget_s_;
+  double fixed_latency_s_ = -1.0;  // >= 0: plans apply this long after their request (forced latency)
   double request_t_ = 0.0, expected_solve_s_ = 0.01;
   double (*wall_)();
   bool in_flight_ = false, held_ = false, has_visible_ = false;

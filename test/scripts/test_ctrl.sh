@@ -89,7 +89,8 @@ json() { python3 -c "import json,sys; d=json.load(open('$1')); print(d$2)" 2>/de
 nothing_left() { ! pgrep -f -- "239.255.76.67:$PORT" > /dev/null; }  # the processes and lcm-logger
 
 # 3a. stand up, trot 5 s at 0.5 m/s, stop (config/operator/test.yaml), with a log for the NaN check.
-run trot --script config/operator/test.yaml --log
+# A forced 20 ms solver latency (as in test_closed_loop.sh): the run does not depend on the host's load.
+run trot --script config/operator/test.yaml --log --ctrl-args "--rpc-latency-ms 20"
 check trot_processes_ok 'json $TMP/trot.json "[\"processes_ok\"]" | grep -qx True' "$TMP/trot.err"
 plans="$(sed -n 's/.*RPC [0-9]* requests, \([0-9]*\) plans applied.*/\1/p' "$TMP/run_trot/cheetah-ctrl.log")"
 check trot_plans_flowed '[[ -n "$plans" && $plans -gt 20 ]]' "$TMP/run_trot/cheetah-ctrl.log"
@@ -99,7 +100,7 @@ if json $TMP/trot.json '["fell"]' | grep -qx False; then
 else
     # The same command in-process (cheetah-run: same controller, simulator and board code, no IPC) tells a
     # controller that cannot trot yet from a fault of the process path.
-    "$BIN/cheetah-run" --gait trot --vx 0.5 --start 2.5 --duration 8 --json > "$TMP/ref.json" 2>/dev/null
+    "$BIN/cheetah-run" --gait trot --vx 0.5 --start 2.5 --duration 8 --rpc-latency-ms 20 --json > "$TMP/ref.json" 2>/dev/null
     if tail -1 "$TMP/ref.json" | grep -q '"fell": true'; then
         echo "SKIP trot_did_not_fall: fell, and the in-process controller falls on the same command too (cheetah-run: $(tail -1 $TMP/ref.json | grep -o '"time_to_fall_s": [0-9.]*')): the controller's tuning, not the process path"
     else
