@@ -22,6 +22,20 @@ double number_field(const std::string& text, const std::string& flag) {
   return *v;
 }
 
+// A repeatable flag's value: "--flag V" (advancing *i) or "--flag=V".  False when argv[*i] is another flag.
+bool repeatable_value(const char* flag, const char* shape, int argc, const char* const* argv, int* i,
+                      std::string* v) {
+  const std::string a = argv[*i], f = flag;
+  if (a == f) {
+    if (*i + 1 >= argc) throw apps::CliError(f + ": expected " + shape);
+    *v = argv[++*i];
+    return true;
+  }
+  if (a.rfind(f + "=", 0) != 0) return false;
+  *v = a.substr(f.size() + 1);
+  return true;
+}
+
 }  // namespace
 
 std::string run_usage() {
@@ -33,20 +47,14 @@ std::string run_usage() {
          "                   [--gait-at T:GAIT]... [--json]\n";
 }
 
+
 RunOptions parse_run_options(int argc, const char* const* argv) {
-  // --push may repeat: collect those first, the rest goes through CliArgs.
+  // --push and --gait-at may repeat: collect those first, the rest goes through CliArgs.
   std::vector<const char*> rest;
   RunOptions o;
   for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--gait-at" || a.rfind("--gait-at=", 0) == 0) {
-      std::string v;
-      if (a == "--gait-at") {
-        if (i + 1 >= argc) throw apps::CliError("--gait-at: expected T:GAIT");
-        v = argv[++i];
-      } else {
-        v = a.substr(10);
-      }
+    std::string v;
+    if (repeatable_value("--gait-at", "T:GAIT", argc, argv, &i, &v)) {
       const auto f = split(v, ':');
       if (f.size() != 2 || f[1].empty()) throw apps::CliError("--gait-at: expected T:GAIT, got '" + v + "'");
       const double t = number_field(f[0], "--gait-at");
@@ -54,14 +62,7 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
       o.gait_steps.push_back({t, f[1]});
       continue;
     }
-    if (a == "--push" || a.rfind("--push=", 0) == 0) {
-      std::string v;
-      if (a == "--push") {
-        if (i + 1 >= argc) throw apps::CliError("--push: expected T:NS:AZ_DEG");
-        v = argv[++i];
-      } else {
-        v = a.substr(7);
-      }
+    if (repeatable_value("--push", "T:NS:AZ_DEG", argc, argv, &i, &v)) {
       const auto f = split(v, ':');
       if (f.size() != 3) throw apps::CliError("--push: expected T:NS:AZ_DEG, got '" + v + "'");
       Push p{number_field(f[0], "--push"), number_field(f[1], "--push"), number_field(f[2], "--push")};

@@ -75,6 +75,9 @@ inline void copy_message(const std::string& msg, char* err, std::size_t errlen) 
 
 // A robot file for a new handle: CHEETAH_ERR_FILE when it cannot be opened, ModelError (CHEETAH_ERR_PARSE) when
 // it is malformed.
+// The robot file a params struct's _default() names (relative to the repository or install share folder).
+inline constexpr const char* kDefaultRobotFile = "config/robots/mini_cheetah.yaml";
+
 inline RobotModel load_robot_file(const char* path) {
   if (!std::ifstream(path).good()) throw StatusError(CHEETAH_ERR_FILE, std::string(path) + ": cannot open robot file");
   return load_robot_model(path);

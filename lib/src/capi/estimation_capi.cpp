@@ -22,8 +22,6 @@ using cheetah::capi::require_not_null;
 using cheetah::capi::StatusError;
 constexpr int kLegs = CHEETAH_ESTIMATOR_LEGS;
 
-const char* const kDefaultRobot = "config/robots/mini_cheetah.yaml";
-
 void require_positive(double v, const char* name) {
   require(v > 0.0, CHEETAH_ERR_INVALID_ARGUMENT, std::string(name) + " must be > 0");
 }
@@ -127,7 +125,7 @@ extern "C" {
 CHEETAH_API cheetah_status cheetah_estimator_params_default(cheetah_estimator_params* c) {
   if (!c) return CHEETAH_ERR_NULL_ARGUMENT;
   const cheetah::StateEstimatorParams p;
-  c->robot_file = kDefaultRobot;
+  c->robot_file = cheetah::capi::kDefaultRobotFile;
   c->use_imu_quaternion = p.orientation.use_imu_quaternion ? 1 : 0;
   c->kappa_ref = p.orientation.kappa_ref;
   c->bias_gain = p.orientation.bias_gain;
@@ -187,7 +185,7 @@ CHEETAH_API cheetah_status cheetah_estimator_create(const cheetah_estimator_para
     cheetah_estimator_params c;
     cheetah_estimator_params_default(&c);
     if (params) c = *params;
-    const char* robot = c.robot_file ? c.robot_file : kDefaultRobot;
+    const char* robot = c.robot_file ? c.robot_file : cheetah::capi::kDefaultRobotFile;
     const cheetah::StateEstimatorParams p = convert(c);
     auto h = std::make_unique<cheetah_estimator>();
     h->model = cheetah::capi::load_robot_file(robot);

@@ -22,8 +22,6 @@ using cheetah::capi::require_finite;
 using cheetah::capi::require_not_null;
 using cheetah::capi::StatusError;
 
-const char* const kDefaultRobot = "config/robots/mini_cheetah.yaml";
-
 // A C array of 3 as a vector; NULL gives NaN (the controller then sends the passive command).
 Eigen::Vector3d vec3_or_nan(const double* v) {
   if (!v) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -70,7 +68,7 @@ CHEETAH_API cheetah_status cheetah_swing_sample(const double p0[3], const double
 CHEETAH_API cheetah_status cheetah_legctl_params_default(cheetah_legctl_params* c) {
   if (!c) return CHEETAH_ERR_NULL_ARGUMENT;
   const cheetah::LegControllerParams p;
-  c->robot_file = kDefaultRobot;
+  c->robot_file = cheetah::capi::kDefaultRobotFile;
   c->omega_swing = p.omega_swing;
   c->zeta_swing = p.zeta_swing;
   c->kp_joint_swing = p.kp_joint_swing;
@@ -111,7 +109,7 @@ CHEETAH_API cheetah_status cheetah_legctl_create(const cheetah_legctl_params* pa
     p.friction_speed_rad_s = c.friction_speed_rad_s;
     p.feedforward = c.feedforward != 0;
     p.gravity_W = Eigen::Vector3d(c.gravity_W[0], c.gravity_W[1], c.gravity_W[2]);
-    const char* robot = c.robot_file ? c.robot_file : kDefaultRobot;
+    const char* robot = c.robot_file ? c.robot_file : cheetah::capi::kDefaultRobotFile;
     auto h = std::make_unique<cheetah_legctl>();
     h->model = cheetah::capi::load_robot_file(robot);
     h->controller = std::make_unique<cheetah::LegController>(h->model, p);

@@ -121,7 +121,7 @@ extern "C" {
 
 cheetah_status cheetah_rpc_options_default(cheetah_rpc_options* out) {
   if (!out) return CHEETAH_ERR_NULL_ARGUMENT;
-  out->robot_file = "config/robots/mini_cheetah.yaml";
+  out->robot_file = cheetah::capi::kDefaultRobotFile;
   out->rpc_file = "config/rpc/rpc.yaml";
   out->heuristics_file = "config/heuristics/mini_cheetah.yaml";
   out->async = 1;
