@@ -20,7 +20,9 @@
 #   --no-rt              do not start the simulator and the leg boards with SCHED_FIFO (by default they
 #                        get priority 60 and 65 through chrt when the system permits it, below the
 #                        controller's loop at 80 and its solver at 70; without permission they run at
-#                        normal priority and a note says so)
+#                        normal priority and a note says so).  With --lockstep nothing gets SCHED_FIFO:
+#                        the run does not depend on timing, and real-time processes passing each step
+#                        back and forth as fast as they can would starve the operator and the logger
 #   --json               print one JSON object (the summary) on stdout, messages on stderr
 #   --summary            print the human-readable summary (the default without --json)
 #   --run-dir DIR        where logs go (default runs/<timestamp>)
@@ -229,9 +231,10 @@ fi
 LOCKSTEP_ARG=()
 [[ $LOCKSTEP -eq 1 ]] && LOCKSTEP_ARG=(--lockstep)
 # Real-time priority for the simulator and the boards: on a loaded machine a 1 kHz loop at normal priority
-# falls behind (the controller asks for SCHED_FIFO itself).
+# falls behind (the controller asks for SCHED_FIFO itself).  Not in lockstep (see --no-rt above; the
+# controller does not ask for it either with --lockstep).
 SIM_RT=() BOARD_RT=()
-if [[ $RT -eq 1 ]]; then
+if [[ $RT -eq 1 && $LOCKSTEP -eq 0 ]]; then
     if command -v chrt >/dev/null && chrt -f 60 true 2>/dev/null; then
         SIM_RT=(chrt -f 60) BOARD_RT=(chrt -f 65)
     else

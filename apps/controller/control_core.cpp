@@ -31,7 +31,7 @@ const char* ControlCore::take_new_event() {
 
 void ControlCore::tick(double t, double wall_s, const ImuSample& imu, double imu_age_s, const LegsInput& legs,
                        hw::JointCommands12* out) {
-  control::OperatorInput cmd = link_.input(wall_s);
+  control::OperatorInput cmd = link_.input(wall_s, t);
   if (link_.loss_just_detected()) set_event(t, "operator heartbeat lost for 0.5 s: stop and stand");
 
   if (!started_) {

@@ -50,7 +50,7 @@ class ControlCore {
               const HeuristicParams& heuristics, std::unique_ptr<control::RpcScheduler> scheduler,
               const CoreOptions& options);
 
-  void on_operator(const operator_command_t& m, double wall_s) { link_.on_message(m, wall_s); }
+  void on_operator(const operator_command_t& m, double wall_s, double t) { link_.on_message(m, wall_s, t); }
   // One tick at controller time t; `imu_age_s` is how old the IMU sample is.  Always writes finite commands.
   void tick(double t, double wall_s, const ImuSample& imu, double imu_age_s, const LegsInput& legs,
             hw::JointCommands12* out);

@@ -249,7 +249,7 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   I.imu_sub = std::make_unique<apps::ValidatedSubscription<imu_t>>(
       *I.lcm, "SIM_IMU", [&I](const imu_t& m) { I.on_imu(m); }, &I.log);
   I.op_sub = std::make_unique<apps::ValidatedSubscription<operator_command_t>>(
-      *I.lcm, "OPERATOR_CMD", [&I](const operator_command_t& m) { I.core->on_operator(m, now_wall_s()); }, &I.log);
+      *I.lcm, "OPERATOR_CMD", [&I](const operator_command_t& m) { I.core->on_operator(m, now_wall_s(), I.t_now); }, &I.log);
 
   if (opt.rt_priority > 0) {
     I.rt = apps::try_realtime(opt.rt_priority, true);

@@ -18,7 +18,9 @@ const char* const kCtrlUsage =
     "  --robot FILE           default config/robots/mini_cheetah.yaml\n"
     "  --controller FILE      default config/controller/<robot>.yaml\n"
     "  --rate-hz F            control loop rate (default 1000)\n"
-    "  --rt-priority N        SCHED_FIFO priority asked for the loop (default 80; 0: do not ask)\n"
+    "  --rt-priority N        SCHED_FIFO priority asked for the loop (default 80, with --lockstep 0: a\n"
+    "                         lockstep run does not depend on timing, and real-time processes spinning\n"
+    "                         through the simulation would starve the operator; 0: do not ask)\n"
     "  --solver-priority N    SCHED_FIFO priority of the RPC solver thread (default 70, below the loop's;\n"
     "                         0: normal priority)\n"
     "  --estimate-rate-hz F   STATE_ESTIMATE / CONTACT_ESTIMATE rate (default 250)\n"
@@ -45,7 +47,7 @@ NodeOptions parse_ctrl_options(int argc, const char* const* argv) {
   o.robot_file = args.value("--robot").value_or(o.robot_file);
   o.controller_file = args.value("--controller").value_or("");
   o.rate_hz = args.number("--rate-hz", 1000.0, 50.0, 10000.0);
-  o.rt_priority = static_cast<int>(args.integer("--rt-priority", 80, 0, 99));
+  o.rt_priority = static_cast<int>(args.integer("--rt-priority", o.lockstep ? 0 : 80, 0, 99));
   o.solver_priority = static_cast<int>(args.integer("--solver-priority", 70, 0, 99));
   o.estimate_rate_hz = args.number("--estimate-rate-hz", 250.0, 1.0, 10000.0);
   o.status_rate_hz = args.number("--status-rate-hz", 10.0, 0.5, 1000.0);

@@ -19,7 +19,7 @@ control::OperatorInput to_operator_input(const operator_command_t& m) {
 
 OperatorLink::OperatorLink(double heartbeat_timeout_s) : timeout_s_(heartbeat_timeout_s) {}
 
-void OperatorLink::on_message(const operator_command_t& m, double wall_s) {
+void OperatorLink::on_message(const operator_command_t& m, double wall_s, double t_s) {
   ++stats_.messages;
   if (last_seq_ >= 0) {
     if (m.seq > last_seq_ + 1) stats_.seq_gaps += static_cast<uint64_t>(m.seq - last_seq_ - 1);
@@ -29,13 +29,14 @@ void OperatorLink::on_message(const operator_command_t& m, double wall_s) {
   last_ = to_operator_input(m);
   heard_ = true;
   last_wall_s_ = wall_s;
+  last_t_s_ = t_s;
   lost_ = false;
 }
 
-control::OperatorInput OperatorLink::input(double wall_s) {
+control::OperatorInput OperatorLink::input(double wall_s, double t_s) {
   loss_edge_ = false;
   if (!heard_) return control::OperatorInput{};  // passive
-  if (!heartbeat_lost(wall_s)) return last_;
+  if (!heartbeat_lost(wall_s, t_s)) return last_;
   if (!lost_) {
     lost_ = true;
     loss_edge_ = true;

@@ -90,47 +90,61 @@ operator_command_t command(int64_t seq, int8_t mode, double vx, const char* gait
 
 TEST(OperatorLink, PassiveUntilHeard) {
   OperatorLink link(0.5);
-  EXPECT_EQ(link.input(10.0).mode, Mode::kPassive);
-  EXPECT_FALSE(link.heartbeat_lost(100.0));
+  EXPECT_EQ(link.input(10.0, 10.0).mode, Mode::kPassive);
+  EXPECT_FALSE(link.heartbeat_lost(100.0, 100.0));
 }
 
 TEST(OperatorLink, HeartbeatLossStopsAndStands) {
   OperatorLink link(0.5);
-  link.on_message(command(0, operator_command_t::MODE_LOCOMOTION, 0.8), 1.0);
-  control::OperatorInput in = link.input(1.49);
+  link.on_message(command(0, operator_command_t::MODE_LOCOMOTION, 0.8), 1.0, 1.0);
+  control::OperatorInput in = link.input(1.49, 1.49);
   EXPECT_EQ(in.mode, Mode::kLocomotion);
   EXPECT_DOUBLE_EQ(in.v_des_B.x(), 0.8);
   EXPECT_EQ(in.gait->name, "trot");
-  in = link.input(1.51);
+  in = link.input(1.51, 1.51);
   EXPECT_TRUE(link.loss_just_detected());
   EXPECT_EQ(in.mode, Mode::kStand);
   EXPECT_DOUBLE_EQ(in.v_des_B.norm(), 0.0);
   EXPECT_EQ(in.gait->name, "stand");
-  link.input(1.6);
+  link.input(1.6, 1.6);
   EXPECT_FALSE(link.loss_just_detected());  // once
   EXPECT_EQ(link.stats().heartbeat_losses, 1u);
   // Back: the operator's command again.
-  link.on_message(command(1, operator_command_t::MODE_LOCOMOTION, 0.3), 2.0);
-  EXPECT_EQ(link.input(2.0).mode, Mode::kLocomotion);
+  link.on_message(command(1, operator_command_t::MODE_LOCOMOTION, 0.3), 2.0, 2.0);
+  EXPECT_EQ(link.input(2.0, 2.0).mode, Mode::kLocomotion);
+}
+
+// Lockstep: the controller's clock is the simulator's.  A host that stalls everything (the wall clock runs on,
+// the simulation does not) is not a lost operator; a dead operator while the simulation runs is.
+TEST(OperatorLink, HeartbeatNeedsBothClocks) {
+  OperatorLink link(0.5);
+  link.on_message(command(0, operator_command_t::MODE_LOCOMOTION, 0.8), 10.0, 3.0);
+  EXPECT_EQ(link.input(12.0, 3.1).mode, Mode::kLocomotion);  // 2 s of wall, 0.1 s of simulation
+  EXPECT_FALSE(link.loss_just_detected());
+  EXPECT_EQ(link.input(10.2, 3.9).mode, Mode::kLocomotion);  // simulation faster than real time
+  const control::OperatorInput in = link.input(12.0, 3.6);   // both past 0.5 s
+  EXPECT_TRUE(link.loss_just_detected());
+  EXPECT_EQ(in.mode, Mode::kStand);
+  EXPECT_DOUBLE_EQ(in.v_des_B.norm(), 0.0);
 }
 
 TEST(OperatorLink, EstopIsDampingAndStaysSoWithoutHeartbeat) {
   OperatorLink link(0.5);
-  link.on_message(command(0, operator_command_t::MODE_LOCOMOTION, 0.5, "trot", true), 0.0);
-  EXPECT_EQ(link.input(0.1).mode, Mode::kDamping);
-  EXPECT_TRUE(link.input(0.1).estop);
-  EXPECT_EQ(link.input(5.0).mode, Mode::kDamping);
+  link.on_message(command(0, operator_command_t::MODE_LOCOMOTION, 0.5, "trot", true), 0.0, 0.0);
+  EXPECT_EQ(link.input(0.1, 0.1).mode, Mode::kDamping);
+  EXPECT_TRUE(link.input(0.1, 0.1).estop);
+  EXPECT_EQ(link.input(5.0, 5.0).mode, Mode::kDamping);
   OperatorLink passive(0.5);
-  passive.on_message(command(0, operator_command_t::MODE_PASSIVE, 0.0), 0.0);
-  EXPECT_EQ(passive.input(5.0).mode, Mode::kPassive);  // loss never stands up a passive robot
+  passive.on_message(command(0, operator_command_t::MODE_PASSIVE, 0.0), 0.0, 0.0);
+  EXPECT_EQ(passive.input(5.0, 5.0).mode, Mode::kPassive);  // loss never stands up a passive robot
 }
 
 TEST(OperatorLink, SequenceGapsAndRestarts) {
   OperatorLink link(0.5);
-  link.on_message(command(5, 2, 0), 0.0);
-  link.on_message(command(6, 2, 0), 0.02);
-  link.on_message(command(9, 2, 0), 0.04);
-  link.on_message(command(0, 2, 0), 0.06);
+  link.on_message(command(5, 2, 0), 0.0, 0.0);
+  link.on_message(command(6, 2, 0), 0.02, 0.02);
+  link.on_message(command(9, 2, 0), 0.04, 0.04);
+  link.on_message(command(0, 2, 0), 0.06, 0.06);
   EXPECT_EQ(link.stats().seq_gaps, 2u);
   EXPECT_EQ(link.stats().seq_restarts, 1u);
   EXPECT_EQ(link.stats().messages, 4u);
@@ -215,7 +229,7 @@ struct Rig {
   }
 
   void operator_says(int8_t mode, double vx, const char* gait = "trot", bool estop = false) {
-    core->on_operator(command(seq++, mode, vx, gait, estop), sim->time_s());
+    core->on_operator(command(seq++, mode, vx, gait, estop), sim->time_s(), sim->time_s());
   }
 
   // One controller tick and one physics step; the operator heartbeat and the controller share the sim clock.
@@ -252,7 +266,7 @@ struct Rig {
     const double end = sim->time_s() + seconds;
     int k = 0;
     while (sim->time_s() < end - 1e-9) {
-      if (heartbeat && k++ % 20 == 0) core->on_operator(last_, sim->time_s());
+      if (heartbeat && k++ % 20 == 0) core->on_operator(last_, sim->time_s(), sim->time_s());
       step();
     }
   }
