@@ -19,7 +19,8 @@ ControllerConfig parse_controller_config(const std::string& text, const std::str
   auto section = [&](const char* name) { return r.child(root, "", name); };
   ControllerConfig c;
   const YAML::Node su = section("stand_up"), dm = section("damping"), st = section("stance"),
-                   sw = section("swing"), cmd = section("command"), sf = section("safety"), fl = section("files");
+                   sw = section("swing"), cmd = section("command"), sf = section("safety"), fl = section("files"),
+                   tr = section("tracking");
   c.stand_up_time_s = r.number(su, "stand_up", "time", 0.05, 10);
   c.stand_up_kp = r.number(su, "stand_up", "kp", 0, 5000);
   c.stand_up_kd = r.number(su, "stand_up", "kd", 0, 500);
@@ -30,6 +31,11 @@ ControllerConfig parse_controller_config(const std::string& text, const std::str
   c.swing_height_m = r.number(sw, "swing", "height", 0.0, 1.0);
   c.swing_omega = r.number(sw, "swing", "omega", 0.0, 500.0);
   c.swing_zeta = r.number(sw, "swing", "zeta", 0.0, 10.0);
+  c.tracking.kp_p = r.vec<3>(tr, "tracking", "kp_position", 0.0, 1e4);
+  c.tracking.kd_v = r.vec<3>(tr, "tracking", "kd_velocity", 0.0, 1e3);
+  c.tracking.kp_theta = r.vec<3>(tr, "tracking", "kp_orientation", 0.0, 1e4);
+  c.tracking.kd_rate = r.vec<3>(tr, "tracking", "kd_rate", 0.0, 1e3);
+  c.tracking.max_correction_N = r.number(tr, "tracking", "max_correction", 0.0, 1e4);
   c.max_accel_mps2 = r.number(cmd, "command", "max_accel", 0.01, 100);
   c.max_yaw_accel_rps2 = r.number(cmd, "command", "max_yaw_accel", 0.01, 100);
   c.max_speed_mps = r.number(cmd, "command", "max_speed", 0.0, 20);

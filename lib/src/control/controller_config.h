@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "control/plan_tracking.h"
+
 namespace cheetah::control {
 
 struct ControllerConfig {
@@ -21,6 +23,8 @@ struct ControllerConfig {
   // Cartesian swing feedback at the control rate (2.21, 2.23): natural frequency and damping ratio of the
   // foot; 0 leaves the feedback to the joint impedance above.
   double swing_omega = 0.0, swing_zeta = 0.8;
+  // Feedback on the plan's trajectory between RPC solutions (control/plan_tracking.h).
+  PlanTrackingGains tracking;
   // Command handling.
   double max_accel_mps2 = 1.0;        // ramp of the commanded velocity
   double max_yaw_accel_rps2 = 4.0;

@@ -239,6 +239,18 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   fin.heuristic_f_W = f_h.data();
   fin.heuristic_footstep_W = step_h.data();
   filter_.update(plan, fin, tel_.leg.data());
+  tel_.tracking = false;
+  if (plan && cfg_.tracking.enabled() && plan->segment_at(in.t - plan->t_start) >= 0) {
+    std::array<Eigen::Vector3d, kLegs> f, p_c;
+    for (int i = 0; i < kLegs; ++i) {
+      f[i] = tel_.leg[i].f_W;
+      p_c[i] = est.foot_W[i] - Eigen::Vector3d(0, 0, model_.legs[i].foot_radius);
+    }
+    if (track_plan(*plan, in.t, x, ctx_.physics, cfg_.tracking, kLegs, stance.data(), p_c.data(), f.data())) {
+      for (int i = 0; i < kLegs; ++i) tel_.leg[i].f_W = f[i];
+      tel_.tracking = true;
+    }
+  }
 
   bool any_fallback = false;
   const Eigen::Matrix3d& R = est.R_WB;

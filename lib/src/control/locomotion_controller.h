@@ -58,6 +58,7 @@ struct ControllerTelemetry {
   const GaitDef* gait = nullptr;
   bool fallback = false;                  // at least one stance leg ran on the heuristics this tick
   bool recovering = false;                // push-recovery stepping active
+  bool tracking = false;                  // the plan-tracking feedback corrected the stance forces this tick
   Eigen::Vector2d v_cmd_B = Eigen::Vector2d::Zero();  // ramped command in force
   double yaw_rate_cmd = 0.0;
   std::array<rpc::LegCommand, 4> leg{};   // force / footstep chosen per leg

@@ -12,6 +12,25 @@ int RpcPlan::segment_at(double tau) const {
   return -1;
 }
 
+bool RpcPlan::state_at(double tau, StateVec* x_out) const {
+  if (num_segments < 1) return false;
+  if (!(tau > 0.0)) {
+    *x_out = x[0];
+    return true;
+  }
+  double t = 0.0;
+  for (int k = 0; k < num_segments; ++k) {
+    if (tau < t + dt[k] && dt[k] > 0.0) {
+      const double a = (tau - t) / dt[k];
+      *x_out = (1.0 - a) * x[k] + a * x[k + 1];
+      return true;
+    }
+    t += dt[k];
+  }
+  *x_out = x[num_segments];
+  return true;
+}
+
 bool make_plan(const RpcProblem& p, const RpcSolution& s, RpcPlan* out) {
   const int N = p.num_segments(), F = p.num_legs;
   if (N > kPlanMaxSegments || F > kPlanMaxLegs || N < 1 || F < 1) return false;

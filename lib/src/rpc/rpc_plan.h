@@ -37,6 +37,9 @@ struct RpcPlan {
   }
   // Segment containing time tau after t_start; -1 before the start or after the horizon.
   int segment_at(double tau) const;
+  // The planned state at time tau after t_start, linear between knot points (clamped to the first and last
+  // knot outside the horizon).  False for an empty plan.
+  bool state_at(double tau, StateVec* x_out) const;
 };
 
 // Fills a plan from a problem and its solution.  Returns false when they do not fit the capacity or do not
