@@ -44,7 +44,16 @@ int main(int argc, char** argv) {
   });
   if (!r.error.empty()) {
     std::fprintf(stderr, "cheetah-run: %s\n", r.error.c_str());
-    if (opt.json) std::printf("%s\n", RunMetrics::to_json(r.summary).c_str());
+    // The metrics up to the error, marked: a reader of the JSON alone must not take them for a run.
+    if (opt.json) {
+      std::string j = RunMetrics::to_json(r.summary), msg;
+      for (char c : r.error) {
+        if (c == '"' || c == '\\') msg += '\\';
+        msg += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
+      }
+      j.insert(1, "\"error\": \"" + msg + "\", ");
+      std::printf("%s\n", j.c_str());
+    }
     return 1;
   }
   if (opt.json) {
