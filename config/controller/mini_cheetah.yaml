@@ -15,10 +15,10 @@ swing:
   zeta: 0.8          # damping ratio of that feedback
 tracking:            # feedback on the plan's trajectory between RPC solutions (docs/controller.md)
   kp_position: [0.0, 0.0, 50.0]    # [1/s^2]
-  kd_velocity: [2.0, 2.0, 10.0]    # [1/s]
+  kd_velocity: [2.0, 2.0, 20.0]    # [1/s]
   kp_orientation: [400.0, 400.0, 0.0]  # [1/s^2] roll, pitch, yaw
   kd_rate: [40.0, 40.0, 5.0]       # [1/s]
-  max_correction: 60.0             # [N] per foot; 0: off
+  max_correction: 100.0            # [N] per foot; 0: off
 command:
   max_accel: 1.0     # [m/s^2] ramp of the velocity command
   max_yaw_accel: 4.0 # [rad/s^2]

@@ -30,3 +30,7 @@ experiments:
   - name: closed_loop_cheetah3_trots
     args: --robot cheetah3 --gait trot --vx 1.0 --duration 5 --rpc-latency-ms 20
     pass: ["not fell", "vx_rmse <= 0.25"]
+  # Dropped from 1 m CoM height during the stand-up: lands balancing (thesis 6.3.4), CoM never below 0.12 m.
+  - name: closed_loop_drop_1m
+    args: --gait stand --duration 3 --drop 0.71 --rpc-latency-ms 20
+    pass: ["not fell", "recovered"]

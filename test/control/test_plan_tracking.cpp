@@ -152,6 +152,20 @@ TEST(PlanTracking, CorrectionIsCappedAndForcesStayInThePyramid) {
   EXPECT_DOUBLE_EQ(project_to_pyramid(Eigen::Vector3d(0, 0, -5), 0.5, 1.0, 150.0).z(), 1.0);
 }
 
+// Without a plan (a landing): the same feedback towards a target state; falling at 3 m/s gets an upward push.
+TEST(PlanTracking, TowardsAStateWithoutAPlan) {
+  rpc::StateVec target = rpc::StateVec::Zero(), x_hat = rpc::StateVec::Zero();
+  target[2] = x_hat[2] = 0.29;
+  x_hat[8] = -3.0;
+  const uint8_t stance[4] = {1, 1, 1, 1};
+  Eigen::Vector3d f[4], f0[4];
+  standing_forces(f, f0);
+  ASSERT_TRUE(track_state(target, x_hat, physics(), gains(), 4, stance, kFeet, f));
+  double fz = 0.0;
+  for (int i = 0; i < 4; ++i) fz += f[i].z() - f0[i].z();
+  EXPECT_NEAR(fz, physics().mass * 10.0 * 3.0, 1e-6);
+}
+
 TEST(PlanTracking, NonFinitePlanIsRefused) {
   rpc::RpcPlan plan = still_plan();
   plan.x[0][3] = std::numeric_limits<double>::quiet_NaN();

@@ -172,3 +172,33 @@ TEST(RpcConfig, ErrorsNameTheKey) {
     EXPECT_NE(std::string(e.what()).find("horizon.num_segments"), std::string::npos) << e.what();
   }
 }
+
+namespace cheetah::rpc {
+namespace {
+
+// The cost's reference velocity goes from the current one to the command (exp(-t / tau)); the position
+// integrates it; only the error beyond the deadband is blended; tau = 0 leaves the reference alone.
+TEST(VelocityBlendedReference, FromCurrentToCommand) {
+  StateVec x_ref = StateVec::Zero(), x0 = StateVec::Zero();
+  x_ref[6] = 0.5;           // command 0.5 m/s forward
+  x0[6] = 1.5;              // pushed to 1.5 m/s
+  x0[7] = 0.1;              // a small lateral error, inside the deadband below
+  const Eigen::Vector3d v_cmd(0.5, 0.0, 0.0);
+  EXPECT_TRUE(velocity_blended_reference(x_ref, x0, v_cmd, 0.3, 0.0).isApprox(x_ref));
+  const double tau = 0.15;
+  StateVec x = velocity_blended_reference(x_ref, x0, v_cmd, 1e-6, tau);
+  EXPECT_NEAR(x[6], 1.5, 1e-4);
+  x = velocity_blended_reference(x_ref, x0, v_cmd, 0.15, tau);
+  EXPECT_NEAR(x[6], 0.5 + 1.0 * std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(x[0], 1.0 * tau * (1.0 - std::exp(-1.0)), 1e-12);
+  x = velocity_blended_reference(x_ref, x0, v_cmd, 5.0, tau);
+  EXPECT_NEAR(x[6], 0.5, 1e-9);
+  EXPECT_NEAR(x[0], tau, 1e-9);   // the extra distance of the decay, then the command's own
+  x = velocity_blended_reference(x_ref, x0, v_cmd, 0.15, tau, 0.2);
+  EXPECT_NEAR(x[6], 0.5 + 0.8 * std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(x[7], 0.0, 1e-12);  // 0.1 m/s is inside the deadband
+  EXPECT_DOUBLE_EQ(x[8], x_ref[8]);  // vertical velocity is never blended
+}
+
+}  // namespace
+}  // namespace cheetah::rpc

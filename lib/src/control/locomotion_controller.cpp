@@ -117,6 +117,8 @@ void LocomotionController::enter(Mode m, const SensorInput& in) {
   mode_ = m;
   t_mode_ = in.t;
   q_mode_start_ = in.q;
+  airborne_seen_ = false;
+  low_g_since_ = -1.0;
   // Keep the reason a caller gave just before (e.g. "tilt beyond the limit: damping").
   const std::string why = tel_.message.find(": damping") != std::string::npos ? " (" + tel_.message + ")" : "";
   tel_.message = std::string("mode ") + mode_name(m) + why;
@@ -239,14 +241,20 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   fin.heuristic_f_W = f_h.data();
   fin.heuristic_footstep_W = step_h.data();
   filter_.update(plan, fin, tel_.leg.data());
+  // Feedback between solutions towards the plan's trajectory, or towards the heuristic reference when no
+  // plan covers now (the first ticks of balancing, a landing, dropped plans).
   tel_.tracking = false;
-  if (plan && cfg_.tracking.enabled() && plan->segment_at(in.t - plan->t_start) >= 0) {
+  if (cfg_.tracking.enabled()) {
     std::array<Eigen::Vector3d, kLegs> f, p_c;
     for (int i = 0; i < kLegs; ++i) {
       f[i] = tel_.leg[i].f_W;
       p_c[i] = est.foot_W[i] - Eigen::Vector3d(0, 0, model_.legs[i].foot_radius);
     }
-    if (track_plan(*plan, in.t, x, ctx_.physics, cfg_.tracking, kLegs, stance.data(), p_c.data(), f.data())) {
+    // (Before the plan's start its first knot is "now", as in the filter.)
+    const bool on_plan = plan && (in.t < plan->t_start || plan->segment_at(in.t - plan->t_start) >= 0);
+    const bool ok = on_plan ? track_plan(*plan, in.t, x, ctx_.physics, cfg_.tracking, kLegs, stance.data(), p_c.data(), f.data())
+                            : track_state(x_ref_now, x, ctx_.physics, cfg_.tracking, kLegs, stance.data(), p_c.data(), f.data());
+    if (ok) {
       for (int i = 0; i < kLegs; ++i) tel_.leg[i].f_W = f[i];
       tel_.tracking = true;
     }
@@ -388,7 +396,19 @@ bool LocomotionController::step(const SensorInput& in, const OperatorInput& cmd,
   } else if (mode_ == Mode::kPassive) {
     if (!stale) enter(Mode::kStandUp, in);
   } else if (mode_ == Mode::kStandUp) {
-    if (in.t - t_mode_ >= cfg_.stand_up_time_s && wanted != Mode::kStandUp) enter(wanted, in);
+    // A robot dropped (or held in the air and let go) while standing up lands balancing: after free fall
+    // (specific force under 0.3 g for 20 ms: not a sensor glitch or the first sample), the first tick with
+    // the weight back on the IMU (over 0.8 g) ends the stand-up, which would otherwise meet the impact with
+    // its soft joint PD.
+    const double g = ctx_.physics.gravity, a = in.accel_B.norm();
+    if (a < 0.3 * g) {
+      if (low_g_since_ < 0.0) low_g_since_ = in.t;
+      if (in.t - low_g_since_ >= 0.02) airborne_seen_ = true;
+    } else {
+      low_g_since_ = -1.0;
+    }
+    const bool landed = airborne_seen_ && a > 0.8 * g;
+    if ((in.t - t_mode_ >= cfg_.stand_up_time_s || landed) && wanted != Mode::kStandUp) enter(wanted, in);
   } else if (wanted == Mode::kStandUp) {
     // already up: stay balancing in stand
     enter(Mode::kStand, in);

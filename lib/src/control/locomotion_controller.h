@@ -117,6 +117,8 @@ class LocomotionController {
 
   Mode mode_ = Mode::kPassive;
   double t_prev_ = -1.0, t_mode_ = 0.0;
+  bool airborne_seen_ = false;  // stand-up: free fall seen (under 0.3 g for 20 ms): a landing ends it
+  double low_g_since_ = -1.0;   // time the specific force went under 0.3 g (-1: it is not)
   bool estimator_started_ = false;
   std::array<double, 12> q_mode_start_{}, q_stand_{};
   std::array<double, 4> t_leg_valid_{};

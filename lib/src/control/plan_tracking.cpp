@@ -28,9 +28,15 @@ Eigen::Vector3d project_to_pyramid(const Eigen::Vector3d& f, double mu, double f
 bool track_plan(const rpc::RpcPlan& plan, double t, const rpc::StateVec& x_hat, const rpc::RpcPhysics& physics,
                 const PlanTrackingGains& g, int num_legs, const uint8_t* stance, const Eigen::Vector3d* p_foot_W,
                 Eigen::Vector3d* f_W) {
-  if (!g.enabled()) return false;
   rpc::StateVec xp;
-  if (!plan.state_at(t - plan.t_start, &xp) || !xp.allFinite() || !x_hat.allFinite()) return false;
+  if (!g.enabled() || !plan.state_at(t - plan.t_start, &xp)) return false;
+  return track_state(xp, x_hat, physics, g, num_legs, stance, p_foot_W, f_W);
+}
+
+bool track_state(const rpc::StateVec& xp, const rpc::StateVec& x_hat, const rpc::RpcPhysics& physics,
+                 const PlanTrackingGains& g, int num_legs, const uint8_t* stance, const Eigen::Vector3d* p_foot_W,
+                 Eigen::Vector3d* f_W) {
+  if (!g.enabled() || !xp.allFinite() || !x_hat.allFinite()) return false;
   constexpr int kMax = rpc::kPlanMaxLegs;
   int legs[kMax];
   int n = 0;

@@ -36,6 +36,11 @@ struct PlanTrackingGains {
 bool track_plan(const rpc::RpcPlan& plan, double t, const rpc::StateVec& x_hat, const rpc::RpcPhysics& physics,
                 const PlanTrackingGains& gains, int num_legs, const uint8_t* stance,
                 const Eigen::Vector3d* p_foot_W, Eigen::Vector3d* f_W);
+// The same towards a given target state (the controller uses the heuristic reference when no plan covers
+// now: the heuristic forces then get the same feedback).
+bool track_state(const rpc::StateVec& x_target, const rpc::StateVec& x_hat, const rpc::RpcPhysics& physics,
+                 const PlanTrackingGains& gains, int num_legs, const uint8_t* stance,
+                 const Eigen::Vector3d* p_foot_W, Eigen::Vector3d* f_W);
 
 // Clamps a ground force into the friction pyramid |fx|,|fy| <= mu fz and f_z_min <= fz <= f_z_max.
 Eigen::Vector3d project_to_pyramid(const Eigen::Vector3d& f, double mu, double f_z_min, double f_z_max);

@@ -72,6 +72,18 @@ StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const
   return x;
 }
 
+StateVec velocity_blended_reference(const StateVec& x_ref, const StateVec& x0, const Eigen::Vector3d& v_cmd_W,
+                                    double t, double tau, double deadband) {
+  if (!(tau > 0.0) || !(t > 0.0)) return x_ref;
+  StateVec x = x_ref;
+  Eigen::Vector2d dv = x0.segment<2>(6) - v_cmd_W.head<2>();
+  for (int j = 0; j < 2; ++j) dv[j] = dv[j] > deadband ? dv[j] - deadband : dv[j] < -deadband ? dv[j] + deadband : 0.0;
+  const double e = std::exp(-t / tau);
+  x.segment<2>(6) += dv * e;
+  x.segment<2>(0) += dv * (tau * (1.0 - e));
+  return x;
+}
+
 Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, const StateVec& x_td,
                                      const StateVec& x_now, const StateVec& x_ref_now, double ground_z) {
   const HeuristicParams& hp = ctx.heuristics;
@@ -151,8 +163,12 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
   const double phi0 = overall_phase(in.gait, in.leg_phase);
   const StateVec x_ref_now = reference_state(*c, in.x, in.command, in.gait, phi0, 0.0);
   p.x_ref.resize(N);
-  for (int k = 0; k < N; ++k)
-    p.x_ref[k] = reference_state(*c, in.x, in.command, in.gait, phi0, seg.t_start[k] + seg.dt[k]);
+  const Eigen::Vector3d v_cmd_W = x_ref_now.segment<3>(6);
+  for (int k = 0; k < N; ++k) {
+    const double t = seg.t_start[k] + seg.dt[k];
+    p.x_ref[k] = velocity_blended_reference(reference_state(*c, in.x, in.command, in.gait, phi0, t), in.x, v_cmd_W, t,
+                                            c->config.velocity_tau_s, c->config.velocity_deadband_mps);
+  }
 
   const double xi = h::gait_impulse_factor(*in.gait);
   const double Tp = in.gait->period_s;

@@ -55,6 +55,13 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
                        Segmentation* seg_out = nullptr);
 
 // ---- heuristic references, also used as the fallback command in the control thread (no allocation) ----
+// The cost's state reference at time t: reference_state() with its horizontal velocity going from the
+// current one (x0) to the command as exp(-t / tau), and the position integrating that; only the part of
+// the velocity error beyond `deadband` (per axis) is blended, so ordinary tracking errors keep the command.  With the command
+// from the first segment on, a pushed robot (or one entering a trot at speed) was asked to brake at once;
+// on a trot's diagonal pair the braking pitch moment comes with a roll moment.  tau = 0: reference_state().
+StateVec velocity_blended_reference(const StateVec& x_ref, const StateVec& x0, const Eigen::Vector3d& v_cmd_W,
+                                    double t, double tau, double deadband = 0.0);
 // The desired state t seconds after the start, integrating the command from x0 (constant yaw rate) with the
 // height and orientation heuristics; overall gait phase phi0_start advances at 1 / T_P.
 StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const RpcCommand& cmd,

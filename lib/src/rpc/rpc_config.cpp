@@ -12,6 +12,8 @@ RpcConfig parse_node(const YAML::Node& root, const std::string& origin) {
   YAML::Node h = r.child(root, "", "horizon");
   c.dt_nominal_s = r.number(h, "horizon", "dt_nominal", 1e-3, 1.0);
   c.num_segments = r.integer(h, "horizon", "num_segments", 1, 100);
+  c.velocity_tau_s = r.number(h, "horizon", "velocity_tau", 0.0, 10.0);
+  c.velocity_deadband_mps = r.number(h, "horizon", "velocity_deadband", 0.0, 10.0);
 
   YAML::Node w = r.child(root, "", "weights");
   c.weights.Q.segment<3>(0) = r.vec<3>(w, "weights", "Q_p", 0.0, 1e8);

@@ -12,6 +12,11 @@ struct RpcConfig {
   // Horizon (Algorithm 1).
   double dt_nominal_s = 0.05;
   int num_segments = 10;
+  // The state reference's horizontal velocity goes from the current velocity to the command with this time
+  // constant (0: the command from the first segment on).  See velocity_blended_reference().
+  double velocity_tau_s = 0.0;
+  double velocity_deadband_mps = 0.0;  // ... for the part of the velocity error beyond this (normal tracking
+                                       // errors keep the command as the reference)
   // Weights W_k = diag(Q, R) (3.15).
   RpcWeights weights;
   // Constraint parameters (the robot's mass, inertia and hips come from its model file).
