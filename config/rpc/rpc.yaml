@@ -3,8 +3,8 @@
 horizon:
   dt_nominal: 0.05            # [s] nominal segment length (Algorithm 1)
   num_segments: 10            # N
-  velocity_tau: 0.15           # [s] reference velocity: current -> command (0: the command at once) ...
-  velocity_deadband: 0.0       # [m/s] ... for the velocity error beyond this, per axis
+  velocity_tau: 0.2            # [s] reference velocity: current -> command (0: the command at once) ...
+  velocity_deadband: 0.2       # [m/s] ... for the velocity error beyond this, per axis
 weights:                      # W_k = diag(Q, R) (3.15)
   Q_p: [1.0e2, 1.0e2, 5.0e3]          # position x, y, z
   Q_theta: [3.0e3, 3.0e3, 5.0e2]      # roll, pitch, yaw
