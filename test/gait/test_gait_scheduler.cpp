@@ -197,7 +197,9 @@ TEST(GaitScheduler, EnteringStandFinishesStepsThenHolds) {
   for (int k = 0; k < 600; ++k) {
     s.update(kDt);
     for (int i = 0; i < 4; ++i) {
-      if (was_stance[i]) ASSERT_TRUE(s.in_stance(i)) << "a stance leg lifted off after the stand command";
+      if (was_stance[i]) {
+        ASSERT_TRUE(s.in_stance(i)) << "a stance leg lifted off after the stand command";
+      }
       was_stance[i] = s.in_stance(i);
     }
   }

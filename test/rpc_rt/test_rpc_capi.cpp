@@ -111,7 +111,14 @@ TEST(RpcCapi, AsyncRequestAndPoll) {
   int is_new = 0;
   EXPECT_EQ(cheetah_rpc_poll(r.h, &plan, &is_new), CHEETAH_ERR_NOT_READY);
   cheetah_rpc_input in = input("trot", 0.2);
-  ASSERT_EQ(cheetah_rpc_request(r.h, &in), CHEETAH_OK) << cheetah_rpc_last_error(r.h);
+  // BUSY is transient by contract (the solver thread holds the request slot for a moment, e.g. while it
+  // starts): a control loop simply asks again next tick.
+  cheetah_status rq = CHEETAH_ERR_BUSY;
+  for (int i = 0; i < 1000 && rq == CHEETAH_ERR_BUSY; ++i) {
+    rq = cheetah_rpc_request(r.h, &in);
+    if (rq == CHEETAH_ERR_BUSY) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(rq, CHEETAH_OK) << cheetah_rpc_last_error(r.h);
   cheetah_status s = CHEETAH_ERR_NOT_READY;
   for (int i = 0; i < 5000 && s != CHEETAH_OK; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
