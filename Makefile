@@ -8,7 +8,8 @@
 #   APP_SRCS     C/C++ sources of the apps' shared support (build/lib/libcheetahapps.a)
 #   BINS         programs to build into build/bin
 #   TEST_BINS    test programs (GoogleTest) run by `make test`
-#   BENCH_CMDS   shell commands run by `make bench`
+#   BENCH_NAMES  names of the benchmarks run by `make bench`; BENCH_<name> is each one's shell command
+#                (a name list, not a list of commands: make splits a list on spaces, arguments included)
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 .SUFFIXES:
@@ -46,7 +47,7 @@ LEGBOARD_SRCS :=
 APP_SRCS :=
 BINS :=
 TEST_BINS :=
-BENCH_CMDS :=
+BENCH_NAMES :=
 
 # Link helpers used by fragments.  Internal C++ users link the static archive
 # (hidden symbols are reachable there); C API users link the shared library.
@@ -130,7 +131,7 @@ test: all
 	@python3 scripts/run_tests.py --build $(BUILD) $(TEST_BINS)
 
 bench: all
-	@set -e; $(foreach c,$(BENCH_CMDS),echo "== $(c)"; $(c);)
+	@set -e; $(foreach n,$(BENCH_NAMES),echo "== $(BENCH_$(n))"; $(BENCH_$(n));)
 
 # DEMO_ARGS: run_sim.sh options; lockstep by default (the simulator waits for the controller, so a loaded
 # machine slows the run instead of changing it); `make demo DEMO_ARGS=` runs on the wall clock.

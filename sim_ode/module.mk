@@ -6,7 +6,8 @@ $(BUILD)/obj/sim_ode/cheetah_sim_main.o: | $(LCM_STAMP)
 $(BUILD)/obj/sim_ode/cheetah_sim_main.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM) $(PKGS_LCM))
 $(BUILD)/bin/cheetah-sim: $(BUILD)/obj/sim_ode/cheetah_sim_main.o $(SIM_A) $(LIB_A)
 	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(LINK_LCM)
-BENCH_CMDS += $(BUILD)/bin/cheetah-sim --bench
+BENCH_NAMES += sim_solver
+BENCH_sim_solver = $(BUILD)/bin/cheetah-sim --bench
 -include $(BUILD)/obj/sim_ode/cheetah_sim_main.d
 # LCM's C++ coretypes decode doubles through an int64_t* cast: under -O2's strict aliasing a value-initialised
 # message (`motor_torque_t m{}`) decodes every double as 0 (measured with lcm 1.4 and GCC 12).  The process

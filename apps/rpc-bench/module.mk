@@ -5,6 +5,8 @@ RPC_BENCH_OBJS := $(BUILD)/obj/apps/rpc-bench/main.o $(BUILD)/obj/apps/rpc-bench
 $(BUILD)/bin/rpc-bench: $(RPC_BENCH_OBJS) $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL)
 # Our solve times next to the CasADi formulation's, on the same instances, in one run (exit 1 if they disagree).
-BENCH_CMDS += python3 scripts/rpc_casadi.py --compare --bench-bin $(BUILD)/bin/rpc-bench
+BENCH_NAMES += rpc_casadi
+BENCH_rpc_casadi = python3 scripts/rpc_casadi.py --compare --bench-bin $(BUILD)/bin/rpc-bench
 # Closed-loop solve sequences through the solver thread's pipeline (schedule moving, warm starts).
-BENCH_CMDS += $(BUILD)/bin/rpc-bench --closed-loop
+BENCH_NAMES += rpc_closed_loop
+BENCH_rpc_closed_loop = $(BUILD)/bin/rpc-bench --closed-loop

@@ -7,7 +7,8 @@ $(BUILD)/test/test_apps: $(TEST_APPS_OBJS) $(OPERATOR_OBJS) $(APP_COMMON_OBJS)
 # Loop timing on this machine (make bench): 1 kHz at normal priority and, when permitted, SCHED_FIFO.
 $(BUILD)/test/bench_periodic_loop: $(BUILD)/obj/test/apps/bench_periodic_loop.o $(APP_COMMON_OBJS)
 	$(link_cxx) -lpthread
-BENCH_CMDS += $(BUILD)/test/bench_periodic_loop
+BENCH_NAMES += periodic_loop
+BENCH_periodic_loop = $(BUILD)/test/bench_periodic_loop
 bench: $(BUILD)/test/bench_periodic_loop
 
 # cheetah-ctrl's logic: options, operator link, messages, status, and the closed loop of the controller core

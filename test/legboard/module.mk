@@ -11,5 +11,6 @@ $(BUILD)/test/test_hw_bridge: $(BUILD)/obj/test/legboard/test_hw_bridge.o $(HW_B
 # actuators, side by side (make bench).
 $(BUILD)/test/bench_can_transport: $(BUILD)/obj/test/legboard/bench_can_transport.o $(HW_BRIDGE_OBJS) $(LEGBOARD_A) $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL) -lm
-BENCH_CMDS += $(BUILD)/test/bench_can_transport
+BENCH_NAMES += can_transport
+BENCH_can_transport = $(BUILD)/test/bench_can_transport
 bench: $(BUILD)/test/bench_can_transport
