@@ -77,6 +77,15 @@ else
   fail c99_user_builds "$(head -3 "$TMP/cc.log" | tr '\n' ' ')"
 fi
 
+# make bench runs each benchmark whole (a command list once split 'cheetah-sim --bench' at its argument and
+# ran the simulator in real time forever): the dry run shows every command with its arguments.
+bench_plan="$(make -n -o all bench BUILD="$BUILD" 2>&1)"
+if grep -q "; $BUILD/bin/cheetah-sim --bench;" <<<"$bench_plan" && grep -q "; $BUILD/bin/rpc-bench --closed-loop;" <<<"$bench_plan"; then
+  pass bench_commands_whole
+else
+  fail bench_commands_whole "$(tail -c 300 <<<"$bench_plan")"
+fi
+
 # (c) the LCM artefacts: the jar (with every type) and the Python package.
 if make -s lcmtypes BUILD="$BUILD" >"$TMP/lcm.log" 2>&1; then pass make_lcmtypes; else fail make_lcmtypes; fi
 JAR=$BUILD/lcmtypes/cheetah_lcmtypes.jar
