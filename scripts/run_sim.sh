@@ -332,6 +332,7 @@ done
 [[ $KEYBOARD -eq 1 ]] && REPORT_ARGS+=(--process "cheetah-operator=${RC[cheetah-operator]}")
 JSON_ARG=()
 [[ $JSON -eq 1 ]] && JSON_ARG=(--json)
+[[ $LOCKSTEP -eq 1 ]] && REPORT_ARGS+=(--lockstep)
 "$PYTHON" "$ROOT/scripts/run_summary.py" report "$METRICS" "${REPORT_ARGS[@]}" "${JSON_ARG[@]}" | tee "$RUN_DIR/summary.txt"
 report_rc=${PIPESTATUS[0]}
 say "logs in $RUN_DIR"

@@ -188,7 +188,7 @@ def fmt(v, spec):
     return "n/a" if v is None else format(v, spec)
 
 
-def report(metrics, processes, as_json):
+def report(metrics, processes, as_json, lockstep=False):
     out = dict(metrics)
     out["processes"] = processes
     out["processes_ok"] = bool(processes) and all(rc == 0 for rc in processes.values())
@@ -205,7 +205,11 @@ def report(metrics, processes, as_json):
         fmt(out["yaw_rate_rmse"], ".3f")))
     print("  RPC solve rate:     %s Hz median, solve %s ms median" % (
         fmt(out["rpc_rate_hz_median"], ".1f"), fmt(out["solve_ms_median"], ".1f")))
-    print("  deadline misses:    %s" % fmt(out["deadline_misses"], "d"))
+    if lockstep:  # no deadline in lockstep: the count is of ticks that took over one period of wall time
+        print("  deadline misses:    %s (lockstep: ticks over 1 ms of wall time, not missed deadlines)" %
+              fmt(out["deadline_misses"], "d"))
+    else:
+        print("  deadline misses:    %s" % fmt(out["deadline_misses"], "d"))
     print("  NaN messages:       %d%s, undecodable %d, operator seq gaps %d" % (
         out["nan_messages"], " on " + ",".join(out["nan_channels"]) if out["nan_channels"] else "",
         out["bad_messages"], out["operator_seq_gaps"]))
@@ -228,6 +232,7 @@ def main():
     re_.add_argument("metrics")
     re_.add_argument("--process", action="append", default=[], metavar="NAME=RC")
     re_.add_argument("--json", action="store_true")
+    re_.add_argument("--lockstep", action="store_true", help="the run was in lockstep (how the loop timing reads)")
     a = ap.parse_args()
 
     if a.cmd == "report":
@@ -243,7 +248,7 @@ def main():
                 processes[name] = int(rc)
             except ValueError:
                 sys.exit("run_summary: --process %s: expected NAME=exit-status" % item)
-        out = report(metrics, processes, a.json)
+        out = report(metrics, processes, a.json, a.lockstep)
         return 0 if out["processes_ok"] else 1
 
     cheetah_lcm.use_build(a.build)
