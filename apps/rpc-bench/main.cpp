@@ -72,18 +72,12 @@ int main(int argc, char** argv) {
       as_json = true;
     } else if (arg == "--closed-loop") {
       closed_loop = true;
-    } else if (arg == "--steps") {
+    } else if (arg == "--steps" || arg == "--repeats") {
       const char* v = next();
       char* end = nullptr;
       const long r = v ? std::strtol(v, &end, 10) : 0;
-      if (!v || *end != '\0' || r < 1 || r > 100000) return usage("--steps needs an integer in [1, 100000]");
-      steps = static_cast<int>(r);
-    } else if (arg == "--repeats") {
-      const char* v = next();
-      char* end = nullptr;
-      const long r = v ? std::strtol(v, &end, 10) : 0;
-      if (!v || *end != '\0' || r < 1 || r > 100000) return usage("--repeats needs an integer in [1, 100000]");
-      repeats = static_cast<int>(r);
+      if (!v || *end != '\0' || r < 1 || r > 100000) return usage((arg + " needs an integer in [1, 100000]").c_str());
+      (arg == "--steps" ? steps : repeats) = static_cast<int>(r);
     } else if (arg == "--instance") {
       const char* v = next();
       if (!v) return usage("--instance needs a file");

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "apps/run/experiment.h"
+#include "rpc/mini_json.h"
 
 int main(int argc, char** argv) {
   using namespace cheetah::run;
@@ -46,12 +47,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cheetah-run: %s\n", r.error.c_str());
     // The metrics up to the error, marked: a reader of the JSON alone must not take them for a run.
     if (opt.json) {
-      std::string j = RunMetrics::to_json(r.summary), msg;
-      for (char c : r.error) {
-        if (c == '"' || c == '\\') msg += '\\';
-        msg += (static_cast<unsigned char>(c) < 0x20) ? ' ' : c;
-      }
-      j.insert(1, "\"error\": \"" + msg + "\", ");
+      std::string j = RunMetrics::to_json(r.summary);
+      cheetah::rpc::json::Writer msg;
+      msg.string(r.error);
+      j.insert(1, "\"error\": " + msg.str() + ", ");
       std::printf("%s\n", j.c_str());
     }
     return 1;

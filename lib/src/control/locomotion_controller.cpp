@@ -112,6 +112,11 @@ rpc::StateVec LocomotionController::state_vector() const {
   return x;
 }
 
+// The NLP's feet are contact points on the ground; the estimate tracks the foot sphere centres.
+Eigen::Vector3d LocomotionController::contact_point_W(int i) const {
+  return estimator_.estimate().foot_W[i] - Eigen::Vector3d(0, 0, model_.legs[i].foot_radius);
+}
+
 void LocomotionController::enter(Mode m, const SensorInput& in) {
   if (m == mode_) return;
   mode_ = m;
@@ -207,9 +212,7 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     r.num_legs = kLegs;
     for (int i = 0; i < kLegs; ++i) {
       r.leg_phase[i] = gait_.leg(i).phase;
-      // The NLP's feet are contact points on the ground; the estimate tracks the foot sphere centres.
-      // The NLP's feet are contact points on the ground; the estimate tracks the foot sphere centres.
-      r.p_foot_W[i] = est.foot_W[i] - Eigen::Vector3d(0, 0, model_.legs[i].foot_radius);
+      r.p_foot_W[i] = contact_point_W(i);
       r.foot_in_contact[i] = stance[i];
       r.f_applied_W[i] = stance[i] ? tel_.leg[i].f_W : Eigen::Vector3d::Zero();
     }
@@ -248,7 +251,7 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     std::array<Eigen::Vector3d, kLegs> f, p_c;
     for (int i = 0; i < kLegs; ++i) {
       f[i] = tel_.leg[i].f_W;
-      p_c[i] = est.foot_W[i] - Eigen::Vector3d(0, 0, model_.legs[i].foot_radius);
+      p_c[i] = contact_point_W(i);
     }
     // (Before the plan's start its first knot is "now", as in the filter.)
     const bool on_plan = plan && (in.t < plan->t_start || plan->segment_at(in.t - plan->t_start) >= 0);

@@ -104,6 +104,8 @@ class LocomotionController {
   void ramp_command(const OperatorInput& cmd, double dt);
   void finalize(const SensorInput& in, JointCommands* out);
   rpc::StateVec state_vector() const;
+  // Leg i's foot as the NLP sees it: the contact point under the estimated foot sphere centre.
+  Eigen::Vector3d contact_point_W(int i) const;
 
   const RobotModel& model_;
   ControllerConfig cfg_;
