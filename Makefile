@@ -18,6 +18,19 @@ SHELL := /bin/bash
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 MAKEFLAGS += -j$(JOBS)
 
+# Set-up comes before everything else: scripts/setup.sh installs the Debian and Python packages when any is
+# missing (a 0.3 s check otherwise).  It runs here, while the Makefile is read, and not as a prerequisite: with
+# -j a prerequisite runs beside the other rules, and on a fresh machine lcm-gen and the compiler then started
+# before they were installed.  `make clean` / `make help` skip it; sub-makes inherit it.
+ifneq ($(filter-out clean help,$(or $(MAKECMDGOALS),all)),)
+ifeq ($(MAKELEVEL),0)
+$(shell bash scripts/setup.sh --quiet >&2)
+ifneq ($(.SHELLSTATUS),0)
+$(error scripts/setup.sh failed (its message is above); nothing was built)
+endif
+endif
+endif
+
 BUILD   ?= build
 PREFIX  ?= /usr/local
 DESTDIR ?=
@@ -121,11 +134,11 @@ $(BUILD)/lib/pkgconfig/cheetahrpc.pc: lib/cheetahrpc.pc.in Makefile
 	@mkdir -p $(@D)
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@REQUIRES@|$(PKGS_CORE)|g' $< > $@
 
-all: setup-check lcmtypes $(LIB_SO) $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(BINS) $(TEST_BINS)
+all: lcmtypes $(LIB_SO) $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(BINS) $(TEST_BINS)
 
-# setup: installs what is missing (a no-op when everything is there)
-setup-check:
-	@bash scripts/setup.sh --quiet
+# setup: installs what is missing (every other goal already did, while the Makefile was read)
+setup:
+	@bash scripts/setup.sh
 
 test: all
 	@python3 scripts/run_tests.py --build $(BUILD) $(TEST_BINS)
@@ -161,8 +174,8 @@ clean:
 	rm -rf $(BUILD)
 
 help:
-	@echo "make [all] | test | bench | demo | experiments | lcmtypes | install PREFIX=... DESTDIR=... | clean"
+	@echo "make [all] | setup | test | bench | demo | experiments | lcmtypes | install PREFIX=... DESTDIR=... | clean"
 
-.PHONY: all setup-check test bench demo install clean help lcmtypes experiments
+.PHONY: all setup test bench demo install clean help lcmtypes experiments
 
 -include $(LIB_OBJS:.o=.d) $(SIM_OBJS:.o=.d) $(LEGBOARD_OBJS:.o=.d) $(APP_OBJS:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/apps/*/*.d)
