@@ -45,7 +45,8 @@ void write_vec(std::ostream& os, const Eigen::Vector3d& v) {
 }
 
 // One arriving plan as a JSON line: time, scheduled stance, estimated feet, predicted CoM path and per segment
-// its length, contacts, CoM-to-foot vectors r_W and foot positions p_W = CoM + r (thesis Fig. 5-9).
+// its length, contacts, CoM-to-foot vectors r_W and foot positions p_W = CoM + r (thesis Fig. 5-9); the
+// planned roll/pitch/yaw ("theta") and CoM velocity ("v_W") at every knot.
 void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const std::array<bool, 4>& stance,
                      const StateEstimate& est) {
   os << "{\"t\":" << t << ",\"t_start\":" << p.t_start << ",\"solve_ms\":" << p.solve_time_s * 1e3
@@ -60,6 +61,16 @@ void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const st
   for (int k = 0; k <= p.num_segments; ++k) {
     if (k) os << ",";
     write_vec(os, p.x[k].head<3>());
+  }
+  os << "],\"theta\":[";
+  for (int k = 0; k <= p.num_segments; ++k) {
+    if (k) os << ",";
+    write_vec(os, p.x[k].segment<3>(3));
+  }
+  os << "],\"v_W\":[";
+  for (int k = 0; k <= p.num_segments; ++k) {
+    if (k) os << ",";
+    write_vec(os, p.x[k].segment<3>(6));
   }
   os << "],\"segments\":[";
   for (int k = 0; k < p.num_segments; ++k) {
@@ -239,8 +250,8 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         for (int i = 0; i < 4; ++i) {
           row.f_cmd_W[i] = tel.leg[i].f_W;
           row.contact_true[i] = tr.contact[i];
-          row.foot_z[i] = tr.p_foot_W[i].z();
-          row.fz_true[i] = tr.f_foot_W[i].z();
+          row.foot_W[i] = tr.p_foot_W[i];
+          row.f_true_W[i] = tr.f_foot_W[i];
         }
         on_tick(row);
       }

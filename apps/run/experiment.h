@@ -25,7 +25,8 @@ struct TraceRow {
   double solve_ms;   // > 0 on ticks where a new plan arrived
   Eigen::Vector3d p_est_W, v_est_W, rpy_est;  // the controller's own estimate
   std::array<bool, 4> contact_true{};          // simulator truth per foot
-  std::array<double, 4> foot_z{}, fz_true{};  // foot sphere centre height, normal contact force [m], [N]
+  std::array<Eigen::Vector3d, 4> foot_W{};    // foot sphere centre, world [m]
+  std::array<Eigen::Vector3d, 4> f_true_W{};  // contact force on the foot, world [N]
 };
 
 struct ExperimentResult {

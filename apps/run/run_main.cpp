@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
     trace << "t,x,y,z,vx,vy,vz,roll,pitch,yaw,yaw_rate,vx_cmd,vy_cmd,yaw_rate_cmd,mode,fallback,solve_ms";
     for (int i = 0; i < 4; ++i) trace << ",fx" << i << ",fy" << i << ",fz" << i << ",stance" << i;
     trace << ",x_est,y_est,z_est,vx_est,vy_est,vz_est,roll_est,pitch_est,yaw_est";
-    for (int i = 0; i < 4; ++i) trace << ",contact" << i << ",foot_z" << i << ",fz_true" << i;
+    for (int i = 0; i < 4; ++i)
+      trace << ",contact" << i << ",foot_z" << i << ",fz_true" << i << ",foot_x" << i << ",foot_y" << i << ",fx_true"
+            << i << ",fy_true" << i;
     trace << "\n";
   }
   long n = 0;
@@ -40,7 +42,10 @@ int main(int argc, char** argv) {
             << row.stance[i];
     for (const Eigen::Vector3d* v : {&row.p_est_W, &row.v_est_W, &row.rpy_est})
       trace << "," << v->x() << "," << v->y() << "," << v->z();
-    for (int i = 0; i < 4; ++i) trace << "," << row.contact_true[i] << "," << row.foot_z[i] << "," << row.fz_true[i];
+    for (int i = 0; i < 4; ++i)
+      trace << "," << row.contact_true[i] << "," << row.foot_W[i].z() << "," << row.f_true_W[i].z() << ","
+            << row.foot_W[i].x() << "," << row.foot_W[i].y() << "," << row.f_true_W[i].x() << ","
+            << row.f_true_W[i].y();
     trace << "\n";
   });
   if (!r.error.empty()) {

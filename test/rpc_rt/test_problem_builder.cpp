@@ -39,7 +39,10 @@ TEST(ProblemBuilder, ShapesAndPhysicsFromTheFiles) {
   EXPECT_EQ(p.f_ref_W[0].size(), 4u);
   EXPECT_DOUBLE_EQ(p.physics.mass, 9.0);
   EXPECT_DOUBLE_EQ(p.physics.inertia_B(1, 1), 0.26);
-  EXPECT_DOUBLE_EQ(p.physics.hip_B[1].y(), 0.049);
+  // The footstep centre is where a vertical leg stands: abad joint 0.049 + abad link 0.062 + shank offset 0.004.
+  EXPECT_DOUBLE_EQ(p.physics.hip_B[1].y(), 0.049 + 0.062 + 0.004);
+  EXPECT_DOUBLE_EQ(p.physics.hip_B[0].y(), -(0.049 + 0.062 + 0.004));
+  EXPECT_DOUBLE_EQ(p.physics.hip_B[0].x(), 0.19);
   EXPECT_DOUBLE_EQ(p.physics.mu, ctx.config.mu);
   EXPECT_DOUBLE_EQ(p.weights.Q[2], ctx.config.weights.Q[2]);
   EXPECT_EQ(p.foot_planted, (std::vector<uint8_t>{1, 0, 0, 1}));

@@ -34,7 +34,12 @@ RpcBuilderContext make_builder_context(const RobotModel& robot, const RpcConfig&
   c.physics.mass = robot.mass;
   c.physics.inertia_B = robot.inertia_B;
   c.physics.hip_B.clear();
-  for (const auto& leg : robot.legs) c.physics.hip_B.push_back(leg.hip_B);
+  // The point under which a vertical leg stands: the abad joint moved out along y by the abad link (and the
+  // shank's offset).  Footsteps centred on the abad joint itself put the feet of a trot 6 cm inside their
+  // natural line on the Mini Cheetah (a 0.10 m stance width instead of 0.22 m): the stance pair then had little
+  // roll authority, and a lateral trot leaned 20 deg into its motion and overran its command by 40%.
+  for (const auto& leg : robot.legs)
+    c.physics.hip_B.push_back(leg.hip_B + Eigen::Vector3d(0.0, leg.side * (leg.l_abad + leg.knee_y_offset), 0.0));
   c.physics.mu = config.mu;
   c.physics.f_z_min = config.f_z_min;
   c.physics.f_z_max = config.f_z_max;

@@ -20,7 +20,9 @@ using StateVec = Eigen::Matrix<double, kStateDim, 1>;
 struct RpcPhysics {
   double mass = 9.0;                                           // [kg]
   Eigen::Matrix3d inertia_B = Eigen::Vector3d(0.07, 0.26, 0.242).asDiagonal().toDenseMatrix();
-  std::vector<Eigen::Vector3d> hip_B;                          // hip (abad joint) positions, body frame [m]
+  // Per leg, the body-frame point the footstep reference and the kinematic limit centre on [m]: the abad
+  // joint moved out by the abad link, i.e. where a vertical leg stands (make_builder_context).
+  std::vector<Eigen::Vector3d> hip_B;
   double gravity = 9.81;                                       // [m/s^2]
   double mu = 0.5;                                             // friction coefficient the controller assumes
   double f_z_min = 1.0;                                        // minimum normal force in stance [N]
