@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 #include <fstream>
 #include <memory>
 
@@ -57,20 +58,13 @@ void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const st
     if (i) os << ",";
     write_vec(os, est.foot_W[i]);
   }
-  os << "],\"com_W\":[";
-  for (int k = 0; k <= p.num_segments; ++k) {
-    if (k) os << ",";
-    write_vec(os, p.x[k].head<3>());
-  }
-  os << "],\"theta\":[";
-  for (int k = 0; k <= p.num_segments; ++k) {
-    if (k) os << ",";
-    write_vec(os, p.x[k].segment<3>(3));
-  }
-  os << "],\"v_W\":[";
-  for (int k = 0; k <= p.num_segments; ++k) {
-    if (k) os << ",";
-    write_vec(os, p.x[k].segment<3>(6));
+  // The plan's knots: CoM position, roll/pitch/yaw and CoM velocity (x = [p, Theta, pdot, Thetadot]).
+  for (const auto& [key, offset] : {std::pair<const char*, int>{"com_W", 0}, {"theta", 3}, {"v_W", 6}}) {
+    os << "],\"" << key << "\":[";
+    for (int k = 0; k <= p.num_segments; ++k) {
+      if (k) os << ",";
+      write_vec(os, p.x[k].segment<3>(offset));
+    }
   }
   os << "],\"segments\":[";
   for (int k = 0; k < p.num_segments; ++k) {

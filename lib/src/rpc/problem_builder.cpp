@@ -5,6 +5,7 @@
 #include <string>
 
 #include "heuristics/heuristics.h"
+#include "model/robot_model.h"
 
 namespace cheetah::rpc {
 namespace h = cheetah::heuristics;
@@ -34,12 +35,15 @@ RpcBuilderContext make_builder_context(const RobotModel& robot, const RpcConfig&
   c.physics.mass = robot.mass;
   c.physics.inertia_B = robot.inertia_B;
   c.physics.hip_B.clear();
-  // The point under which a vertical leg stands: the abad joint moved out along y by the abad link (and the
-  // shank's offset).  Footsteps centred on the abad joint itself put the feet of a trot 6 cm inside their
-  // natural line on the Mini Cheetah (a 0.10 m stance width instead of 0.22 m): the stance pair then had little
-  // roll authority, and a lateral trot leaned 20 deg into its motion and overran its command by 40%.
-  for (const auto& leg : robot.legs)
-    c.physics.hip_B.push_back(leg.hip_B + Eigen::Vector3d(0.0, leg.side * (leg.l_abad + leg.knee_y_offset), 0.0));
+  // The point under which a vertical leg stands (the foot at zero joint angles, at hip height): the abad joint
+  // moved out by the abad link and the shank's offset.  Footsteps centred on the abad joint itself put the feet
+  // of a trot 6.6 cm inside their natural line on the Mini Cheetah (a 0.10 m stance width instead of 0.23 m):
+  // the stance pair then had little roll authority, and a lateral trot leaned 19 deg into its motion.
+  for (const auto& leg : robot.legs) {
+    Eigen::Vector3d centre = foot_position_body(leg, Eigen::Vector3d::Zero());
+    centre.z() = leg.hip_B.z();
+    c.physics.hip_B.push_back(centre);
+  }
   c.physics.mu = config.mu;
   c.physics.f_z_min = config.f_z_min;
   c.physics.f_z_max = config.f_z_max;
