@@ -142,7 +142,10 @@ def build(inst):
         tau_W = ca.SX.zeros(3)
         for i in stance:
             F += Fv[k][i]
-            tau_W += ca.cross(Rv[k][i], Fv[k][i])
+            # Lever arm at the middle of the segment: the foot stays while the CoM moves on, at the
+            # velocity of x0 (k = 0) or of the reference (k >= 1), horizontal part (docs/rpc.md).
+            vk = inst.x0 if k == 0 else inst.x_ref[k - 1]
+            tau_W += ca.cross(Rv[k][i] - 0.5 * dt * np.array([vk[6], vk[7], 0.0]), Fv[k][i])
         acc = F / inst.mass + gvec
         # Simplified orientation dynamics (3.6, 3.8-3.11): Thetaddot = I^-1 R_z(psi)^T sum r x f.
         alpha = ca.mtimes(I_inv, ca.mtimes(rot_z(xk[5]).T, tau_W))

@@ -51,7 +51,7 @@ void write_vec(std::ostream& os, const Eigen::Vector3d& v) {
 void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const std::array<bool, 4>& stance,
                      const StateEstimate& est) {
   os << "{\"t\":" << t << ",\"t_start\":" << p.t_start << ",\"solve_ms\":" << p.solve_time_s * 1e3
-     << ",\"stance\":[";
+     << ",\"iterations\":" << p.iterations << ",\"stance\":[";
   for (int i = 0; i < 4; ++i) os << (i ? "," : "") << (stance[i] ? 1 : 0);
   os << "],\"feet_W\":[";
   for (int i = 0; i < 4; ++i) {

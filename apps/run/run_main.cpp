@@ -50,12 +50,14 @@ int main(int argc, char** argv) {
   });
   if (!r.error.empty()) {
     std::fprintf(stderr, "cheetah-run: %s\n", r.error.c_str());
-    // The metrics up to the error, marked: a reader of the JSON alone must not take them for a run.
+    // The metrics up to the error, marked: a reader of the JSON alone must not take them for a run.  An error
+    // before the first simulated step (a bad file or flag) has no metrics at all: zeros would read as
+    // "did not fall, recovered".
     if (opt.json) {
-      std::string j = RunMetrics::to_json(r.summary);
       cheetah::rpc::json::Writer msg;
       msg.string(r.error);
-      j.insert(1, "\"error\": " + msg.str() + ", ");
+      std::string j = r.summary.duration_s > 0.0 ? RunMetrics::to_json(r.summary) : std::string("{}");
+      j.insert(1, "\"error\": " + msg.str() + (j.size() > 2 ? ", " : ""));
       std::printf("%s\n", j.c_str());
     }
     return 1;

@@ -135,6 +135,53 @@ TEST(RpcNlpDerivatives, EveryGaitMatchesFiniteDifferences) {
   }
 }
 
+// The torque of a segment against a fine integration of the true one: the stance feet stay, the CoM moves on at
+// its velocity (forces balance gravity, so it does not accelerate).  The NLP's angular-rate row must be zero
+// at the integrated rate; with the lever arm taken at the knot it is off by dt I^-1 (dt/2 v x F).
+TEST(RpcNlpDynamics, TorqueTakesTheLeverArmAtMidSegment) {
+  RpcInstance inst = instance_for_gait("trot", 1.0, 0.0);
+  RpcProblem& p = inst.problem;
+  p.x0.segment<3>(3).setZero();
+  p.x0.segment<3>(6) = Eigen::Vector3d(1.0, 0.4, 0.0);
+  p.x0.segment<3>(9).setZero();
+  RpcNlp nlp(4, 16);
+  std::string err;
+  ASSERT_TRUE(nlp.configure(p, &err)) << err;
+  std::vector<double> x(nlp.n());
+  nlp.reference_point(x.data());
+  for (int j = 0; j < 12; ++j) x[nlp.ix(0, j)] = p.x0[j];
+  int stance = 0;
+  for (int i = 0; i < 4; ++i) stance += p.contact[0][i] ? 1 : 0;
+  ASSERT_GT(stance, 0);
+  const double dt = p.dt[0];
+  const Eigen::Vector3d v = p.x0.segment<3>(6), c = p.x0.segment<3>(0);
+  Eigen::Vector3d F = Eigen::Vector3d::Zero(), tau_knot = Eigen::Vector3d::Zero(), dw = Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d I_inv = p.physics.inertia_B.inverse();
+  const int steps = 20000;
+  for (int i = 0; i < 4; ++i) {
+    if (!p.contact[0][i]) continue;
+    const Eigen::Vector3d r = p.p_foot0_W[i] - c;
+    const Eigen::Vector3d f(3.0 * (i - 1.5), -2.0 * (i - 1.5), p.physics.mass * p.physics.gravity / stance);
+    for (int j = 0; j < 3; ++j) {
+      x[nlp.ir(0, i, j)] = r[j];
+      x[nlp.iff(0, i, j)] = f[j];
+    }
+    F += f;
+    tau_knot += r.cross(f);
+    for (int s = 0; s < steps; ++s) {
+      const double t = (s + 0.5) * dt / steps;
+      dw += I_inv * ((r - v * t).cross(f)) * (dt / steps);
+    }
+  }
+  for (int j = 0; j < 3; ++j) x[nlp.ix(1, 9 + j)] = dw[j];
+  std::vector<double> g(nlp.m());
+  nlp.constraints(x.data(), g.data());
+  // Rows 9..11 of segment 0's dynamics block (the first rows of g) are the angular-rate update.
+  const Eigen::Vector3d knot_error = dt * I_inv * tau_knot - dw;
+  EXPECT_GT(knot_error.norm(), 1e-2) << "the test must tell the two lever arms apart";
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(g[9 + j], 0.0, 1e-9 + 1e-6 * dw.norm()) << j;
+}
+
 TEST(RpcNlpDerivatives, RandomContactSchedulesMatchFiniteDifferences) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -47,6 +47,7 @@ void rz(double psi, Eigen::Matrix3d* R, Eigen::Matrix3d* dR, Eigen::Matrix3d* dd
 RpcNlp::RpcNlp(int num_legs, int max_segments) : num_legs_(num_legs), max_segments_(max_segments) {
   leg_rows_.reserve(static_cast<size_t>(std::max(0, max_segments * num_legs)));
   dyn_row_.reserve(static_cast<size_t>(std::max(0, max_segments)));
+  lever_shift_.reserve(static_cast<size_t>(std::max(0, max_segments)));
   any_stance_.reserve(static_cast<size_t>(std::max(0, max_segments)));
   // Bounds scratch for pack() and reference_point(): the largest n and m a schedule can have.
   const size_t n_max = static_cast<size_t>(std::max(0, max_segments * (12 + 6 * num_legs) + 12));
@@ -116,6 +117,14 @@ bool RpcNlp::configure(const RpcProblem& p, std::string* error) {
   n_ = N * block() + 12;
   leg_rows_.assign(static_cast<size_t>(N * L), LegRows{});
   dyn_row_.assign(static_cast<size_t>(N), 0);
+  // The torque's lever arms at the middle of each segment: the foot stays while the CoM moves on, so the mean
+  // lever arm is r_k - (dt/2) pdot.  The CoM velocity is taken from x_0 (k = 0) and the reference (k >= 1),
+  // horizontal part only, so that the problem stays as nonlinear as with r_k alone (docs/rpc.md).
+  lever_shift_.assign(static_cast<size_t>(N), Eigen::Vector3d::Zero());
+  for (int k = 0; k < N; ++k) {
+    const StateVec& xv = k == 0 ? p.x0 : p.x_ref[k - 1];
+    lever_shift_[k] = Eigen::Vector3d(0.5 * p.dt[k] * xv[6], 0.5 * p.dt[k] * xv[7], 0.0);
+  }
   any_stance_.assign(static_cast<size_t>(N), 0);
   int row = 0;
   for (int k = 0; k < N; ++k) {
@@ -323,7 +332,7 @@ void RpcNlp::constraints(const double* x, double* g) const {
       if (!stance(k, i)) continue;
       const Eigen::Map<const Eigen::Vector3d> r(x + ir(k, i, 0)), f(x + iff(k, i, 0));
       F += f;
-      tau_W += r.cross(f);
+      tau_W += (r - lever_shift_[k]).cross(f);
     }
     Eigen::Matrix3d R;
     rz(x[ix(k, 5)], &R, nullptr, nullptr);
@@ -380,7 +389,9 @@ int RpcNlp::jacobian_impl(const double* x, int* irow, int* jcol, double* values)
       rz(x[ix(k, 5)], &R, &dR, nullptr);
       Eigen::Vector3d tau_W = Eigen::Vector3d::Zero();
       for (int i = 0; i < num_legs_; ++i)
-        if (stance(k, i)) tau_W += Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)).cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
+        if (stance(k, i))
+          tau_W += (Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)) - lever_shift_[k])
+                       .cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
       M = inertia_inv_B_ * R.transpose();
       da_dpsi = inertia_inv_B_ * (dR.transpose() * tau_W);
     }
@@ -418,7 +429,7 @@ int RpcNlp::jacobian_impl(const double* x, int* irow, int* jcol, double* values)
           Eigen::Matrix3d Ar, Af;  // da/dr_i = -M [f]x, da/df_i = M [r]x
           if (x) {
             Ar = -M * cross_matrix(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
-            Af = M * cross_matrix(Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)));
+            Af = M * cross_matrix(Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)) - lever_shift_[k]);
           }
           for (int a = 0; a < 3; ++a) e.add(row, ir(k, i, a), x ? -coef * Ar(j, a) : 0.0);
           for (int a = 0; a < 3; ++a) e.add(row, iff(k, i, a), x ? -coef * Af(j, a) : 0.0);
@@ -510,7 +521,8 @@ int RpcNlp::hessian_impl(const double* x, double sigma, const double* lambda, in
           Eigen::Vector3d tau_W = Eigen::Vector3d::Zero();
           for (int i = 0; i < num_legs_; ++i)
             if (stance(k, i))
-              tau_W += Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)).cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
+              tau_W += (Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)) - lever_shift_[k])
+                           .cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
           diag[5] += ddnu.dot(tau_W);
         }
         const double c = std::cos(x[ix(k, 5)]), s = std::sin(x[ix(k, 5)]);
@@ -563,7 +575,7 @@ int RpcNlp::hessian_impl(const double* x, double sigma, const double* lambda, in
         }
         e.add(ir(k, i, a), ix(k, 5), v);
       }
-      const Eigen::Vector3d dnu_x_r = dnu.cross(rv);
+      const Eigen::Vector3d dnu_x_r = dnu.cross(rv - lever_shift_[k]);
       for (int b = 0; b < 3; ++b) e.add(iff(k, i, b), ix(k, 5), val ? dnu_x_r[b] : 0.0);
       // (f_b, r_a), a != b: nu . (e_a x e_b)
       for (int b = 0; b < 3; ++b)

@@ -116,6 +116,7 @@ class RpcNlp {
   std::vector<LegRows> leg_rows_;   // [k * num_legs + leg]
   std::vector<int> dyn_row_;        // [k]: first dynamics row of segment k
   std::vector<uint8_t> any_stance_; // [k]
+  std::vector<Eigen::Vector3d> lever_shift_;  // [k]: (dt/2) pdot_xy, subtracted from r in the torque
   // Bounds of the configured problem, filled by pack() / reference_point() (reserved at construction, so
   // a solve allocates nothing here).
   mutable std::vector<double> scratch_xl_, scratch_xu_, scratch_gl_, scratch_gu_;
