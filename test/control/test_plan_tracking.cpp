@@ -90,6 +90,21 @@ TEST(PlanTracking, OffOrOnPlanLeavesTheForces) {
   EXPECT_FALSE(track_plan(plan, 1.0, x_hat, physics(), gains(), 4, none, kFeet, f));
 }
 
+// A plan that starts later than now (its solve beat the predicted delay) has nothing to track yet: its knot 0 is
+// a state still ahead.  No correction until then, the correction from t_start on.
+TEST(PlanTracking, NothingToTrackBeforeThePlanStarts) {
+  const rpc::RpcPlan plan = still_plan();
+  rpc::StateVec x_hat = plan.x[0];
+  x_hat[3] = 0.05;  // rolled: a correction would be due
+  const uint8_t stance[4] = {1, 1, 1, 1};
+  Eigen::Vector3d f[4], f0[4];
+  standing_forces(f, f0);
+  EXPECT_FALSE(track_plan(plan, plan.t_start - 0.01, x_hat, physics(), gains(), 4, stance, kFeet, f));
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(f[i], f0[i]);
+  EXPECT_TRUE(track_plan(plan, plan.t_start, x_hat, physics(), gains(), 4, stance, kFeet, f));
+  EXPECT_GT((f[0] - f0[0]).norm(), 1e-3);
+}
+
 // Four feet span every wrench: the correction adds exactly m Kp e_p + ... and Rz I (Kp e_th + Kd e_w).
 TEST(PlanTracking, FourFeetDeliverTheWrench) {
   const rpc::RpcPlan plan = still_plan();

@@ -253,7 +253,8 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
       f[i] = tel_.leg[i].f_W;
       p_c[i] = contact_point_W(i);
     }
-    // (Before the plan's start its first knot is "now", as in the filter.)
+    // Before the plan's start its first segment's forces are applied, as in the filter, but there is no
+    // trajectory to track yet (track_plan: knot 0 is a predicted state still ahead).
     const bool on_plan = plan && (in.t < plan->t_start || plan->segment_at(in.t - plan->t_start) >= 0);
     const bool ok = on_plan ? track_plan(*plan, in.t, x, ctx_.physics, cfg_.tracking, kLegs, stance.data(), p_c.data(), f.data())
                             : track_state(x_ref_now, x, ctx_.physics, cfg_.tracking, kLegs, stance.data(), p_c.data(), f.data());
