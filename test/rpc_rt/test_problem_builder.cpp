@@ -93,7 +93,9 @@ TEST(ProblemBuilder, ForcesCarryTheWeightAndVanishInSwingAndFlight) {
     for (int k = 0; k < p.num_segments(); ++k) {
       Eigen::Vector3d total = Eigen::Vector3d::Zero();
       for (int i = 0; i < 4; ++i) {
-        if (!p.contact[k][i]) EXPECT_EQ(p.f_ref_W[k][i].norm(), 0.0) << gait;
+        if (!p.contact[k][i]) {
+          EXPECT_EQ(p.f_ref_W[k][i].norm(), 0.0) << gait;
+        }
         total += p.f_ref_W[k][i];
       }
       const double want = seg.flight[k] ? 0.0 : 9.0 * 9.81 * xi;

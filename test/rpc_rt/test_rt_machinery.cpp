@@ -329,7 +329,9 @@ TEST(WarmStart, ShiftsThePreviousSolutionAndFillsWithHeuristics) {
     if (tk + 0.07 < 0.5 - 1e-9) {
       EXPECT_NEAR(g.x[k + 1][3], tk + 0.07, 1e-12) << k;
       for (int i = 0; i < 4; ++i)
-        if (p2.contact[k][i]) EXPECT_NEAR(g.f_W[k][i].z(), i + 1.0, 1e-12) << k << " " << i;
+        if (p2.contact[k][i]) {
+          EXPECT_NEAR(g.f_W[k][i].z(), i + 1.0, 1e-12) << k << " " << i;
+        }
     } else if (tk + 0.07 > 0.5 + 1e-9) {
       EXPECT_EQ((g.x[k + 1] - p2.x_ref[k]).norm(), 0.0) << k;  // beyond the old horizon: the reference
     }

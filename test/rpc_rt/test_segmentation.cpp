@@ -30,7 +30,9 @@ void check_against_schedule(const GaitDef& gait, double phi0, const Segmentation
     int n_swing = 0;
     for (int i = 0; i < F; ++i) n_swing += !s.contact[k][i];
     EXPECT_EQ(s.flight[k] != 0, n_swing == F) << gait.name << " k=" << k;
-    if (!s.flight[k]) EXPECT_LE(s.dt[k], 1.5 * dt_nom + 1e-12) << gait.name << " k=" << k;
+    if (!s.flight[k]) {
+      EXPECT_LE(s.dt[k], 1.5 * dt_nom + 1e-12) << gait.name << " k=" << k;
+    }
     t += s.dt[k];
   }
 }
