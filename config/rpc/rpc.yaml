@@ -37,3 +37,4 @@ gait_switch:                  # stand -> trot when pushed, back when settled (6.
   settle_tilt: 0.08           # [rad]
   settle_time: 0.5            # [s] settled this long before standing again
   recovery_gait: trot
+  recovery_period: 0.3        # [s] period of the recovery gait; 0: its own T_P (quicker steps catch a push sooner)

@@ -1,3 +1,5 @@
+#include <fstream>
+#include <sstream>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -175,6 +177,25 @@ TEST(RpcConfig, ErrorsNameTheKey) {
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("horizon.num_segments"), std::string::npos) << e.what();
+  }
+  // The recovery period: 0 (the gait's own) or at least 0.1 s.
+  std::ifstream f("config/rpc/rpc.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  const std::string key = "recovery_period: ";
+  const size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const size_t end = text.find_first_of(" \n", at + key.size());
+  EXPECT_NEAR(parse_rpc_config(text, "rpc.yaml").recovery_period_s, std::stod(text.substr(at + key.size(), end - at - key.size())), 1e-12);
+  for (const char* bad : {"0.05", "-1", "nan"}) {
+    const std::string t = text.substr(0, at + key.size()) + bad + text.substr(end);
+    try {
+      parse_rpc_config(t, "rpc.yaml");
+      FAIL() << bad;
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find("gait_switch.recovery_period"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -291,6 +291,26 @@ TEST(GaitSwitchPolicy, TiltTriggersAndOperatorGaitsPassThrough) {
   EXPECT_THROW(GaitSwitchPolicy{bad}, std::invalid_argument);
 }
 
+// The recovery trot steps at the configured period (its offsets and duty factor from Table 6.1); 0 keeps the
+// table's period.
+TEST(GaitSwitchPolicy, RecoveryGaitRunsAtTheConfiguredPeriod) {
+  RpcConfig c = switch_config();
+  StateVec x = StateVec::Zero();
+  x[6] = 1.0;
+  const GaitDef* trot = find_gait("trot");
+  EXPECT_EQ(GaitSwitchPolicy(c).update(find_gait("stand"), x, 0.0)->period_s, trot->period_s);
+  c.recovery_period_s = 0.3;
+  GaitSwitchPolicy pol(c);
+  const GaitDef* g = pol.update(find_gait("stand"), x, 0.0);
+  EXPECT_EQ(g->name, "trot");
+  EXPECT_DOUBLE_EQ(g->period_s, 0.3);
+  EXPECT_DOUBLE_EQ(g->switching_phase, trot->switching_phase);
+  EXPECT_EQ(g->offset, trot->offset);
+  EXPECT_DOUBLE_EQ(trot->period_s, 0.5);  // the table itself is untouched
+  c.recovery_period_s = NAN;
+  EXPECT_THROW(GaitSwitchPolicy{c}, std::invalid_argument);
+}
+
 TEST(WarmStart, ShiftsThePreviousSolutionAndFillsWithHeuristics) {
   const RpcBuilderContext ctx = make_builder_context(load_robot_model("config/robots/mini_cheetah.yaml"),
                                                      load_rpc_config("config/rpc/rpc.yaml"),

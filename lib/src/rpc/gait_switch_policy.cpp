@@ -11,10 +11,14 @@ GaitSwitchPolicy::GaitSwitchPolicy(const RpcConfig& c)
       trigger_tilt_(c.step_trigger_tilt_rad),
       settle_speed_(c.settle_speed_mps),
       settle_tilt_(c.settle_tilt_rad),
-      settle_time_(c.settle_time_s),
-      recovery_(find_gait(c.recovery_gait)) {
-  if (!recovery_ || recovery_->is_static())
+      settle_time_(c.settle_time_s) {
+  const GaitDef* g = find_gait(c.recovery_gait);
+  if (!g || g->is_static())
     throw std::invalid_argument("gait switch: recovery gait '" + c.recovery_gait + "' is not a stepping gait");
+  if (!(c.recovery_period_s >= 0.0) || !std::isfinite(c.recovery_period_s))
+    throw std::invalid_argument("gait switch: the recovery period must be finite and >= 0");
+  recovery_ = *g;
+  if (c.recovery_period_s > 0.0) recovery_.period_s = c.recovery_period_s;
   if (!(settle_speed_ < trigger_speed_) || !(settle_tilt_ < trigger_tilt_))
     throw std::invalid_argument("gait switch: settle thresholds must be below the triggers");
 }
@@ -50,7 +54,7 @@ const GaitDef* GaitSwitchPolicy::update(const GaitDef* commanded, const StateVec
       settling_ = false;
     }
   }
-  return recovering_ ? recovery_ : commanded;
+  return recovering_ ? &recovery_ : commanded;
 }
 
 }  // namespace cheetah::rpc

@@ -1,7 +1,7 @@
 // Stand <-> step switch for push recovery (thesis 6.3.3-6.3.4).  A standing robot pushed hard has no good
 // solution with every foot pinned, so when its horizontal CoM speed or its tilt passes a trigger it starts
 // the recovery gait (a trot), and once speed and tilt have stayed below the (lower) settle thresholds for the
-// settle time it stands again.  Only a stand command is overridden: a stepping gait the operator chose is
+// settle time it stands again.  The recovery gait may run at a shorter period than its Table 6.1 entry.  Only a stand command is overridden: a stepping gait the operator chose is
 // passed through.  No allocation; call once per control tick.
 #pragma once
 
@@ -25,7 +25,7 @@ class GaitSwitchPolicy {
 
  private:
   double trigger_speed_, trigger_tilt_, settle_speed_, settle_tilt_, settle_time_;
-  const GaitDef* recovery_;
+  GaitDef recovery_;  // the recovery gait of Table 6.1, at the configured period
   bool recovering_ = false;
   bool settling_ = false;
   double settle_since_ = 0.0;

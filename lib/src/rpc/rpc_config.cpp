@@ -61,6 +61,9 @@ RpcConfig parse_node(const YAML::Node& root, const std::string& origin) {
   c.recovery_gait = rg.IsScalar() ? rg.as<std::string>() : std::string();
   const GaitDef* gd = find_gait(c.recovery_gait);
   if (!gd || gd->is_static()) r.fail("gait_switch.recovery_gait", "the name of a stepping gait of Table 6.1");
+  c.recovery_period_s = r.number(g, "gait_switch", "recovery_period", 0.0, 10.0);
+  if (c.recovery_period_s > 0.0 && c.recovery_period_s < 0.1)
+    r.fail("gait_switch.recovery_period", "0 (the gait's own period) or a period of at least 0.1 s");
   return c;
 }
 

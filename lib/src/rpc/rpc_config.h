@@ -39,6 +39,9 @@ struct RpcConfig {
   double settle_tilt_rad = 0.08;         // ... and flatter than this ...
   double settle_time_s = 0.5;            // ... for this long
   std::string recovery_gait = "trot";
+  // Period of the recovery gait [s]; 0: the gait's own (Table 6.1).  Shorter steps catch a push sooner: the
+  // first pair of feet lands one swing time after the push, while the CoM runs away at the push speed.
+  double recovery_period_s = 0.0;
 };
 
 // Loads config/rpc/rpc.yaml.  Throws ModelError naming the file and the key on any missing or bad value.
