@@ -106,6 +106,21 @@ TEST(ProblemBuilder, ForcesCarryTheWeightAndVanishInSwingAndFlight) {
   }
 }
 
+// The orientation fits (4.11)-(4.13) come from stepping gaits: a trot at rest keeps the fitted offset, a stand
+// is level (Cheetah 3's pitch fit is -0.0475 rad at zero speed).
+TEST(ProblemBuilder, StandingReferenceIsLevel) {
+  RpcBuilderContext ctx = context();
+  ctx.heuristics.orient_a0 = Eigen::Vector2d(0.01, -0.0475);
+  ctx.heuristics.periodic_b.setZero();
+  for (const char* gait : {"stand", "trot"}) {
+    const RpcBuildInput in = standing_input(ctx, gait, 0.0);
+    const StateVec xr = reference_state(ctx, in.x, in.command, in.gait, 0.0, 0.2);
+    const bool stand = std::string(gait) == "stand";
+    EXPECT_NEAR(xr[3], stand ? 0.0 : 0.01, 1e-12) << gait;
+    EXPECT_NEAR(xr[4], stand ? 0.0 : -0.0475, 1e-12) << gait;
+  }
+}
+
 TEST(ProblemBuilder, TurningReferenceFollowsTheArc) {
   const RpcBuilderContext ctx = context();
   RpcBuildInput in = standing_input(ctx, "trot", 0.0);

@@ -71,8 +71,11 @@ StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const
   StateVec x;
   x.segment<2>(0) = x0.segment<2>(0) + dp;
   x[2] = ctx.physics.ground_z + cmd.height_des + h::height_compensation(hp, v_H.x());
-  Eigen::Vector2d rp = h::orientation_compensation(hp, v_H);
-  if (gait && !gait->is_static()) rp += h::periodic_orientation(hp, wrap01(phi0_start + t / gait->period_s));
+  // The orientation heuristics (4.11)-(4.13) were extracted from stepping gaits: a standing robot is levelled.
+  // (Cheetah 3's pitch fit has a -2.7 deg offset at rest, which a stand would otherwise track.)
+  Eigen::Vector2d rp = Eigen::Vector2d::Zero();
+  if (gait && !gait->is_static())
+    rp = h::orientation_compensation(hp, v_H) + h::periodic_orientation(hp, wrap01(phi0_start + t / gait->period_s));
   x[3] = rp[0];
   x[4] = rp[1];
   x[5] = psi;

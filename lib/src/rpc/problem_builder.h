@@ -63,7 +63,8 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
 StateVec velocity_blended_reference(const StateVec& x_ref, const StateVec& x0, const Eigen::Vector3d& v_cmd_W,
                                     double t, double tau, double deadband = 0.0);
 // The desired state t seconds after the start, integrating the command from x0 (constant yaw rate) with the
-// height and orientation heuristics; overall gait phase phi0_start advances at 1 / T_P.
+// height heuristic and, for stepping gaits, the orientation heuristics (stand: level); overall gait phase
+// phi0_start advances at 1 / T_P.
 StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const RpcCommand& cmd,
                          const GaitDef* gait, double phi0_start, double t);
 // Heuristic touchdown point (world) of `leg` for a touchdown at reference state x_td, with the capture-point
