@@ -320,6 +320,15 @@ void RpcNlp::gradient(const double* x, double* g) const {
       }
 }
 
+Eigen::Vector3d RpcNlp::segment_torque_W(const double* x, int k) const {
+  Eigen::Vector3d tau_W = Eigen::Vector3d::Zero();
+  for (int i = 0; i < num_legs_; ++i)
+    if (stance(k, i))
+      tau_W += (Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)) - lever_shift_[k])
+                   .cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
+  return tau_W;
+}
+
 void RpcNlp::constraints(const double* x, double* g) const {
   const RpcProblem& p = *problem_;
   const auto& ph = p.physics;
@@ -327,13 +336,10 @@ void RpcNlp::constraints(const double* x, double* g) const {
   const Eigen::Vector3d g_W(0.0, 0.0, -ph.gravity);
   for (int k = 0; k < N_; ++k) {
     const double dt = p.dt[k];
-    Eigen::Vector3d F = Eigen::Vector3d::Zero(), tau_W = Eigen::Vector3d::Zero();
-    for (int i = 0; i < num_legs_; ++i) {
-      if (!stance(k, i)) continue;
-      const Eigen::Map<const Eigen::Vector3d> r(x + ir(k, i, 0)), f(x + iff(k, i, 0));
-      F += f;
-      tau_W += (r - lever_shift_[k]).cross(f);
-    }
+    Eigen::Vector3d F = Eigen::Vector3d::Zero();
+    for (int i = 0; i < num_legs_; ++i)
+      if (stance(k, i)) F += Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0));
+    const Eigen::Vector3d tau_W = segment_torque_W(x, k);
     Eigen::Matrix3d R;
     rz(x[ix(k, 5)], &R, nullptr, nullptr);
     const Eigen::Vector3d acc = F / m + g_W;
@@ -387,13 +393,8 @@ int RpcNlp::jacobian_impl(const double* x, int* irow, int* jcol, double* values)
     if (x && any_stance_[k]) {
       Eigen::Matrix3d R, dR;
       rz(x[ix(k, 5)], &R, &dR, nullptr);
-      Eigen::Vector3d tau_W = Eigen::Vector3d::Zero();
-      for (int i = 0; i < num_legs_; ++i)
-        if (stance(k, i))
-          tau_W += (Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)) - lever_shift_[k])
-                       .cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
       M = inertia_inv_B_ * R.transpose();
-      da_dpsi = inertia_inv_B_ * (dR.transpose() * tau_W);
+      da_dpsi = inertia_inv_B_ * (dR.transpose() * segment_torque_W(x, k));
     }
     // Translational rows p (r0 + j) and pdot (r0 + 6 + j).
     for (int j = 0; j < 3; ++j) {
@@ -518,12 +519,7 @@ int RpcNlp::hessian_impl(const double* x, double sigma, const double* lambda, in
           nu = R * v;
           dnu = dR * v;
           ddnu = ddR * v;
-          Eigen::Vector3d tau_W = Eigen::Vector3d::Zero();
-          for (int i = 0; i < num_legs_; ++i)
-            if (stance(k, i))
-              tau_W += (Eigen::Map<const Eigen::Vector3d>(x + ir(k, i, 0)) - lever_shift_[k])
-                           .cross(Eigen::Map<const Eigen::Vector3d>(x + iff(k, i, 0)));
-          diag[5] += ddnu.dot(tau_W);
+          diag[5] += ddnu.dot(segment_torque_W(x, k));
         }
         const double c = std::cos(x[ix(k, 5)]), s = std::sin(x[ix(k, 5)]);
         for (int i = 0; i < num_legs_; ++i) {

@@ -103,6 +103,8 @@ class RpcNlp {
   // and its zero footstep term left out; unpack() reports the optimum.
   bool swing_r(int k, int leg) const { return !stance(k, leg) && !fixed_foot(k, leg); }
   const LegRows& rows(int k, int leg) const { return leg_rows_[k * num_legs_ + leg]; }
+  // Torque of segment k's stance forces about the CoM, world axes: sum (r_i - lever_shift_k) x f_i.
+  Eigen::Vector3d segment_torque_W(const double* x, int k) const;
   int jacobian_impl(const double* x, int* irow, int* jcol, double* values) const;
   int hessian_impl(const double* x, double obj_factor, const double* lambda, int* irow, int* jcol,
                     double* values) const;
