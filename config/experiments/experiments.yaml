@@ -132,6 +132,33 @@ experiments:
     pass: ["not fell", "recovered"]
     show: [recovery_time_s, max_abs_roll_deg, solve_ms_median, solve_ms_p99, rpc_rate_hz_median]
     thesis: "recovered each time; worst solve ~16 ms, sustained (Fig. 6-13c)"
+  # The same pushes with every plan applied 10 ms after its request (--rpc-latency-ms 10): the thesis' robot
+  # replanned within ~16 ms during pushes; ours takes 30-45 ms for the first solves after one (docs/controller.md).
+  - {name: push_13.5_hip_lateral_10ms, title: "13.5 N s lateral push at the FR hip, forced 10 ms replanning", group: push,
+     args: "--gait stand --duration 8 --scenario config/experiments/scenarios/push_hip_lateral.yaml --rpc-latency-ms 10",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "max roll 18.5 deg, within 5 gait cycles; worst solve ~16 ms (6.3.3, Fig. 6-13c)"}
+  - {name: push_13.5_left_10ms, title: "13.5 N s push towards the left (az 90), forced 10 ms replanning", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:90 --rpc-latency-ms 10",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
+  - {name: push_13.5_right_10ms, title: "13.5 N s push towards the right (az 270), forced 10 ms replanning", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:270 --rpc-latency-ms 10",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
+  - {name: push_13.5_front_10ms, title: "13.5 N s push from the front (az 180), forced 10 ms replanning", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:180 --rpc-latency-ms 10",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
+  - {name: push_13.5_diagonal_10ms, title: "13.5 N s diagonal push (az 135), forced 10 ms replanning", group: push,
+     args: "--gait stand --duration 8 --push 2:13.5:135 --rpc-latency-ms 10",
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
+  - {name: push_three_10ms, title: "Three 10 N s pushes (side, behind, FR hip), forced 10 ms replanning", group: push,
+     args: "--gait stand --duration 11 --scenario config/experiments/scenarios/push_three.yaml --rpc-latency-ms 10",
+     pass: ["not fell", "recovered"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "recovered each time"}
   # The CoM starts 0.29 + 0.71 = 1.0 m above the ground.  settled_s: from the release on, the first time from
   # which the robot stays upright, at rest and at a constant height for 1 s (derived from the trace).
   - name: drop_1m
