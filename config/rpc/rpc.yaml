@@ -8,7 +8,7 @@ horizon:
 weights:                      # W_k = diag(Q, R) (3.15)
   Q_p: [1.0e2, 1.0e2, 5.0e3]          # position x, y, z
   Q_theta: [1.0e4, 3.0e3, 5.0e2]      # roll, pitch, yaw (roll heavier: the trot pair's roll authority is small)
-  Q_pdot: [2.0e3, 2.0e3, 1.0e2]       # velocity
+  Q_pdot: [1.0e3, 1.0e3, 1.0e2]       # velocity
   Q_thetadot: [1.0e2, 1.0e2, 5.0e1]   # angular rates (damping: robust to 20 ms solver latency)
   R_foot: [5.0e2, 5.0e2, 0.0]         # world foot position vs heuristic footstep
   R_force: [3.0e-2, 3.0e-2, 3.0e-2]   # force vs heuristic force
