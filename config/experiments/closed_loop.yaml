@@ -3,7 +3,8 @@
 # The solver latency is forced to 20 ms (the trot solve's CPU time measured by `make bench` on a loaded core;
 # the thesis ran 5.5-8 ms): a forced latency makes each run deterministic, so a test never depends on how busy
 # the machine is.  Free-running latency is what `make experiments` measures.
-# Push recovery (thesis 6.3.3) is not here: it does not pass yet (docs/results.md).
+# Push recovery (thesis 6.3.3) is here at a forced 10 ms, the rate at which it recovers; free-running, the
+# lateral pushes still fall (docs/results.md, docs/controller.md).
 experiments:
   - name: closed_loop_stands
     args: --gait stand --duration 3 --rpc-latency-ms 20
@@ -34,3 +35,12 @@ experiments:
   - name: closed_loop_drop_1m
     args: --gait stand --duration 3 --drop 0.71 --rpc-latency-ms 20
     pass: ["not fell", "recovered"]
+  # 13.5 N s lateral push while standing, replanned every 10 ms: quick recovery steps catch it.
+  - name: closed_loop_push_13.5_lateral_10ms
+    args: --gait stand --duration 4.5 --push 1.5:13.5:90 --rpc-latency-ms 10
+    pass: ["not fell", "recovered", "recovery_time_s <= 2.5"]
+  # Slippery ramp (mu 0.3, the controller assumes 0.5) ending in a 0.12 m drop, at 1.5 m/s: the swing feet
+  # that meet the ramp's steps early stop there instead of pushing into them (early contact, thesis Fig. 2-9).
+  - name: closed_loop_slippery_ramp_drop_10ms
+    args: --gait trot --vx 1.5 --duration 6 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 10
+    pass: ["not fell", "distance_m >= 4.0"]

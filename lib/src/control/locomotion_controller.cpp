@@ -272,7 +272,16 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     const Eigen::Vector3d qd(in.qd[3 * i], in.qd[3 * i + 1], in.qd[3 * i + 2]);
     const LegSchedule ls = gait_.leg(i);
     LegReference ref;
-    if (stance[i]) {
+    // Early contact (thesis Fig. 2-9): a swing foot that met the ground stops swinging into it and stays
+    // put, carrying no force until its scheduled stance (the plan and the others' forces assume it is up).
+    const bool early_contact = !stance[i] && est.events[i].event == GaitEvent::kEarlyContact;
+    if (early_contact) {
+      ref.mode = LegMode::kStance;
+      ref.f_grf_B.setZero();
+      const Eigen::Vector3d p_foot_B = foot_position_body(leg, q);
+      ref.v_ref_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
+      ++tel_.early_contact_ticks;
+    } else if (stance[i]) {
       if (tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
       // Stance (2.24): the ground force, plus joint damping towards the motion of a foot that stays put (not
       // towards rest, which would brake the robot with a force the NLP does not know about).
