@@ -96,7 +96,7 @@ experiments:
      thesis: "upright (Table 6.1)"}
 
   # --- pushes and drops ------------------------------------------------------------------------------------
-  # 5 gait cycles of the recovery trot (T_P 0.5 s) = 2.5 s.
+  # 5 gait cycles of the thesis' trot (T_P 0.5 s) = 2.5 s (our recovery trot, gait_switch.recovery_period 0.3 s: 1.5 s).
   - name: push_13.5_hip_lateral
     title: "13.5 N s lateral push at the FR hip, standing"
     group: push
