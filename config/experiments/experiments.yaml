@@ -84,6 +84,12 @@ experiments:
   - {name: gait_pace, title: "Pace (0.4 s, 0.5)", group: gaits, args: --gait pace --vx 0.5 --duration 10,
      pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
      thesis: "upright, side-to-side sway (Fig. 6-3b)"}
+  # Started from standing, the pace's first stance on one side's pair leaves the CoM 0.11 m off the support
+  # line and falls (row above); entered at speed from a trot (online gait switch, thesis 6.2) it runs.
+  - {name: gait_pace_from_trot, title: "Pace (0.4 s, 0.5) entered from a trot: 2 s of trot, then 10 s of pace", group: gaits,
+     args: --gait trot --gait-at 2:pace --vx 0.5 --duration 12, requires: --gait-at,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, vy_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "upright, side-to-side sway (Fig. 6-3b)"}
   - {name: gait_bound, title: "Bound (0.4 s, 0.4)", group: gaits, args: --gait bound --vx 0.5 --duration 10,
      pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
      thesis: "upright, large periodic pitch (Fig. 6-3c)"}

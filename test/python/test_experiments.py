@@ -84,8 +84,9 @@ def test_experiment_set_covers_the_issue():
     for e in cfg.experiments:  # every scenario file exists and every gait row runs 10 s
         if "--scenario" in e.args:
             assert os.path.exists(os.path.join(ROOT, e.args[e.args.index("--scenario") + 1])), e.name
-        if e.group == "gaits":
-            assert e.args[e.args.index("--duration") + 1] == "10"
+        if e.group == "gaits":  # 10 s of the gait, counted from the switch when it is entered from another
+            start = float(e.args[e.args.index("--gait-at") + 1].split(":")[0]) if "--gait-at" in e.args else 0.0
+            assert float(e.args[e.args.index("--duration") + 1]) - start == 10.0, e.name
             assert ("--vx 0.5" in args[e.name]) != (e.name == "gait_stand")
     turn = cfg.get("turn_2rad")
     assert {c.text for c in turn.criteria} >= {"mean_abs_roll_deg < 1", "mean_abs_pitch_deg < 1"}
