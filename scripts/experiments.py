@@ -687,7 +687,7 @@ def md_cell(text):
 
 
 SOURCE_DIRS = ("lib", "apps", "sim_ode", "legboard", "config/controller", "config/rpc", "config/heuristics",
-               "config/robots", "config/scenarios")
+               "config/robots", "config/scenarios", "config/experiments")
 
 
 def git_describe():
