@@ -98,7 +98,9 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
   tel_.gait = current_gait_;
 }
 
-LocomotionController::~LocomotionController() = default;
+// The scheduler goes first: its solver thread may still be working on a request whose gait is the switch
+// policy's recovery gait (a member declared after it, so destroyed before it by default).
+LocomotionController::~LocomotionController() { rpc_.reset(); }
 
 rpc::StateVec LocomotionController::state_vector() const {
   const StateEstimate& e = estimator_.estimate();

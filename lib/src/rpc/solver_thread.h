@@ -30,7 +30,7 @@ namespace cheetah::rpc {
 struct RpcRequest {
   double t = 0.0;                                   // controller time [s]
   StateVec x_hat = StateVec::Zero();                // estimated state now
-  const GaitDef* gait = nullptr;                    // a gait of standard_gaits() (or another that outlives it)
+  const GaitDef* gait = nullptr;                    // must outlive the solve (standard_gaits(), or the owner's)
   int num_legs = 0;
   std::array<double, kPlanMaxLegs> leg_phase{};     // scheduled leg phases now
   std::array<Eigen::Vector3d, kPlanMaxLegs> p_foot_W{};
