@@ -746,7 +746,8 @@ def write_report(cfg, records, out_md, plots_dir, info):
         f"velocity error < {SETTLE['vel_err']} m/s, |vz| < {SETTLE['vz']} m/s, tilt < {SETTLE['tilt_deg']} deg "
         f"and height within {SETTLE['dz']} m, held for {SETTLE['window_s']} s.",
         f"- Recovery (`recovered`, `recovery_time_s`) is cheetah-run's: after the last disturbance, velocity "
-        "error < 0.25 m/s and tilt < 10 deg held for 1 s; the bound, 5 gait cycles, is taken at the thesis' trot period (0.5 s): 2.5 s (our recovery trot steps at 0.3 s: 5 of its cycles are 1.5 s).", "",
+        "error < 0.25 m/s and tilt < 10 deg held for 1 s; the bound, 5 gait cycles, is taken at the thesis' "
+        "trot period (0.5 s): 2.5 s (our recovery trot steps at 0.3 s: 5 of its cycles are 1.5 s).", "",
         f"**{summary} of {total} rows.**", ""]
     body = "\n\n".join(sections)
     figs = ["## Plots", ""]

@@ -1,8 +1,8 @@
-#include <fstream>
-#include <sstream>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "heuristics/heuristics.h"
 #include "rpc/problem_builder.h"
@@ -202,7 +202,8 @@ TEST(RpcConfig, ErrorsNameTheKey) {
   const size_t at = text.find(key);
   ASSERT_NE(at, std::string::npos);
   const size_t end = text.find_first_of(" \n", at + key.size());
-  EXPECT_NEAR(parse_rpc_config(text, "rpc.yaml").recovery_period_s, std::stod(text.substr(at + key.size(), end - at - key.size())), 1e-12);
+  const double in_file = std::stod(text.substr(at + key.size(), end - at - key.size()));
+  EXPECT_NEAR(parse_rpc_config(text, "rpc.yaml").recovery_period_s, in_file, 1e-12);
   for (const char* bad : {"0.05", "-1", "nan"}) {
     const std::string t = text.substr(0, at + key.size()) + bad + text.substr(end);
     try {

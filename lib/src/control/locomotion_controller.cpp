@@ -274,24 +274,20 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     const Eigen::Vector3d qd(in.qd[3 * i], in.qd[3 * i + 1], in.qd[3 * i + 2]);
     const LegSchedule ls = gait_.leg(i);
     LegReference ref;
-    // Early contact (thesis Fig. 2-9): a swing foot that met the ground stops swinging into it and stays
-    // put, carrying no force until its scheduled stance (the plan and the others' forces assume it is up).
+    // Early contact (thesis Fig. 2-9): a swing foot that met the ground stops swinging into it and is held
+    // like a stance foot, with the zero force the filter gives a scheduled swing leg until its stance begins
+    // (the plan and the other legs' forces assume it is up).
     const bool early_contact = !stance[i] && est.events[i].event == GaitEvent::kEarlyContact;
-    if (early_contact) {
-      ref.mode = LegMode::kStance;
-      ref.f_grf_B.setZero();
-      const Eigen::Vector3d p_foot_B = foot_position_body(leg, q);
-      ref.v_ref_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
-      ++tel_.early_contact_ticks;
-    } else if (stance[i]) {
-      if (tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
+    if (stance[i] || early_contact) {
+      if (stance[i] && tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
       // Stance (2.24): the ground force, plus joint damping towards the motion of a foot that stays put (not
       // towards rest, which would brake the robot with a force the NLP does not know about).
       ref.mode = LegMode::kStance;
       ref.f_grf_B = R.transpose() * tel_.leg[i].f_W;
       const Eigen::Vector3d p_foot_B = foot_position_body(leg, q);
       ref.v_ref_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
-      was_stance_[i] = true;
+      // An early-contact foot resumes its swing trajectory if it loses the ground again.
+      if (stance[i]) was_stance_[i] = true;
     } else {
       // Swing: Bezier from the lift-off point to the chosen footstep (world frame), expressed relative to the
       // body for the leg controller.  Footsteps are contact points; the trajectory is the sphere centre's.

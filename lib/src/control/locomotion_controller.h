@@ -66,7 +66,6 @@ struct ControllerTelemetry {
   const rpc::RpcPlan* plan = nullptr;     // newest plan (may be nullptr)
   bool new_plan = false;                  // it arrived this tick
   uint64_t ticks = 0, fallback_ticks = 0, nonfinite_inputs = 0, stale_leg_events = 0;
-  uint64_t early_contact_ticks = 0;  // leg-ticks a swing foot spent held on an early touchdown
   std::string message;                    // last notable event
 };
 

@@ -1,8 +1,9 @@
 // Stand <-> step switch for push recovery (thesis 6.3.3-6.3.4).  A standing robot pushed hard has no good
 // solution with every foot pinned, so when its horizontal CoM speed or its tilt passes a trigger it starts
 // the recovery gait (a trot), and once speed and tilt have stayed below the (lower) settle thresholds for the
-// settle time it stands again.  The recovery gait may run at a shorter period than its Table 6.1 entry.  Only a stand command is overridden: a stepping gait the operator chose is
-// passed through.  No allocation; call once per control tick.
+// settle time it stands again.  The recovery gait may run at a shorter period than its Table 6.1 entry.
+// Only a stand command is overridden: a stepping gait the operator chose is passed through.  No allocation;
+// call once per control tick.
 #pragma once
 
 #include "gait/gait_table.h"
