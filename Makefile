@@ -40,6 +40,8 @@ SOVER   := 0
 PKGS_CORE := eigen3 ipopt yaml-cpp
 PKGS_SIM  := ode
 PKGS_LCM  := lcm
+# SuiteSparse (CAMD, for the KKT solver's order) has no pkg-config file in Debian 12.
+SUITESPARSE_LIBS := -lcamd
 PKG_CFLAGS = $(shell pkg-config --cflags $(1) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(1) 2>/dev/null)
 
@@ -64,7 +66,7 @@ BENCH_NAMES :=
 
 # Link helpers used by fragments.  Internal C++ users link the static archive
 # (hidden symbols are reachable there); C API users link the shared library.
-LINK_INTERNAL = $(LIB_A) $(call PKG_LIBS,$(PKGS_CORE)) -lpthread
+LINK_INTERNAL = $(LIB_A) $(call PKG_LIBS,$(PKGS_CORE)) $(SUITESPARSE_LIBS) -lpthread
 LINK_SIM      = $(SIM_A) $(call PKG_LIBS,$(PKGS_SIM))
 LINK_LCM      = $(call PKG_LIBS,$(PKGS_LCM))
 GTEST_LIBS    = $(call PKG_LIBS,gtest_main) -lpthread
@@ -115,7 +117,7 @@ $(BUILD)/obj/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
-LIB_LINK_LIBS = $(call PKG_LIBS,$(PKGS_CORE)) -lpthread
+LIB_LINK_LIBS = $(call PKG_LIBS,$(PKGS_CORE)) $(SUITESPARSE_LIBS) -lpthread
 $(LIB_SO): $(LIB_OBJS)
 	@mkdir -p $(@D)
 	$(CXX) -shared -Wl,-soname,$(LIB_SONAME) -Wl,--no-undefined -o $@ $^ $(LDFLAGS) $(LIB_LINK_LIBS)

@@ -2,8 +2,13 @@
 // solve time, IPOPT status and cost.
 //   rpc-bench [--repeats R] [--json] [--instance FILE]... [--write-instances DIR] [--write-solutions DIR]
 //   rpc-bench --closed-loop [--steps S] [--json]   solve sequences through the solver thread's pipeline (closed_loop.h)
+// --linear-solver ldl|mumps picks IPOPT's KKT solver (default: ldl, as config/rpc/rpc.yaml);
+// --compare-linear-solvers runs every instance or sequence with both, one after the other, and prints the
+// CPU-time ratio (exit 3 if their optima disagree).
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,17 +25,29 @@ namespace {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "rpc-bench: %s\nusage: rpc-bench [--repeats R] [--json] [--instance FILE]... "
-               "[--write-instances DIR] [--write-solutions DIR]\n       rpc-bench --closed-loop [--steps S] [--json]\n",
+               "[--write-instances DIR] [--write-solutions DIR]\n       rpc-bench --closed-loop [--steps S] [--json]\n"
+               "       either with [--linear-solver ldl|mumps] or [--compare-linear-solvers]\n",
                msg);
   return 2;
 }
 
 // The closed-loop sequences with the shipped robot, RPC and heuristic files (run from the repository root).
-int run_closed_loop(bool as_json, int steps) {
+const char* const kLinearSolvers[] = {"mumps", "ldl"};
+
+double geometric_mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += std::log(x);
+  return v.empty() ? 0.0 : std::exp(s / static_cast<double>(v.size()));
+}
+
+// The closed-loop sequences with the shipped robot, RPC and heuristic files (run from the repository root).
+// linear_solver empty: the file's own; compare: each sequence with both KKT solvers, one after the other.
+int run_closed_loop(bool as_json, int steps, const std::string& linear_solver, bool compare) {
   RpcBuilderContext ctx;
   try {
     RpcConfig config = load_rpc_config("config/rpc/rpc.yaml");
     config.max_cpu_time_s = 1e4;  // a measurement, not the real-time budget
+    if (!linear_solver.empty()) config.linear_solver = linear_solver;
     ctx = make_builder_context(cheetah::load_robot_model("config/robots/mini_cheetah.yaml"), config,
                                cheetah::load_heuristic_params("config/heuristics/mini_cheetah.yaml"));
   } catch (const std::exception& e) {
@@ -39,20 +56,74 @@ int run_closed_loop(bool as_json, int steps) {
   }
   std::vector<bench::SequenceResult> results;
   std::string err;
+  std::vector<double> ratios;
   for (bench::SequenceScenario sc : bench::sequence_scenarios()) {
     if (steps > 0) sc.steps = steps;
-    bench::SequenceResult r;
-    if (!bench::run_sequence(ctx, sc, &r, &err)) {
-      std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
-      return 1;
+    for (const char* ls : kLinearSolvers) {
+      if (compare) ctx.config.linear_solver = ls;
+      bench::SequenceResult r;
+      if (!bench::run_sequence(ctx, sc, &r, &err)) {
+        std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
+        return 1;
+      }
+      if (compare) r.name += std::string("/") + ls;
+      results.push_back(r);
+      if (!compare) break;
     }
-    results.push_back(r);
+    if (compare) {
+      const auto& m = results[results.size() - 2];
+      const auto& l = results.back();
+      ratios.push_back(m.cpu_median_ms / std::max(1e-9, l.cpu_median_ms));
+    }
   }
   std::fputs(as_json ? bench::sequence_results_to_json(results).c_str()
                      : bench::sequence_results_to_table(results).c_str(),
              stdout);
+  if (compare && !as_json) {
+    std::printf("CPU median ratio mumps/ldl per sequence:");
+    for (double r : ratios) std::printf(" %.2f", r);
+    std::printf("; geometric mean %.2f\n", geometric_mean(ratios));
+  }
   for (const auto& r : results)
     if (r.failures > 0) return 3;
+  return 0;
+}
+
+// Every instance with both KKT solvers, one after the other (so that both see the same machine load).
+int compare_linear_solvers(const std::vector<RpcInstance>& instances, int repeats, int max_segments) {
+  std::vector<std::unique_ptr<RpcNlpSolver>> solvers;
+  for (const char* ls : kLinearSolvers) {
+    RpcSolverOptions options;
+    options.max_cpu_time_s = 1e4;
+    options.linear_solver = ls;
+    solvers.push_back(std::make_unique<RpcNlpSolver>(4, max_segments, options));
+  }
+  std::printf("%-20s %6s %6s %10s %10s %7s %10s %10s %7s %9s\n", "instance", "it.mu", "it.ldl", "cpu.mu",
+              "cpu.ldl", "ratio", "warm.mu", "warm.ldl", "ratio", "d.cost");
+  std::vector<double> cold_ratios, warm_ratios;
+  bool agree = true;
+  std::string err;
+  for (const auto& inst : instances) {
+    bench::BenchResult r[2];
+    for (int k = 0; k < 2; ++k)
+      if (!bench::run_bench(inst, repeats, solvers[static_cast<size_t>(k)].get(), &r[k], &err)) {
+        std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());
+        return 1;
+      }
+    const double dcost = std::fabs(r[0].cost - r[1].cost) / std::max(1.0, std::fabs(r[0].cost));
+    if (r[0].status != r[1].status || dcost > 1e-6) agree = false;
+    cold_ratios.push_back(r[0].cpu_median_ms / std::max(1e-9, r[1].cpu_median_ms));
+    warm_ratios.push_back(r[0].warm_median_ms / std::max(1e-9, r[1].warm_median_ms));
+    std::printf("%-20s %6d %6d %10.3f %10.3f %7.2f %10.3f %10.3f %7.2f %9.1e\n", inst.name.c_str(),
+                r[0].iterations, r[1].iterations, r[0].cpu_median_ms, r[1].cpu_median_ms, cold_ratios.back(),
+                r[0].warm_median_ms, r[1].warm_median_ms, warm_ratios.back(), dcost);
+  }
+  std::printf("geometric mean of the ratio mumps/ldl: cold solve CPU %.2f, warm re-solve wall %.2f\n",
+              geometric_mean(cold_ratios), geometric_mean(warm_ratios));
+  if (!agree) {
+    std::fprintf(stderr, "rpc-bench: the two KKT solvers reached different optima or statuses\n");
+    return 3;
+  }
   return 0;
 }
 
@@ -63,8 +134,9 @@ int main(int argc, char** argv) {
   bool as_json = false;
   std::vector<std::string> files;
   std::string write_instances, write_solutions;
-  bool closed_loop = false;
+  bool closed_loop = false, compare = false;
   int steps = 0;
+  std::string linear_solver;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto next = [&]() -> const char* { return a + 1 < argc ? argv[++a] : nullptr; };
@@ -72,6 +144,13 @@ int main(int argc, char** argv) {
       as_json = true;
     } else if (arg == "--closed-loop") {
       closed_loop = true;
+    } else if (arg == "--compare-linear-solvers") {
+      compare = true;
+    } else if (arg == "--linear-solver") {
+      const char* v = next();
+      if (!v || (std::string(v) != "ldl" && std::string(v) != "mumps"))
+        return usage("--linear-solver needs ldl or mumps");
+      linear_solver = v;
     } else if (arg == "--steps" || arg == "--repeats") {
       const char* v = next();
       char* end = nullptr;
@@ -98,7 +177,10 @@ int main(int argc, char** argv) {
     }
   }
 
-  if (closed_loop) return run_closed_loop(as_json, steps);
+  if (compare && !linear_solver.empty()) return usage("--compare-linear-solvers runs both: no --linear-solver");
+  if (compare && (as_json || !write_solutions.empty()))
+    return usage("--compare-linear-solvers prints a table only (no --json, --write-solutions)");
+  if (closed_loop) return run_closed_loop(as_json, steps, linear_solver, compare);
 
   std::vector<RpcInstance> instances;
   std::string err;
@@ -130,15 +212,18 @@ int main(int argc, char** argv) {
 
   int max_segments = 1;
   for (const auto& inst : instances) max_segments = std::max(max_segments, inst.problem.num_segments());
-  RpcSolverOptions options;
-  options.max_cpu_time_s = 1e4;  // a measurement, not the real-time budget: a loaded machine must not cut solves
-  RpcNlpSolver solver(4, max_segments, options);
-  std::vector<bench::BenchResult> results;
-  for (const auto& inst : instances) {
+  for (const auto& inst : instances)
     if (inst.problem.num_legs != 4) {
       std::fprintf(stderr, "rpc-bench: %s: only 4-legged instances are benchmarked\n", inst.name.c_str());
       return 1;
     }
+  if (compare) return compare_linear_solvers(instances, repeats, max_segments);
+  RpcSolverOptions options;
+  options.max_cpu_time_s = 1e4;  // a measurement, not the real-time budget: a loaded machine must not cut solves
+  if (!linear_solver.empty()) options.linear_solver = linear_solver;
+  RpcNlpSolver solver(4, max_segments, options);
+  std::vector<bench::BenchResult> results;
+  for (const auto& inst : instances) {
     bench::BenchResult r;
     if (!bench::run_bench(inst, repeats, &solver, &r, &err)) {
       std::fprintf(stderr, "rpc-bench: %s\n", err.c_str());

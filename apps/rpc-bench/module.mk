@@ -10,3 +10,7 @@ BENCH_rpc_casadi = python3 scripts/rpc_casadi.py --compare --bench-bin $(BUILD)/
 # Closed-loop solve sequences through the solver thread's pipeline (schedule moving, warm starts).
 BENCH_NAMES += rpc_closed_loop
 BENCH_rpc_closed_loop = $(BUILD)/bin/rpc-bench --closed-loop
+# IPOPT's two KKT solvers (our LDL^T, MUMPS) on the same instances and sequences, one after the other: ratios.
+BENCH_NAMES += rpc_kkt rpc_kkt_closed_loop
+BENCH_rpc_kkt = $(BUILD)/bin/rpc-bench --compare-linear-solvers --repeats 20
+BENCH_rpc_kkt_closed_loop = $(BUILD)/bin/rpc-bench --closed-loop --compare-linear-solvers

@@ -24,6 +24,7 @@ solver:
   max_cpu_time: 0.05          # [s] IPOPT's own limit
   max_solve_time: 0.05        # [s] wall time after which a solution is dropped (thesis: 50 ms)
   tol: 1.0e-6
+  linear_solver: ldl          # IPOPT's KKT solver: ldl (ours, 2-3.5x faster here, docs/rpc.md) or mumps
 delay_compensation:           # (5.1)-(5.3)
   filter_alpha: 0.2           # weight of the newest solve time in the running average
   initial_solve_time: 0.01    # [s] before any solve was measured

@@ -213,6 +213,23 @@ TEST(RpcConfig, ErrorsNameTheKey) {
       EXPECT_NE(std::string(e.what()).find("gait_switch.recovery_period"), std::string::npos) << e.what();
     }
   }
+  // The KKT solver: ldl or mumps, nothing else.
+  const std::string ls_key = "linear_solver: ldl";
+  const size_t ls_at = text.find(ls_key);
+  ASSERT_NE(ls_at, std::string::npos);
+  EXPECT_EQ(parse_rpc_config(text, "rpc.yaml").linear_solver, "ldl");
+  const auto with_solver = [&](const std::string& v) {
+    return text.substr(0, ls_at) + "linear_solver: " + v + text.substr(ls_at + ls_key.size());
+  };
+  EXPECT_EQ(parse_rpc_config(with_solver("mumps"), "rpc.yaml").linear_solver, "mumps");
+  for (const char* bad : {"ma97", "[ldl]", "''"}) {
+    try {
+      parse_rpc_config(with_solver(bad), "rpc.yaml");
+      FAIL() << bad;
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find("solver.linear_solver"), std::string::npos) << e.what();
+    }
+  }
 }
 
 namespace cheetah::rpc {

@@ -13,6 +13,7 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "rpc/kkt_ma27.h"
 #include "rpc/rpc_nlp.h"
 
 namespace cheetah::rpc {
@@ -147,7 +148,6 @@ IpoptRunner::IpoptRunner(const RpcSolverOptions& options) : impl_(new Impl) {
   auto opt = impl_->app->Options();
   opt->SetIntegerValue("print_level", options.print_level);
   opt->SetStringValue("sb", "yes");
-  opt->SetStringValue("linear_solver", "mumps");
   opt->SetStringValue("hessian_approximation", "exact");
   opt->SetIntegerValue("max_iter", options.max_iterations);
   opt->SetNumericValue("max_cpu_time", 1e6);  // enforced in intermediate_callback as wall time
@@ -156,10 +156,19 @@ IpoptRunner::IpoptRunner(const RpcSolverOptions& options) : impl_(new Impl) {
   opt->SetIntegerValue("acceptable_iter", 5);
   opt->SetStringValue("mu_strategy", "adaptive");
   opt->SetStringValue("fixed_variable_treatment", "make_parameter");
-  // Cheaper KKT factorizations for this small, well-scaled problem: AMD ordering, no MUMPS scaling (each
-  // about 20% of the solve time here).  A small bound push keeps a good initial point where it is.
-  opt->SetIntegerValue("mumps_pivot_order", 0);
-  opt->SetIntegerValue("mumps_scaling", 0);
+  if (options.linear_solver == "mumps") {
+    opt->SetStringValue("linear_solver", "mumps");
+    // Cheaper KKT factorizations for this small, well-scaled problem: AMD ordering, no MUMPS scaling (each
+    // about 20% of the solve time here).
+    opt->SetIntegerValue("mumps_pivot_order", 0);
+    opt->SetIntegerValue("mumps_scaling", 0);
+  } else {
+    // Our sparse LDL^T through IPOPT's MA27 interface (kkt_ma27.h); it has no use for MC19 scaling.
+    install_ldl_as_ma27();
+    opt->SetStringValue("linear_solver", "ma27");
+    opt->SetStringValue("linear_system_scaling", "none");
+  }
+  // A small bound push keeps a good initial point where it is.
   opt->SetNumericValue("bound_push", 1e-4);
   opt->SetNumericValue("bound_frac", 1e-4);
   // All constraints are linear except the dynamics' torque rows and the kinematic cones.

@@ -29,6 +29,7 @@ std::unique_ptr<RpcSolverBackend> make_ipopt_backend(int num_legs, const RpcConf
   o.max_iterations = config.max_iterations;
   o.max_cpu_time_s = config.max_cpu_time_s;
   o.tol = config.tol;
+  o.linear_solver = config.linear_solver;
   o.print_level = print_level;
   o.warm_start = true;
   return std::make_unique<IpoptBackend>(num_legs, config.num_segments, o);

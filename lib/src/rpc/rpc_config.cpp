@@ -38,6 +38,9 @@ RpcConfig parse_node(const YAML::Node& root, const std::string& origin) {
   c.max_cpu_time_s = r.number(s, "solver", "max_cpu_time", 1e-4, 100.0);
   c.max_solve_time_s = r.number(s, "solver", "max_solve_time", 1e-4, 100.0);
   c.tol = r.number(s, "solver", "tol", 1e-12, 1.0);
+  YAML::Node ls = r.child(s, "solver", "linear_solver");
+  c.linear_solver = ls.IsScalar() ? ls.as<std::string>() : std::string();
+  if (c.linear_solver != "ldl" && c.linear_solver != "mumps") r.fail("solver.linear_solver", "ldl or mumps");
 
   YAML::Node d = r.child(root, "", "delay_compensation");
   c.solve_time_filter_alpha = r.number(d, "delay_compensation", "filter_alpha", 1e-6, 1.0);

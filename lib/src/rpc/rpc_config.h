@@ -26,6 +26,8 @@ struct RpcConfig {
   double max_cpu_time_s = 0.05;   // IPOPT's own limit
   double max_solve_time_s = 0.05; // wall time after which a solution is dropped and the heuristics carry on
   double tol = 1e-6;
+  // IPOPT's KKT solver: "ldl" (our sparse LDL^T, rpc/kkt_ma27.h) or "mumps" (Debian's IPOPT default).
+  std::string linear_solver = "ldl";
   // Prediction delay compensation (5.1-5.3): first-order filter on the measured solve time.
   double solve_time_filter_alpha = 0.2;  // weight of the newest measurement
   double solve_time_initial_s = 0.01;

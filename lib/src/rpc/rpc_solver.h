@@ -17,6 +17,8 @@ struct RpcSolverOptions {
   int print_level = 0;
   bool derivative_check = false;  // IPOPT's own derivative checker
   bool warm_start = true;
+  // IPOPT's KKT solver: "ldl" (kkt_ma27.h, the default) or "mumps".
+  std::string linear_solver = "ldl";
 };
 
 class RpcNlp;

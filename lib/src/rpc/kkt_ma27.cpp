@@ -1,0 +1,255 @@
+#include "rpc/kkt_ma27.h"
+
+#include <HSLLoader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <vector>
+
+#include "rpc/sparse_ldl.h"
+
+namespace cheetah::rpc {
+namespace {
+
+// IW layout after a factorization: a header, then perm (N), Lp (N + 1), Li (nnz(L)).  A: the caller's values
+// (NZ), then Lx (nnz(L)), then D (N).  IKEEP: perm (N), the delayed flags (N), then the order's state.
+constexpr int kMagic = 0x4c444c54;
+constexpr int kHeader = 4;  // magic, N, nnz(L), offset of Lx in A
+constexpr int kOrdered = 0x4f524452;
+// A pivot smaller than this times the largest entry of its row is zero (the matrix is singular).
+constexpr double kZeroPivot = 1e-14;
+
+struct Scratch {
+  std::vector<int> colp, rowi, delayed, pinv, parent, lnz, flag, pattern, fill, Ap, Ai;
+  std::vector<double> Ax, diag, scale, y;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+int count_out_of_range(int n, int nz, const int* irn, const int* icn) {
+  int bad = 0;
+  for (int t = 0; t < nz; ++t)
+    if (irn[t] < 1 || irn[t] > n || icn[t] < 1 || icn[t] > n) ++bad;
+  return bad;
+}
+
+bool in_range(int n, int r, int c) { return r >= 0 && r < n && c >= 0 && c < n; }
+
+// The off-diagonal pattern by columns (one triangle), for CAMD.
+void pattern_by_columns(int n, int nz, const int* irn, const int* icn, Scratch& s) {
+  s.colp.assign(static_cast<size_t>(n) + 1, 0);
+  for (int t = 0; t < nz; ++t) {
+    const int r = irn[t] - 1, c = icn[t] - 1;
+    if (in_range(n, r, c) && r != c) ++s.colp[static_cast<size_t>(c) + 1];
+  }
+  for (int j = 0; j < n; ++j) s.colp[static_cast<size_t>(j) + 1] += s.colp[static_cast<size_t>(j)];
+  s.rowi.resize(static_cast<size_t>(std::max(1, s.colp[static_cast<size_t>(n)])));
+  s.fill.assign(s.colp.begin(), s.colp.end() - 1);
+  for (int t = 0; t < nz; ++t) {
+    const int r = irn[t] - 1, c = icn[t] - 1;
+    if (in_range(n, r, c) && r != c) s.rowi[static_cast<size_t>(s.fill[static_cast<size_t>(c)]++)] = r;
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+void cheetah_ldl_ma27id(int* icntl, double* cntl) {
+  std::fill(icntl, icntl + 30, 0);
+  icntl[0] = 6;  // error and diagnostic streams, as MA27 (nothing is printed here)
+  icntl[1] = 6;
+  std::fill(cntl, cntl + 5, 0.0);
+  cntl[0] = 0.1;
+}
+
+void cheetah_ldl_ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /*liw*/, int* ikeep,
+                        int* /*iw1*/, int* nsteps, int* /*iflag*/, int* /*icntl*/, double* /*cntl*/, int* info,
+                        double* ops) {
+  std::fill(info, info + 20, 0);
+  const int N = *n, NZ = *nz;
+  if (N < 1) {
+    info[0] = -1;
+    info[1] = N;
+    return;
+  }
+  if (NZ < 0) {
+    info[0] = -2;
+    info[1] = NZ;
+    return;
+  }
+  Scratch& s = scratch();
+  pattern_by_columns(N, NZ, irn, icn, s);
+  // The order is chosen at the first factorization, from the values; here only the memory is estimated, by
+  // the plain minimum-degree fill, twice over for the constrained order.
+  s.delayed.assign(static_cast<size_t>(N), 0);
+  double lnz = 0.0;
+  if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), s.delayed.data(), ikeep, &lnz)) {
+    info[0] = -5;  // not an MA27 code: the ordering failed (out of memory)
+    return;
+  }
+  ikeep[2 * N] = 0;
+  const double l = 2.0 * lnz + N;
+  const double la = NZ + l + N + 1.0;
+  const double liw = kHeader + 2.0 * N + 1.0 + l;
+  const double cap = static_cast<double>(std::numeric_limits<int>::max() / 8);
+  info[4] = static_cast<int>(std::min(la, cap));
+  info[5] = static_cast<int>(std::min(liw, cap));
+  *nsteps = 1;
+  *ops = lnz;
+  const int bad = count_out_of_range(N, NZ, irn, icn);
+  if (bad > 0) {
+    info[0] = 1;
+    info[1] = bad;
+  }
+}
+
+void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw,
+                        int* ikeep, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/, double* /*cntl*/,
+                        int* info) {
+  std::fill(info, info + 20, 0);
+  const int N = *n, NZ = *nz;
+  if (N < 1 || NZ < 0) {
+    info[0] = N < 1 ? -1 : -2;
+    info[1] = N < 1 ? N : NZ;
+    return;
+  }
+  iw[0] = 0;  // no factorization until this one completes
+  Scratch& s = scratch();
+  const size_t nn = static_cast<size_t>(N);
+  int* perm = ikeep;
+  if (ikeep[2 * N] != kOrdered) {
+    // First factorization since the analysis: rows whose diagonal is zero (constraints) are eliminated last.
+    s.diag.assign(nn, 0.0);
+    for (int t = 0; t < NZ; ++t) {
+      const int r = irn[t] - 1, c = icn[t] - 1;
+      if (in_range(N, r, c) && r == c) s.diag[static_cast<size_t>(r)] += a[t];
+    }
+    int* delayed = ikeep + N;
+    for (int i = 0; i < N; ++i) delayed[i] = s.diag[static_cast<size_t>(i)] == 0.0 ? 1 : 0;
+    pattern_by_columns(N, NZ, irn, icn, s);
+    if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), delayed, perm, nullptr)) {
+      info[0] = -5;
+      return;
+    }
+    ikeep[2 * N] = kOrdered;
+  }
+  s.pinv.resize(nn);
+  for (int k = 0; k < N; ++k) s.pinv[static_cast<size_t>(perm[k])] = k;
+
+  // The permuted upper triangle by columns, the diagonal, and the size of each row.
+  s.Ap.assign(nn + 1, 0);
+  s.diag.assign(nn, 0.0);
+  s.scale.assign(nn, 0.0);
+  for (int t = 0; t < NZ; ++t) {
+    const int r = irn[t] - 1, c = icn[t] - 1;
+    if (!in_range(N, r, c)) continue;
+    const int pr = s.pinv[static_cast<size_t>(r)], pc = s.pinv[static_cast<size_t>(c)];
+    if (pr != pc) ++s.Ap[static_cast<size_t>(std::max(pr, pc)) + 1];
+  }
+  for (size_t j = 0; j < nn; ++j) s.Ap[j + 1] += s.Ap[j];
+  const size_t offdiag = static_cast<size_t>(s.Ap[nn]);
+  s.Ai.resize(std::max<size_t>(1, offdiag));
+  s.Ax.resize(std::max<size_t>(1, offdiag));
+  s.fill.assign(s.Ap.begin(), s.Ap.end() - 1);
+  for (int t = 0; t < NZ; ++t) {
+    const int r = irn[t] - 1, c = icn[t] - 1;
+    if (!in_range(N, r, c)) continue;
+    const int pr = s.pinv[static_cast<size_t>(r)], pc = s.pinv[static_cast<size_t>(c)];
+    const double v = a[t];
+    const double av = std::fabs(v);
+    s.scale[static_cast<size_t>(pr)] = std::max(s.scale[static_cast<size_t>(pr)], av);
+    s.scale[static_cast<size_t>(pc)] = std::max(s.scale[static_cast<size_t>(pc)], av);
+    if (pr == pc) {
+      s.diag[static_cast<size_t>(pr)] += v;
+    } else {
+      const size_t q = static_cast<size_t>(s.fill[static_cast<size_t>(std::max(pr, pc))]++);
+      s.Ai[q] = std::min(pr, pc);
+      s.Ax[q] = v;
+    }
+  }
+
+  s.parent.resize(nn);
+  s.lnz.resize(nn);
+  s.flag.resize(nn);
+  ldl::symbolic(N, s.Ap.data(), s.Ai.data(), s.parent.data(), s.lnz.data(), s.flag.data());
+  long long nnz_l = 0;
+  for (size_t k = 0; k < nn; ++k) nnz_l += s.lnz[k];
+  const long long need_a = static_cast<long long>(NZ) + nnz_l + N;
+  const long long need_iw = kHeader + 2LL * N + 1 + nnz_l;
+  const long long cap = std::numeric_limits<int>::max();
+  if (need_a > cap || need_iw > cap) {
+    info[0] = -5;
+    return;
+  }
+  if (*la < need_a) {
+    info[0] = -4;
+    info[1] = static_cast<int>(need_a);
+    return;
+  }
+  if (*liw < need_iw) {
+    info[0] = -3;
+    info[1] = static_cast<int>(need_iw);
+    return;
+  }
+  int* iw_perm = iw + kHeader;
+  int* Lp = iw_perm + N;
+  int* Li = Lp + N + 1;
+  double* Lx = a + NZ;
+  double* D = Lx + nnz_l;
+  std::copy(perm, perm + N, iw_perm);
+  Lp[0] = 0;
+  for (int k = 0; k < N; ++k) Lp[k + 1] = Lp[k] + s.lnz[static_cast<size_t>(k)];
+  s.y.assign(nn, 0.0);
+  s.pattern.resize(nn);
+  const int neg = ldl::numeric(N, s.Ap.data(), s.Ai.data(), s.Ax.data(), s.diag.data(), s.scale.data(),
+                               kZeroPivot, Lp, s.parent.data(), Li, Lx, D, s.y.data(), s.pattern.data(),
+                               s.flag.data(), s.fill.data());
+  info[8] = static_cast<int>(nnz_l);  // real words used for the factors, as MA27's INFO(9)
+  info[9] = static_cast<int>(need_iw);
+  if (neg < 0) {
+    info[0] = 3;  // rank deficient; INFO(2) is the rank found before the zero pivot
+    info[1] = -neg - 1;
+    return;
+  }
+  iw[0] = kMagic;
+  iw[1] = N;
+  iw[2] = static_cast<int>(nnz_l);
+  iw[3] = NZ;
+  *maxfrt = N;
+  info[14] = neg;
+}
+
+void cheetah_ldl_ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* maxfrt,
+                        double* rhs, int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
+  const int N = *n;
+  if (N < 1) return;
+  if (iw[0] != kMagic || iw[1] != N || *maxfrt < N) {
+    // No factorization to solve with: a result nobody can mistake for a solution.
+    std::fill(rhs, rhs + N, std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  const int* perm = iw + kHeader;
+  const int* Lp = perm + N;
+  const int* Li = Lp + N + 1;
+  const double* Lx = a + iw[3];
+  const double* D = Lx + iw[2];
+  for (int k = 0; k < N; ++k) w[k] = rhs[perm[k]];
+  ldl::solve(N, Lp, Li, Lx, D, w);
+  for (int k = 0; k < N; ++k) rhs[perm[k]] = w[k];
+}
+
+}  // extern "C"
+
+void install_ldl_as_ma27() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    LSL_setMA27(&cheetah_ldl_ma27ad, &cheetah_ldl_ma27bd, &cheetah_ldl_ma27cd, &cheetah_ldl_ma27id);
+  });
+}
+
+}  // namespace cheetah::rpc

@@ -1,0 +1,252 @@
+// The KKT solver behind IPOPT's MA27 interface (rpc/kkt_ma27.h, rpc/sparse_ldl.h), against dense Eigen:
+// solutions and inertia of random KKT systems, duplicates and either triangle, the singular report, the
+// memory negotiation (-3 / -4), the order (zero-diagonal rows last), and the two KKT solvers giving IPOPT the
+// same optimum on every rpc-bench instance.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "../../apps/rpc-bench/bench_instances.h"
+#include "rpc/kkt_ma27.h"
+#include "rpc/rpc_solver.h"
+#include "rpc/sparse_ldl.h"
+
+namespace cheetah::rpc {
+namespace {
+
+// A symmetric matrix as MA27 triplets (1-based).
+struct Triplets {
+  int n = 0;
+  std::vector<int> irn, icn;
+  std::vector<double> a;
+  void add(int r, int c, double v) {
+    irn.push_back(r + 1);
+    icn.push_back(c + 1);
+    a.push_back(v);
+  }
+  Eigen::MatrixXd dense() const {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+    for (size_t t = 0; t < a.size(); ++t) {
+      const int r = irn[t] - 1, c = icn[t] - 1;
+      m(r, c) += a[t];
+      if (r != c) m(c, r) += a[t];
+    }
+    return m;
+  }
+};
+
+// A KKT matrix [H + Sigma, J^T; J, 0] with n_x variables and n_c constraints: sparse H (indefinite when
+// `indefinite`), J of full row rank (a diagonal band plus random entries).  Some entries are split into
+// duplicates and some are given in the upper triangle, as IPOPT may.
+Triplets random_kkt(int n_x, int n_c, bool indefinite, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> pick_x(0, n_x - 1);
+  Triplets t;
+  t.n = n_x + n_c;
+  auto add_sym = [&](int r, int c, double v) {
+    if (u(*rng) > 0.5) {  // a duplicate: the value in two parts
+      t.add(r, c, 0.25 * v);
+      t.add(r, c, 0.75 * v);
+    } else if (u(*rng) > 0.0) {
+      t.add(c, r, v);  // upper triangle
+    } else {
+      t.add(r, c, v);
+    }
+  };
+  for (int i = 0; i < n_x; ++i) add_sym(i, i, indefinite && i % 5 == 0 ? -0.5 : 2.0 + u(*rng));
+  for (int e = 0; e < 2 * n_x; ++e) {
+    const int r = pick_x(*rng), c = pick_x(*rng);
+    if (r > c) add_sym(r, c, 0.3 * u(*rng));
+  }
+  for (int j = 0; j < n_c; ++j) {
+    add_sym(n_x + j, j % n_x, 1.5 + 0.2 * u(*rng));
+    for (int e = 0; e < 3; ++e) add_sym(n_x + j, pick_x(*rng), u(*rng));
+    t.add(n_x + j, n_x + j, 0.0);  // the constraint block's diagonal, present with zero value (IPOPT's delta_c)
+  }
+  return t;
+}
+
+struct Ma27 {
+  int icntl[30];
+  double cntl[5];
+  int info[20];
+  std::vector<int> ikeep, iw, iw1;
+  std::vector<double> a;
+  int nsteps = 0, maxfrt = 0;
+  int liw = 0, la = 0;
+
+  Ma27() { cheetah_ldl_ma27id(icntl, cntl); }
+
+  // Analysis, then memory as IPOPT sizes it (INFO(5), INFO(6) times 5).  Returns INFO(1).
+  int analyse(Triplets& t) {
+    int n = t.n, nz = static_cast<int>(t.a.size()), iflag = 0;
+    double ops = 0.0;
+    ikeep.assign(3 * static_cast<size_t>(n), 0);
+    iw1.assign(2 * static_cast<size_t>(n), 0);
+    liw = 2 * nz + 3 * n + 1;
+    iw.assign(static_cast<size_t>(liw), 0);
+    cheetah_ldl_ma27ad(&n, &nz, t.irn.data(), t.icn.data(), iw.data(), &liw, ikeep.data(), iw1.data(), &nsteps,
+                       &iflag, icntl, cntl, info, &ops);
+    liw = 5 * info[5];
+    la = std::max(nz, 5 * info[4]);
+    iw.assign(static_cast<size_t>(liw), 0);
+    a.assign(static_cast<size_t>(la), 0.0);
+    return info[0];
+  }
+  int factor(Triplets& t) {
+    int n = t.n, nz = static_cast<int>(t.a.size());
+    std::copy(t.a.begin(), t.a.end(), a.begin());
+    cheetah_ldl_ma27bd(&n, &nz, t.irn.data(), t.icn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps,
+                       &maxfrt, iw1.data(), icntl, cntl, info);
+    return info[0];
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) {
+    int n = static_cast<int>(b.size());
+    std::vector<double> w(static_cast<size_t>(std::max(1, maxfrt)));
+    std::vector<int> iw1s(static_cast<size_t>(std::max(1, nsteps)));
+    Eigen::VectorXd x = b;
+    cheetah_ldl_ma27cd(&n, a.data(), &la, iw.data(), &liw, w.data(), &maxfrt, x.data(), iw1s.data(), &nsteps,
+                       icntl, cntl);
+    return x;
+  }
+};
+
+int negative_eigenvalues(const Eigen::MatrixXd& m) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
+  int neg = 0;
+  for (int i = 0; i < m.rows(); ++i) neg += es.eigenvalues()[i] < 0.0 ? 1 : 0;
+  return neg;
+}
+
+TEST(SparseLdl, RandomKktSystemsSolveWithTheRightInertia) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n_x = 8 + trial % 23, n_c = 1 + (trial * 7) % std::max(1, n_x - 2);
+    Triplets t = random_kkt(n_x, n_c, trial % 2 == 1, &rng);
+    const Eigen::MatrixXd A = t.dense();
+    Ma27 s;
+    ASSERT_EQ(s.analyse(t), 0);
+    ASSERT_EQ(s.factor(t), 0) << "trial " << trial << " INFO(2) " << s.info[1];
+    EXPECT_EQ(s.info[14], negative_eigenvalues(A)) << "trial " << trial;
+    Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(t.n, [&] { return std::uniform_real_distribution<>(-1, 1)(rng); });
+    const Eigen::VectorXd x = s.solve(b);
+    EXPECT_LT((A * x - b).norm(), 1e-9 * (1.0 + A.norm() * x.norm())) << "trial " << trial;
+    // Refactorizing new values with the kept order, and a second right-hand side.
+    for (double& v : t.a) v *= 1.5;
+    ASSERT_EQ(s.factor(t), 0);
+    const Eigen::VectorXd x2 = s.solve(b);
+    EXPECT_LT((1.5 * A * x2 - b).norm(), 1e-9 * (1.0 + A.norm() * x2.norm()));
+  }
+}
+
+TEST(SparseLdl, ZeroDiagonalRowsAreOrderedLast) {
+  std::mt19937 rng(3);
+  Triplets t = random_kkt(12, 5, false, &rng);
+  Ma27 s;
+  ASSERT_EQ(s.analyse(t), 0);
+  ASSERT_EQ(s.factor(t), 0);
+  // IKEEP holds the order (new -> old): the five constraint rows (old 12..16) come last.
+  for (int k = 12; k < 17; ++k) EXPECT_GE(s.ikeep[static_cast<size_t>(k)], 12) << "position " << k;
+  for (int k = 0; k < 12; ++k) EXPECT_LT(s.ikeep[static_cast<size_t>(k)], 12) << "position " << k;
+}
+
+TEST(SparseLdl, RankDeficientConstraintsAreReportedSingular) {
+  // Two identical constraint rows: J has rank 1, the KKT matrix is singular.
+  Triplets t;
+  t.n = 4;
+  t.add(0, 0, 2.0);
+  t.add(1, 1, 3.0);
+  t.add(2, 0, 1.0);
+  t.add(2, 1, 1.0);
+  t.add(3, 0, 1.0);
+  t.add(3, 1, 1.0);
+  t.add(2, 2, 0.0);
+  t.add(3, 3, 0.0);
+  Ma27 s;
+  ASSERT_EQ(s.analyse(t), 0);
+  EXPECT_EQ(s.factor(t), 3);
+  EXPECT_EQ(s.info[1], 3);  // the rank found before the zero pivot
+  // No factorization to solve with: the result is NaN, not a number that looks like a solution.
+  const Eigen::VectorXd x = s.solve(Eigen::VectorXd::Ones(4));
+  EXPECT_TRUE(x.array().isNaN().all());
+  // With IPOPT's delta_c on the constraint block, the same matrix factorizes with inertia (2, 2).
+  t.a[6] = t.a[7] = -1e-8;
+  EXPECT_EQ(s.factor(t), 0);
+  EXPECT_EQ(s.info[14], 2);
+}
+
+TEST(SparseLdl, TooLittleMemoryIsNegotiatedAsMa27Does) {
+  std::mt19937 rng(11);
+  Triplets t = random_kkt(20, 8, false, &rng);
+  Ma27 s;
+  ASSERT_EQ(s.analyse(t), 0);
+  const int nz = static_cast<int>(t.a.size());
+  // LA below the need: -4 with the size needed in INFO(2); the values given are left untouched.
+  s.la = nz + 1;
+  s.a.assign(static_cast<size_t>(s.la), 0.0);
+  EXPECT_EQ(s.factor(t), -4);
+  const int need_a = s.info[1];
+  EXPECT_GT(need_a, nz);
+  for (int k = 0; k < nz; ++k) EXPECT_EQ(s.a[static_cast<size_t>(k)], t.a[static_cast<size_t>(k)]);
+  s.la = need_a;
+  s.a.assign(static_cast<size_t>(s.la), 0.0);
+  // LIW below the need: -3.
+  s.liw = 5;
+  s.iw.assign(5, 0);
+  EXPECT_EQ(s.factor(t), -3);
+  s.liw = s.info[1];
+  s.iw.assign(static_cast<size_t>(s.liw), 0);
+  ASSERT_EQ(s.factor(t), 0);
+  const Eigen::MatrixXd A = t.dense();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(t.n, -1.0, 2.0);
+  EXPECT_LT((A * s.solve(b) - b).norm(), 1e-9 * (1.0 + A.norm()));
+}
+
+TEST(SparseLdl, BadArgumentsGetMa27ErrorCodes) {
+  Triplets t;
+  t.n = 3;
+  t.add(0, 0, 1.0);
+  t.add(1, 1, 1.0);
+  t.add(2, 2, 1.0);
+  t.add(5, 0, 1.0);  // row 6 of a 3x3 matrix: ignored, with a warning
+  Ma27 s;
+  EXPECT_EQ(s.analyse(t), 1);
+  EXPECT_EQ(s.info[1], 1);
+  ASSERT_EQ(s.factor(t), 0);
+  EXPECT_EQ(s.solve(Eigen::Vector3d(1, 2, 3)), Eigen::Vector3d(1, 2, 3));
+  int n = 0, nz = 0, iflag = 0, nsteps = 0, liw = 1, iw = 0, ikeep = 0, iw1 = 0, info[20];
+  double ops = 0.0;
+  cheetah_ldl_ma27ad(&n, &nz, nullptr, nullptr, &iw, &liw, &ikeep, &iw1, &nsteps, &iflag, s.icntl, s.cntl, info,
+                     &ops);
+  EXPECT_EQ(info[0], -1);
+  // A NaN value is a zero pivot, not a factorization.
+  t.a[1] = std::nan("");
+  EXPECT_EQ(s.factor(t), 3);
+}
+
+TEST(SparseLdl, BothKktSolversGiveIpoptTheSameOptimum) {
+  RpcSolverOptions opt;
+  opt.max_cpu_time_s = 5.0;  // no time limit in a test: the machine is shared
+  RpcSolverOptions opt_mumps = opt;
+  opt_mumps.linear_solver = "mumps";
+  ASSERT_EQ(opt.linear_solver, "ldl");
+  RpcNlpSolver ldl(4, 16, opt), mumps(4, 16, opt_mumps);
+  for (const auto& sc : bench::bench_scenarios()) {
+    RpcInstance inst = bench::make_bench_instance(sc);
+    RpcSolution a, b;
+    ASSERT_TRUE(ldl.solve(inst.problem, nullptr, &a)) << ldl.last_error();
+    ASSERT_TRUE(mumps.solve(inst.problem, nullptr, &b)) << mumps.last_error();
+    EXPECT_EQ(a.status, 0) << sc.name;
+    EXPECT_EQ(b.status, 0) << sc.name;
+    EXPECT_NEAR(a.cost, b.cost, 1e-7 * std::max(1.0, std::fabs(b.cost))) << sc.name;
+    EXPECT_LE(std::abs(a.iterations - b.iterations), 1) << sc.name;
+    for (int k = 0; k <= inst.problem.num_segments(); ++k)
+      EXPECT_LT((a.x[static_cast<size_t>(k)] - b.x[static_cast<size_t>(k)]).norm(), 1e-5) << sc.name << " k=" << k;
+  }
+}
+
+}  // namespace
+}  // namespace cheetah::rpc
