@@ -13,6 +13,8 @@ swing:
   height: 0.07       # [m] apex above the lift-off/touchdown line
   omega: 0.0         # [rad/s] Cartesian foot feedback (2.23); 0: the joint impedance alone
   zeta: 0.8          # damping ratio of that feedback
+  seek_speed: 2.0    # [m/s] late contact: a stance foot not on the ground reaches down at this speed
+  seek_depth: 0.12   # [m] at most this far below where it was when its contact was declared late
 tracking:            # feedback on the plan's trajectory between RPC solutions (docs/controller.md)
   kp_position: [0.0, 0.0, 50.0]    # [1/s^2]
   kd_velocity: [2.0, 2.0, 20.0]    # [1/s]

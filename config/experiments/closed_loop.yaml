@@ -44,3 +44,8 @@ experiments:
   - name: closed_loop_slippery_ramp_drop_10ms
     args: --gait trot --vx 1.5 --duration 6 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 10
     pass: ["not fell", "distance_m >= 4.0"]
+  # The same at a forced 20 ms: the feet that step off the plateau's edge find no ground where the schedule
+  # puts their touchdown (late contact, Fig. 2-9); they reach down for it while the plan balances on the others.
+  - name: closed_loop_slippery_ramp_drop_20ms
+    args: --gait trot --vx 1.5 --duration 6 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 20
+    pass: ["not fell", "distance_m >= 4.0"]

@@ -169,6 +169,38 @@ TEST(ProblemBuilder, HeuristicGuessMatchesTheReferences) {
       EXPECT_LT((g.x[k].head<3>() + g.r_W[k][i] - p.p_foot_ref_W[k][i]).norm(), 1e-12);
 }
 
+// Late contact (Fig. 2-9): a stance foot that has not found the ground carries no force in the first segment;
+// the schedule's later stance segments are kept, and the plan still solves with the other feet.
+TEST(ProblemBuilder, LateFootCarriesNoForceInTheFirstSegment) {
+  const RpcBuilderContext ctx = context();
+  for (const std::string gait : {"trot", "stand"}) {
+    RpcBuildInput in = standing_input(ctx, gait, 0.02);
+    Segmentation plain_seg, seg;
+    const RpcProblem plain = build_rpc_problem(ctx, in, &plain_seg);
+    int late = -1;
+    for (int i = 0; i < 4 && late < 0; ++i)
+      if (plain.contact[0][i]) late = i;
+    ASSERT_GE(late, 0) << gait;
+    in.foot_late.assign(4, 0);
+    in.foot_late[late] = 1;
+    const RpcProblem p = build_rpc_problem(ctx, in, &seg);
+    EXPECT_EQ(p.contact[0][late], 0) << gait;
+    EXPECT_EQ(p.f_ref_W[0][late].norm(), 0.0) << gait;
+    EXPECT_EQ(p.foot_planted[late], 0) << gait;
+    for (int i = 0; i < 4; ++i)
+      if (i != late) EXPECT_EQ(p.contact[0][i], plain.contact[0][i]) << gait;
+    for (int k = 1; k < p.num_segments(); ++k) EXPECT_EQ(p.contact[k], plain.contact[k]) << gait << " k " << k;
+    EXPECT_EQ(seg.mode_switch[1], seg.contact[1] != seg.contact[0] ? 1 : 0) << gait;
+    // The weight is shared by the feet left in segment 0.
+    Eigen::Vector3d total = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 4; ++i) total += p.f_ref_W[0][i];
+    EXPECT_NEAR(total.z(), 9.0 * 9.81 * heuristics::gait_impulse_factor(*in.gait), 1e-9) << gait;
+  }
+  RpcBuildInput in = standing_input(ctx, "trot", 0.1);
+  in.foot_late.assign(3, 0);
+  EXPECT_THROW(build_rpc_problem(ctx, in), std::invalid_argument);
+}
+
 TEST(ProblemBuilder, RefusesBadInput) {
   const RpcBuilderContext ctx = context();
   RpcBuildInput in = standing_input(ctx, "trot", 0.1);

@@ -31,6 +31,8 @@ ControllerConfig parse_controller_config(const std::string& text, const std::str
   c.swing_height_m = r.number(sw, "swing", "height", 0.0, 1.0);
   c.swing_omega = r.number(sw, "swing", "omega", 0.0, 500.0);
   c.swing_zeta = r.number(sw, "swing", "zeta", 0.0, 10.0);
+  c.seek_speed_mps = r.number(sw, "swing", "seek_speed", 0.0, 10.0);
+  c.seek_depth_m = r.number(sw, "swing", "seek_depth", 0.0, 1.0);
   c.tracking.kp_p = r.vec<3>(tr, "tracking", "kp_position", 0.0, 1e4);
   c.tracking.kd_v = r.vec<3>(tr, "tracking", "kd_velocity", 0.0, 1e3);
   c.tracking.kp_theta = r.vec<3>(tr, "tracking", "kp_orientation", 0.0, 1e4);

@@ -23,6 +23,9 @@ struct ControllerConfig {
   // Cartesian swing feedback at the control rate (2.21, 2.23): natural frequency and damping ratio of the
   // foot; 0 leaves the feedback to the joint impedance above.
   double swing_omega = 0.0, swing_zeta = 0.8;
+  // Late contact (thesis Fig. 2-9): a foot scheduled in stance that has not found the ground reaches down
+  // for it at this speed, at most this far below where it was when the contact was declared late.
+  double seek_speed_mps = 2.0, seek_depth_m = 0.12;
   // Feedback on the plan's trajectory between RPC solutions (control/plan_tracking.h).
   PlanTrackingGains tracking;
   // Command handling.

@@ -197,11 +197,19 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   rcmd.yaw_rate_des = tel_.yaw_rate_cmd;
   rcmd.height_des = height_des_;
 
-  std::array<uint8_t, kLegs> stance{};
+  // stance: the legs that carry force now, the schedule's stance legs less those in late contact (thesis
+  // Fig. 2-9: a scheduled contact that has not happened yet; the controller does not rely on that leg).  A
+  // foot that loses the ground after it touched down in this stance (a slip) keeps its force: pressing on
+  // finds the ground again sooner than reaching down would.
+  std::array<uint8_t, kLegs> stance{}, late{};
   int n_stance = 0;
   for (int i = 0; i < kLegs; ++i) {
-    stance[i] = gait_.in_stance(i) ? 1 : 0;
-    tel_.scheduled_stance[i] = stance[i];
+    const bool sched = gait_.in_stance(i);
+    if (sched && !tel_.scheduled_stance[i]) touched_down_[i] = false;
+    if (sched && est.contact[i].contact) touched_down_[i] = true;
+    tel_.scheduled_stance[i] = sched ? 1 : 0;
+    late[i] = sched && !touched_down_[i] && est.events[i].event == GaitEvent::kLateContact ? 1 : 0;
+    stance[i] = tel_.scheduled_stance[i] && !late[i] ? 1 : 0;
     n_stance += stance[i];
   }
 
@@ -216,6 +224,7 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
       r.leg_phase[i] = gait_.leg(i).phase;
       r.p_foot_W[i] = contact_point_W(i);
       r.foot_in_contact[i] = stance[i];
+      r.foot_late[i] = late[i];
       r.f_applied_W[i] = stance[i] ? tel_.leg[i].f_W : Eigen::Vector3d::Zero();
     }
     r.command = rcmd;
@@ -277,7 +286,8 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     // Early contact (thesis Fig. 2-9): a swing foot that met the ground stops swinging into it and is held
     // like a stance foot, with the zero force the filter gives a scheduled swing leg until its stance begins
     // (the plan and the other legs' forces assume it is up).
-    const bool early_contact = !stance[i] && est.events[i].event == GaitEvent::kEarlyContact;
+    const bool early_contact = !tel_.scheduled_stance[i] && est.events[i].event == GaitEvent::kEarlyContact;
+    if (!late[i]) seeking_[i] = false;
     if (stance[i] || early_contact) {
       if (stance[i] && tel_.leg[i].source != rpc::LegCommandSource::kRpc) any_fallback = true;
       // Stance (2.24): the ground force, plus joint damping towards the motion of a foot that stays put (not
@@ -288,6 +298,22 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
       ref.v_ref_B = -(R.transpose() * est.v_W) - est.omega_B.cross(p_foot_B);
       // An early-contact foot resumes its swing trajectory if it loses the ground again.
       if (stance[i]) was_stance_[i] = true;
+    } else if (late[i]) {
+      // Late contact: reach down for the ground from where the foot was when its contact was declared late,
+      // with the swing gains and no force (the plan and the other legs carry the body).  Its next swing
+      // starts from wherever it is.
+      if (!seeking_[i]) seek_from_W_[i] = est.foot_W[i];
+      seeking_[i] = true;
+      const double depth = std::min(cfg_.seek_depth_m, cfg_.seek_speed_mps * est.events[i].time_in_event_s);
+      const bool reaching = depth < cfg_.seek_depth_m;
+      const Eigen::Vector3d p_W = seek_from_W_[i] - Eigen::Vector3d(0, 0, depth);
+      const Eigen::Vector3d v_W(0, 0, reaching ? -cfg_.seek_speed_mps : 0.0);
+      const Eigen::Vector3d p_B = R.transpose() * (p_W - est.p_W);
+      ref.mode = LegMode::kSwing;
+      ref.p_ref_B = p_B;
+      ref.v_ref_B = R.transpose() * (v_W - est.v_W) - est.omega_B.cross(p_B);
+      ref.a_ref_B = Eigen::Vector3d::Zero();
+      was_stance_[i] = true;
     } else {
       // Swing: Bezier from the lift-off point to the chosen footstep (world frame), expressed relative to the
       // body for the leg controller.  Footsteps are contact points; the trajectory is the sphere centre's.

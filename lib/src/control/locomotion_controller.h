@@ -125,6 +125,9 @@ class LocomotionController {
   std::array<double, 12> q_mode_start_{}, q_stand_{};
   std::array<double, 4> t_leg_valid_{};
   std::array<bool, 4> was_stance_{{true, true, true, true}};
+  std::array<bool, 4> touched_down_{{true, true, true, true}};  // the foot found the ground in this stance
+  std::array<bool, 4> seeking_{};                  // late contact: reaching down for the ground
+  std::array<Eigen::Vector3d, 4> seek_from_W_{};   // where the foot was when it began to
   LegController legs_;
   std::array<SwingTrajectory, 4> swing_{};
   double height_des_ = 0.0;

@@ -148,6 +148,10 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
   Segmentation& seg = seg_out ? *seg_out : local;
   segment_horizon(*in.gait, in.leg_phase, ctx.config.dt_nominal_s, ctx.config.num_segments, &seg);
   const int N = seg.num_segments();
+  if (!in.foot_late.empty() && static_cast<int>(in.foot_late.size()) != F)
+    throw std::invalid_argument("rpc problem: foot_late needs one value per leg");
+  for (int i = 0; i < static_cast<int>(in.foot_late.size()); ++i)
+    if (in.foot_late[i] && seg.contact[0][i]) clear_contact(&seg, 0, i);
 
   RpcProblem& p = *out;
   p.num_legs = F;

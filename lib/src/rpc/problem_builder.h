@@ -34,6 +34,9 @@ struct RpcBuildInput {
   std::vector<double> leg_phase;            // [leg] phase at the start of the horizon, in [0, 1)
   std::vector<Eigen::Vector3d> p_foot_W;    // [leg] current foot positions [m]
   std::vector<uint8_t> foot_in_contact;     // [leg] optional: feet on the ground now (default: scheduled stance)
+  // [leg] optional: late contact (thesis Fig. 2-9): scheduled in stance, but the foot has not found the
+  // ground.  No force in the first segment; the schedule's later stance segments are kept.
+  std::vector<uint8_t> foot_late;
   RpcCommand command;
   double ground_z = 0.0;                    // [m]
 };

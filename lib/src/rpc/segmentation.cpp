@@ -1,5 +1,6 @@
 #include "rpc/segmentation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -115,6 +116,17 @@ void segment_horizon(const GaitDef& gait, const std::vector<double>& leg_phase, 
       phi[i] = wrap01(next);
     }
   }
+}
+
+void clear_contact(Segmentation* s, int k, int leg) {
+  const int N = s->num_segments();
+  if (k < 0 || k >= N || leg < 0 || leg >= static_cast<int>(s->contact[k].size())) return;
+  s->contact[k][leg] = 0;
+  bool any = false;
+  for (uint8_t c : s->contact[k]) any |= c != 0;
+  s->flight[k] = any ? 0 : 1;
+  for (int j = std::max(1, k); j <= std::min(N - 1, k + 1); ++j)
+    s->mode_switch[j] = s->contact[j] != s->contact[j - 1] ? 1 : 0;
 }
 
 }  // namespace cheetah::rpc

@@ -30,6 +30,10 @@ struct Segmentation {
   int num_switches() const;                     // number of segments k >= 1 with mode_switch
 };
 
+// Takes leg `leg` out of contact in segment k (a foot that has not found the ground: no force there), keeping
+// the flight and mode-switch flags consistent.
+void clear_contact(Segmentation* s, int k, int leg);
+
 // Segments N = num_segments steps ahead from the leg phases (one per gait offset, in [0, 1)).  A static gait
 // (stand) gives N nominal steps in full stance.  Throws std::invalid_argument on bad input (phase count,
 // non-finite values, dt_nominal <= 0, N < 1).

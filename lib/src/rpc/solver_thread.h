@@ -35,6 +35,7 @@ struct RpcRequest {
   std::array<double, kPlanMaxLegs> leg_phase{};     // scheduled leg phases now
   std::array<Eigen::Vector3d, kPlanMaxLegs> p_foot_W{};
   std::array<uint8_t, kPlanMaxLegs> foot_in_contact{};
+  std::array<uint8_t, kPlanMaxLegs> foot_late{};    // late contact: no force in the first segment
   std::array<Eigen::Vector3d, kPlanMaxLegs> f_applied_W{};  // forces being applied now (for the prediction)
   RpcCommand command;
   double ground_z = 0.0;
