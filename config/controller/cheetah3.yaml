@@ -27,6 +27,7 @@ command:
   max_yaw_accel: 4.0 # [rad/s^2]
   max_speed: 3.0     # [m/s]
   max_yaw_rate: 3.0  # [rad/s]
+  hold_radius: 0.1   # [m] at a zero command the CoM is held within this of where it stopped (0: no hold)
 safety:
   leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
   max_tilt: 1.0      # [rad] beyond: damping (fallen)

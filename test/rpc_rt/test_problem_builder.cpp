@@ -201,6 +201,30 @@ TEST(ProblemBuilder, LateFootCarriesNoForceInTheFirstSegment) {
   EXPECT_THROW(build_rpc_problem(ctx, in), std::invalid_argument);
 }
 
+// Position hold: at a zero command the reference keeps the CoM over the anchor; a moving command ignores it.
+TEST(ProblemBuilder, PositionHoldKeepsTheReferenceOverTheAnchor) {
+  const RpcBuilderContext ctx = context();
+  for (const std::string gait : {"trot", "stand"}) {
+    RpcBuildInput in = standing_input(ctx, gait, 0.02);
+    in.x[0] = 0.05;  // the body has moved 5 cm forward and 3 cm left of the anchor
+    in.x[1] = 0.03;
+    in.command.hold_position = true;
+    in.command.p_hold_W = Eigen::Vector2d(0.0, 0.0);
+    const RpcProblem p = build_rpc_problem(ctx, in);
+    for (int k = 0; k < p.num_segments(); ++k) EXPECT_LT(p.x_ref[k].head<2>().norm(), 1e-12) << gait << " k " << k;
+    in.command.hold_position = false;
+    const RpcProblem free = build_rpc_problem(ctx, in);
+    EXPECT_NEAR(free.x_ref[0][0], 0.05, 1e-12) << gait;
+    in.command.hold_position = true;
+    in.command.v_des_B = Eigen::Vector3d(0.5, 0.0, 0.0);  // a moving command: the hold does not apply
+    const RpcProblem moving = build_rpc_problem(ctx, in);
+    EXPECT_GT(moving.x_ref[0][0], 0.05) << gait;
+    in.command.v_des_B.setZero();
+    in.command.p_hold_W.x() = NAN;
+    EXPECT_THROW(build_rpc_problem(ctx, in), std::invalid_argument);
+  }
+}
+
 TEST(ProblemBuilder, RefusesBadInput) {
   const RpcBuilderContext ctx = context();
   RpcBuildInput in = standing_input(ctx, "trot", 0.1);

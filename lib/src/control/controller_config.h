@@ -28,6 +28,9 @@ struct ControllerConfig {
   double seek_speed_mps = 2.0, seek_depth_m = 0.12;
   // Feedback on the plan's trajectory between RPC solutions (control/plan_tracking.h).
   PlanTrackingGains tracking;
+  // Position hold at a zero command (rpc::RpcCommand::hold_position): the anchor follows the body when it is
+  // farther than this; 0 disables the hold.
+  double hold_radius_m = 0.1;
   // Command handling.
   double max_accel_mps2 = 1.0;        // ramp of the commanded velocity
   double max_yaw_accel_rps2 = 4.0;

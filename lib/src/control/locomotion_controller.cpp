@@ -123,6 +123,7 @@ void LocomotionController::enter(Mode m, const SensorInput& in) {
   if (m == mode_) return;
   mode_ = m;
   t_mode_ = in.t;
+  hold_set_ = false;  // a new mode anchors the position hold where it begins
   q_mode_start_ = in.q;
   airborne_seen_ = false;
   low_g_since_ = -1.0;
@@ -196,6 +197,18 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   rcmd.v_des_B = Eigen::Vector3d(tel_.v_cmd_B.x(), tel_.v_cmd_B.y(), 0.0);
   rcmd.yaw_rate_des = tel_.yaw_rate_cmd;
   rcmd.height_des = height_des_;
+  // Position hold (standing, a recovery, trotting in place): the anchor is where the robot was when the
+  // command last went to zero, dragged along when the body is more than hold_radius from it (a push moves
+  // the robot for good; a shaking ground does not walk it away).
+  const bool at_rest_cmd = tel_.v_cmd_B.squaredNorm() == 0.0 && tel_.yaw_rate_cmd == 0.0;
+  if (!at_rest_cmd || !hold_set_) {
+    p_hold_W_ = est.p_W.head<2>();
+    hold_set_ = at_rest_cmd;
+  }
+  const Eigen::Vector2d off = est.p_W.head<2>() - p_hold_W_;
+  if (off.norm() > cfg_.hold_radius_m && off.norm() > 0.0) p_hold_W_ = est.p_W.head<2>() - off * (cfg_.hold_radius_m / off.norm());
+  rcmd.hold_position = cfg_.hold_radius_m > 0.0 && at_rest_cmd;
+  rcmd.p_hold_W = p_hold_W_;
 
   // stance: the legs that carry force now, the schedule's stance legs less those in late contact (thesis
   // Fig. 2-9: a scheduled contact that has not happened yet; the controller does not rely on that leg).  A

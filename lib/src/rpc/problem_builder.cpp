@@ -70,6 +70,7 @@ StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const
   }
   StateVec x;
   x.segment<2>(0) = x0.segment<2>(0) + dp;
+  if (cmd.hold_position && v_H.squaredNorm() == 0.0 && w == 0.0) x.segment<2>(0) = cmd.p_hold_W;
   x[2] = ctx.physics.ground_z + cmd.height_des + h::height_compensation(hp, v_H.x());
   // The orientation heuristics (4.11)-(4.13) were extracted from stepping gaits: a standing robot is levelled.
   // (Cheetah 3's pitch fit has a -2.7 deg offset at rest, which a stand would otherwise track.)
@@ -139,6 +140,8 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
   require_finite(in.x, "x");
   for (int i = 0; i < F; ++i) require_finite(in.p_foot_W[i], "p_foot_W[" + std::to_string(i) + "]");
   require_finite(in.command.v_des_B, "command.v_des_B");
+  if (in.command.hold_position && !in.command.p_hold_W.allFinite())
+    throw std::invalid_argument("rpc problem: command.p_hold_W is not finite");
   if (!std::isfinite(in.command.yaw_rate_des)) throw std::invalid_argument("rpc problem: command.yaw_rate_des is not finite");
   if (!std::isfinite(in.command.height_des) || in.command.height_des <= 0.0)
     throw std::invalid_argument("rpc problem: command.height_des must be finite and > 0");

@@ -26,6 +26,10 @@ struct RpcCommand {
   Eigen::Vector3d v_des_B = Eigen::Vector3d::Zero();  // desired CoM velocity, heading frame (x fwd, y left) [m/s]
   double yaw_rate_des = 0.0;                          // [rad/s]
   double height_des = 0.29;                           // CoM height above the ground [m]
+  // Position hold: with a zero velocity and yaw-rate command, the reference keeps the CoM over this point
+  // (world x, y) instead of where it is now, so a disturbed robot steps back rather than drifting.
+  bool hold_position = false;
+  Eigen::Vector2d p_hold_W = Eigen::Vector2d::Zero();
 };
 
 struct RpcBuildInput {
