@@ -27,7 +27,9 @@ command:
   max_yaw_accel: 4.0 # [rad/s^2]
   max_speed: 3.0     # [m/s]
   max_yaw_rate: 3.0  # [rad/s]
-  hold_radius: 0.1   # [m] at a zero command the CoM is held within this of where it stopped (0: no hold)
+  hold_radius: 0.1   # [m] at a zero command the CoM is held within this of where it stopped (0: no hold) ...
+  hold_leak: 2.0     # [s] ... and that point creeps after the CoM with this time constant (0: it does not)
+  hold_max_speed: 0.3  # [m/s] no hold while the CoM is faster (the catching steps of a push go with it)
 safety:
   leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
   max_tilt: 1.0      # [rad] beyond: damping (fallen)

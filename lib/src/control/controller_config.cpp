@@ -43,6 +43,8 @@ ControllerConfig parse_controller_config(const std::string& text, const std::str
   c.max_speed_mps = r.number(cmd, "command", "max_speed", 0.0, 20);
   c.max_yaw_rate_rps = r.number(cmd, "command", "max_yaw_rate", 0.0, 20);
   c.hold_radius_m = r.number(cmd, "command", "hold_radius", 0.0, 10.0);
+  c.hold_leak_s = r.number(cmd, "command", "hold_leak", 0.0, 1000.0);
+  c.hold_max_speed_mps = r.number(cmd, "command", "hold_max_speed", 0.0, 100.0);
   c.leg_timeout_s = r.number(sf, "safety", "leg_timeout", 0.001, 1.0);
   c.max_tilt_rad = r.number(sf, "safety", "max_tilt", 0.1, 3.2);
   for (auto [key, dst] : {std::pair<const char*, std::string*>{"rpc", &c.rpc_config}, {"heuristics", &c.heuristics}}) {

@@ -31,6 +31,8 @@ struct ControllerConfig {
   // Position hold at a zero command (rpc::RpcCommand::hold_position): the anchor follows the body when it is
   // farther than this; 0 disables the hold.
   double hold_radius_m = 0.1;
+  double hold_leak_s = 2.0;  // and creeps towards it with this time constant (0: it does not)
+  double hold_max_speed_mps = 0.3;  // no hold while the CoM is faster than this
   // Command handling.
   double max_accel_mps2 = 1.0;        // ramp of the commanded velocity
   double max_yaw_accel_rps2 = 4.0;

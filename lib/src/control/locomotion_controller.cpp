@@ -205,9 +205,13 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
     p_hold_W_ = est.p_W.head<2>();
     hold_set_ = at_rest_cmd;
   }
+  if (cfg_.hold_leak_s > 0.0) p_hold_W_ += (est.p_W.head<2>() - p_hold_W_) * std::min(1.0, dt / cfg_.hold_leak_s);
   const Eigen::Vector2d off = est.p_W.head<2>() - p_hold_W_;
   if (off.norm() > cfg_.hold_radius_m && off.norm() > 0.0) p_hold_W_ = est.p_W.head<2>() - off * (cfg_.hold_radius_m / off.norm());
-  rcmd.hold_position = cfg_.hold_radius_m > 0.0 && at_rest_cmd;
+  // Not while the body moves fast (a push): the catching steps go where the CoM is going, not back.  The
+  // speed is low-passed (0.2 s) so that a shaking ground's oscillation (±0.25 m/s at 2 Hz) does not count.
+  hold_speed_W_ += (est.v_W.head<2>() - hold_speed_W_) * (dt / (0.2 + dt));
+  rcmd.hold_position = cfg_.hold_radius_m > 0.0 && at_rest_cmd && hold_speed_W_.norm() < cfg_.hold_max_speed_mps;
   rcmd.p_hold_W = p_hold_W_;
 
   // stance: the legs that carry force now, the schedule's stance legs less those in late contact (thesis

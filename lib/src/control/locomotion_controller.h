@@ -128,6 +128,7 @@ class LocomotionController {
   std::array<bool, 4> touched_down_{{true, true, true, true}};  // the foot found the ground in this stance
   bool hold_set_ = false;                          // p_hold_W_ is the anchor of the current rest command
   Eigen::Vector2d p_hold_W_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d hold_speed_W_ = Eigen::Vector2d::Zero();  // low-passed CoM velocity for the hold's gate
   std::array<bool, 4> seeking_{};                  // late contact: reaching down for the ground
   std::array<Eigen::Vector3d, 4> seek_from_W_{};   // where the foot was when it began to
   LegController legs_;
