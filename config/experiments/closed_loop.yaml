@@ -47,8 +47,9 @@ experiments:
     pass: ["not fell", "distance_m >= 2.5"]
   # The whole course at a forced 20 ms: the feet that step off the plateau's edge find no ground where the
   # schedule puts their touchdown (late contact, Fig. 2-9); they reach down for it while the plan balances on
-  # the others.  The drop is not robust: over forced 5-30 ms about 6 latencies in 9 finish (docs/controller.md),
-  # and which ones changes with any change to the controller; 20 ms finished before and after the last two.
+  # the others.  The drop is not robust: at forced 5-20 ms and 1.4-1.6 m/s 19 of 24 runs finish
+  # (docs/controller.md), and which ones fall moves with any change to the controller; 20 ms finished at
+  # 1.5 m/s before and after the last two changes.
   - name: closed_loop_slippery_ramp_drop_20ms
     args: --gait trot --vx 1.5 --duration 6 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 20
     pass: ["not fell", "distance_m >= 4.0"]
