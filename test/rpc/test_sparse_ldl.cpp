@@ -142,6 +142,44 @@ TEST(SparseLdl, RandomKktSystemsSolveWithTheRightInertia) {
   }
 }
 
+// The order and tree are reused on this thread for a repeated pattern (IPOPT re-analyses at every solve);
+// another pattern of the same size and non-zero count, or other zero-diagonal rows, must not reuse them.
+TEST(SparseLdl, ReusedOrderFollowsThePatternAndTheZeroDiagonal) {
+  Triplets a, b;
+  a.n = b.n = 6;
+  for (int i = 0; i < 4; ++i) {
+    a.add(i, i, 2.0 + i);
+    b.add(i, i, 2.0 + i);
+  }
+  // Same entry count, other positions: A couples constraint 4 to x0, x1 and 5 to x2, x3; B the reverse.
+  a.add(4, 0, 1.0); a.add(4, 1, 1.0); a.add(5, 2, 1.0); a.add(5, 3, 1.0);
+  b.add(4, 2, 1.0); b.add(4, 3, 1.0); b.add(5, 0, 1.0); b.add(5, 1, 1.0);
+  a.add(1, 0, 0.5); b.add(3, 2, 0.5);
+  for (Triplets* t : {&a, &b}) {
+    t->add(4, 4, 0.0);
+    t->add(5, 5, 0.0);
+  }
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(6, 1.0, 2.0);
+  for (int round = 0; round < 2; ++round)
+    for (Triplets* t : {&a, &b, &a}) {
+      Ma27 s;
+      ASSERT_EQ(s.analyse(*t), 0);
+      ASSERT_EQ(s.factor(*t), 0);
+      EXPECT_EQ(s.info[14], 2);
+      const Eigen::MatrixXd A = t->dense();
+      EXPECT_LT((A * s.solve(rhs) - rhs).norm(), 1e-12);
+    }
+  // The same pattern with delta_c on the constraint block at the first factorization: no zero diagonal,
+  // another order (every row in one group); the solution is still right.
+  Triplets c = a;
+  c.a[c.a.size() - 2] = c.a[c.a.size() - 1] = -0.5;
+  Ma27 s;
+  ASSERT_EQ(s.analyse(c), 0);
+  ASSERT_EQ(s.factor(c), 0);
+  EXPECT_EQ(s.ikeep[6 + 4] + s.ikeep[6 + 5], 0);  // neither row marked as zero-diagonal
+  EXPECT_LT((c.dense() * s.solve(rhs) - rhs).norm(), 1e-12);
+}
+
 TEST(SparseLdl, ZeroDiagonalRowsAreOrderedLast) {
   std::mt19937 rng(3);
   Triplets t = random_kkt(12, 5, false, &rng);

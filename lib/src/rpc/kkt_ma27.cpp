@@ -21,13 +21,37 @@ constexpr int kOrdered = 0x4f524452;
 // A pivot smaller than this times the largest entry of its row is zero (the matrix is singular).
 constexpr double kZeroPivot = 1e-14;
 
+// The order and the elimination tree of the last pattern factorized on this thread.  IPOPT 3.11 re-runs the
+// analysis (MA27AD) at every solve, even when the KKT pattern is the one of the previous solve; the cache
+// spares CAMD and the tree then.  Keyed by the pattern's hash and the zero-diagonal rows.
+struct OrderCache {
+  int n = -1, nz = -1;
+  unsigned long long hash = 0;
+  std::vector<int> delayed, perm, parent, lnz;
+  long long nnz_l = -1;
+};
+
 struct Scratch {
   std::vector<int> colp, rowi, delayed, pinv, parent, lnz, flag, pattern, fill, Ap, Ai;
   std::vector<double> Ax, diag, scale, y;
+  OrderCache cache;
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+unsigned long long pattern_hash(int n, int nz, const int* irn, const int* icn) {
+  unsigned long long h = 1469598103934665603ULL ^ static_cast<unsigned long long>(n);
+  for (int t = 0; t < nz; ++t) {
+    h = (h ^ static_cast<unsigned int>(irn[t])) * 1099511628211ULL;
+    h = (h ^ static_cast<unsigned int>(icn[t])) * 1099511628211ULL;
+  }
+  return h;
+}
+
+bool cache_matches(const OrderCache& c, int n, int nz, unsigned long long h) {
+  return c.n == n && c.nz == nz && c.hash == h;
 }
 
 int count_out_of_range(int n, int nz, const int* irn, const int* icn) {
@@ -83,14 +107,19 @@ void cheetah_ldl_ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*
     return;
   }
   Scratch& s = scratch();
-  pattern_by_columns(N, NZ, irn, icn, s);
-  // The order is chosen at the first factorization, from the values; here only the memory is estimated, by
-  // the plain minimum-degree fill, twice over for the constrained order.
-  s.delayed.assign(static_cast<size_t>(N), 0);
+  // The order is chosen at the first factorization, from the values; here only the memory is estimated: by
+  // the last factorization of this pattern, or by the plain minimum-degree fill, twice over for the
+  // constrained order.
   double lnz = 0.0;
-  if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), s.delayed.data(), ikeep, &lnz)) {
-    info[0] = -5;  // not an MA27 code: the ordering failed (out of memory)
-    return;
+  if (cache_matches(s.cache, N, NZ, pattern_hash(N, NZ, irn, icn)) && s.cache.nnz_l >= 0) {
+    lnz = 0.5 * static_cast<double>(s.cache.nnz_l);
+  } else {
+    pattern_by_columns(N, NZ, irn, icn, s);
+    s.delayed.assign(static_cast<size_t>(N), 0);
+    if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), s.delayed.data(), ikeep, &lnz)) {
+      info[0] = -5;  // not an MA27 code: the ordering failed (out of memory)
+      return;
+    }
   }
   ikeep[2 * N] = 0;
   const double l = 2.0 * lnz + N;
@@ -120,6 +149,7 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   }
   iw[0] = 0;  // no factorization until this one completes
   Scratch& s = scratch();
+  const unsigned long long h = pattern_hash(N, NZ, irn, icn);
   const size_t nn = static_cast<size_t>(N);
   int* perm = ikeep;
   if (ikeep[2 * N] != kOrdered) {
@@ -131,10 +161,21 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
     }
     int* delayed = ikeep + N;
     for (int i = 0; i < N; ++i) delayed[i] = s.diag[static_cast<size_t>(i)] == 0.0 ? 1 : 0;
-    pattern_by_columns(N, NZ, irn, icn, s);
-    if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), delayed, perm, nullptr)) {
-      info[0] = -5;
-      return;
+    OrderCache& c = s.cache;
+    if (cache_matches(c, N, NZ, h) && std::equal(delayed, delayed + N, c.delayed.begin())) {
+      std::copy(c.perm.begin(), c.perm.end(), perm);
+    } else {
+      pattern_by_columns(N, NZ, irn, icn, s);
+      if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), delayed, perm, nullptr)) {
+        info[0] = -5;
+        return;
+      }
+      c.n = N;
+      c.nz = NZ;
+      c.hash = h;
+      c.delayed.assign(delayed, delayed + N);
+      c.perm.assign(perm, perm + N);
+      c.nnz_l = -1;  // the tree is computed below
     }
     ikeep[2 * N] = kOrdered;
   }
@@ -176,9 +217,23 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   s.parent.resize(nn);
   s.lnz.resize(nn);
   s.flag.resize(nn);
-  ldl::symbolic(N, s.Ap.data(), s.Ai.data(), s.parent.data(), s.lnz.data(), s.flag.data());
+  OrderCache& c = s.cache;
+  const bool same_order = cache_matches(c, N, NZ, h) && std::equal(perm, perm + N, c.perm.begin());
+  const bool cached_tree = same_order && c.nnz_l >= 0;
   long long nnz_l = 0;
-  for (size_t k = 0; k < nn; ++k) nnz_l += s.lnz[k];
+  if (cached_tree) {
+    s.parent = c.parent;
+    s.lnz = c.lnz;
+    nnz_l = c.nnz_l;
+  } else {
+    ldl::symbolic(N, s.Ap.data(), s.Ai.data(), s.parent.data(), s.lnz.data(), s.flag.data());
+    for (size_t k = 0; k < nn; ++k) nnz_l += s.lnz[k];
+    if (same_order) {
+      c.parent = s.parent;
+      c.lnz = s.lnz;
+      c.nnz_l = nnz_l;
+    }
+  }
   const long long need_a = static_cast<long long>(NZ) + nnz_l + N;
   const long long need_iw = kHeader + 2LL * N + 1 + nnz_l;
   const long long cap = std::numeric_limits<int>::max();
