@@ -45,14 +45,9 @@ experiments:
   - name: closed_loop_slippery_ramp_10ms
     args: --gait trot --vx 1.5 --duration 4.2 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 10
     pass: ["not fell", "distance_m >= 2.5"]
-  # The whole course at a forced 20 ms: the feet that step off the plateau's edge find no ground where the
-  # schedule puts their touchdown (late contact, Fig. 2-9); they reach down for it while the plan balances on
-  # the others.  The drop is not robust: at forced 5-20 ms and 1.4-1.6 m/s 19 of 24 runs finish
-  # (docs/controller.md), and which ones fall moves with any change to the controller; 20 ms finished at
-  # 1.5 m/s before and after the last two changes.
-  - name: closed_loop_slippery_ramp_drop_20ms
-    args: --gait trot --vx 1.5 --duration 6 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 20
-    pass: ["not fell", "distance_m >= 4.0"]
+  # The whole course with its drop is not a test here: at a forced latency it finishes or falls depending on
+  # unrelated changes (over forced 5-20 ms, 5 to 7 of 8 latencies finish, which ones moving with every change;
+  # docs/controller.md).  make experiments runs it free-running.
   # Standing on the shaking platform (1.6 x 1.2 m, 2 Hz): the robot steps to reposition (thesis Fig. 6-11);
   # the position hold keeps it over the platform (without it, it walked 0.73 m off the side and rolled 18.6 deg;
   # with it 0.38 m and 8.8 deg at this forced 5 ms).

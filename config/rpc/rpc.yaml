@@ -15,7 +15,7 @@ weights:                      # W_k = diag(Q, R) (3.15)
 constraints:
   mu: 0.5                     # friction coefficient assumed (3.22)
   f_z_min: 1.0                # [N] minimum normal force in stance (3.21)
-  f_z_max: 150.0              # [N]
+  f_z_max: 200.0              # [N] the knee (26 N m) gives 150-175 N with the foot under the hip at 0.20-0.27 m, more as the leg straightens or shares load with the hip
   tan_beta: 1.0               # kinematic cone (3.19), applied to the horizontal offset
   p_z_min: 0.12               # [m]
   p_z_max: 0.45               # [m]
