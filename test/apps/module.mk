@@ -17,3 +17,9 @@ TEST_BINS += $(BUILD)/test/test_ctrl_app
 $(BUILD)/test/test_ctrl_app: $(BUILD)/obj/test/apps/test_ctrl_app.o $(CTRL_OBJS) $(HW_BRIDGE_OBJS) $(APP_COMMON_OBJS) \
                              $(LEGBOARD_A) $(SIM_A) $(LIB_A)
 	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(LINK_LCM) $(GTEST_LIBS) -lm
+
+# Late contact in the closed loop (cheetah-run's experiment loop, truth on every tick).
+TEST_BINS += $(BUILD)/test/test_late_contact
+$(BUILD)/test/test_late_contact: $(BUILD)/obj/test/apps/test_late_contact.o $(RUN_OBJS) $(HW_BRIDGE_OBJS) \
+                                 $(APP_COMMON_OBJS) $(LEGBOARD_A) $(SIM_A) $(LIB_A)
+	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(GTEST_LIBS) -lm

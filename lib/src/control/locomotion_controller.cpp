@@ -222,8 +222,14 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   int n_stance = 0;
   for (int i = 0; i < kLegs; ++i) {
     const bool sched = gait_.in_stance(i);
-    if (sched && !tel_.scheduled_stance[i]) touched_down_[i] = false;
-    if (sched && est.contact[i].contact) touched_down_[i] = true;
+    if (sched && !tel_.scheduled_stance[i]) {
+      touched_down_[i] = false;
+      contact_time_s_[i] = 0.0;
+    }
+    // Touched down: estimated contact for 10 ms in this stance (at the start of a stance the schedule's prior
+    // alone can lift the fused probability over its threshold for a few ticks).
+    if (sched && est.contact[i].contact) contact_time_s_[i] += dt;
+    if (sched && contact_time_s_[i] >= 0.01) touched_down_[i] = true;
     tel_.scheduled_stance[i] = sched ? 1 : 0;
     late[i] = sched && !touched_down_[i] && est.events[i].event == GaitEvent::kLateContact ? 1 : 0;
     stance[i] = tel_.scheduled_stance[i] && !late[i] ? 1 : 0;

@@ -126,6 +126,7 @@ class LocomotionController {
   std::array<double, 4> t_leg_valid_{};
   std::array<bool, 4> was_stance_{{true, true, true, true}};
   std::array<bool, 4> touched_down_{{true, true, true, true}};  // the foot found the ground in this stance
+  std::array<double, 4> contact_time_s_{};                      // estimated contact so far in this stance [s]
   bool hold_set_ = false;                          // p_hold_W_ is the anchor of the current rest command
   Eigen::Vector2d p_hold_W_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d hold_speed_W_ = Eigen::Vector2d::Zero();  // low-passed CoM velocity for the hold's gate

@@ -1,0 +1,21 @@
+# Ramp ending in a drop, on dry ground: the course of slippery_ramp_drop.yaml (a ramp rising 0.12 m over
+# 1.2 m in 1 cm steps, a 0.5 m plateau, a sudden 0.12 m drop back to the ground at x = 3.2 m) with mu 0.6
+# everywhere.  The feet that step off the plateau's edge meet no ground where the schedule puts their
+# touchdown: the late-contact test (test/apps/test_late_contact.cpp).
+name: ramp_drop_dry
+terrain:
+  type: blocks
+  blocks:
+    - {center_W: [1.550, 0.0, 0.005], size_m: [0.100, 3.0, 0.010]}
+    - {center_W: [1.650, 0.0, 0.010], size_m: [0.100, 3.0, 0.020]}
+    - {center_W: [1.750, 0.0, 0.015], size_m: [0.100, 3.0, 0.030]}
+    - {center_W: [1.850, 0.0, 0.020], size_m: [0.100, 3.0, 0.040]}
+    - {center_W: [1.950, 0.0, 0.025], size_m: [0.100, 3.0, 0.050]}
+    - {center_W: [2.050, 0.0, 0.030], size_m: [0.100, 3.0, 0.060]}
+    - {center_W: [2.150, 0.0, 0.035], size_m: [0.100, 3.0, 0.070]}
+    - {center_W: [2.250, 0.0, 0.040], size_m: [0.100, 3.0, 0.080]}
+    - {center_W: [2.350, 0.0, 0.045], size_m: [0.100, 3.0, 0.090]}
+    - {center_W: [2.450, 0.0, 0.050], size_m: [0.100, 3.0, 0.100]}
+    - {center_W: [2.550, 0.0, 0.055], size_m: [0.100, 3.0, 0.110]}
+    - {center_W: [2.900, 0.0, 0.060], size_m: [0.600, 3.0, 0.120]}
+ground: {mu: 0.6}

@@ -1,0 +1,53 @@
+// Late contact in the closed loop (thesis Fig. 2-9): trotting off a 0.12 m ledge, the feet whose scheduled
+// touchdown finds no ground are not given force until they find it.  Judged from simulator truth on every
+// control tick: a leg scheduled in stance that has had no true contact since its stance began, 40 ms or more
+// into that stance (the event FSM's 15 ms grace plus the contact estimate's lag) and with its foot clearly
+// in the air, is commanded no force.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "apps/run/experiment.h"
+
+namespace cheetah::run {
+namespace {
+
+TEST(LateContact, FeetSteppingOffALedgeGetNoForceUntilTheyLand) {
+  RunOptions opt;
+  opt.gait = "trot";
+  opt.vx = 1.5;
+  opt.duration_s = 5.0;
+  opt.scenario = "config/experiments/scenarios/ramp_drop_dry.yaml";
+  opt.rpc_latency_ms = 10.0;  // deterministic
+  std::array<bool, 4> stance_prev{{true, true, true, true}}, touched{{true, true, true, true}};
+  std::array<double, 4> t_stance{};
+  int late_ticks = 0, pushed_ticks = 0;
+  double max_force = 0.0;
+  const ExperimentResult res = run_experiment(opt, [&](const TraceRow& r) {
+    for (int i = 0; i < 4; ++i) {
+      const bool contact = r.f_true_W[i].z() > 0.0;
+      if (r.stance[i] && !stance_prev[i]) {
+        touched[i] = false;
+        t_stance[i] = r.t;
+      }
+      if (r.stance[i] && contact) touched[i] = true;
+      stance_prev[i] = r.stance[i];
+      const double foot_height = r.foot_W[i].z() - 0.02;  // the foot sphere's radius
+      if (r.stance[i] && !touched[i] && r.t - t_stance[i] >= 0.04 && foot_height > 0.01) {
+        ++late_ticks;
+        max_force = std::max(max_force, r.f_cmd_W[i].norm());
+        if (r.f_cmd_W[i].norm() > 0.5) ++pushed_ticks;
+      }
+    }
+  });
+  ASSERT_TRUE(res.error.empty()) << res.error;
+  EXPECT_FALSE(res.summary.fell);
+  EXPECT_GT(res.summary.distance_m, 4.0);
+  // The ledge is met: feet do step into the air at a scheduled touchdown.
+  EXPECT_GE(late_ticks, 10);
+  EXPECT_EQ(pushed_ticks, 0) << "max commanded force on a late foot " << max_force << " N";
+}
+
+}  // namespace
+}  // namespace cheetah::run
