@@ -179,6 +179,40 @@ void LocomotionController::ramp_command(const OperatorInput& cmd, double dt) {
   tel_.yaw_rate_cmd += clamp(w - tel_.yaw_rate_cmd, -cfg_.max_yaw_accel_rps2 * dt, cfg_.max_yaw_accel_rps2 * dt);
 }
 
+// Position hold (standing, a recovery, trotting in place): the anchor is where the robot was when the command
+// last went to zero, dragged along when the body is more than hold_radius from it and creeping after it with
+// hold_leak (a push moves the robot for good; a shaking ground does not walk it away).
+void LocomotionController::update_position_hold(const StateEstimate& est, double dt, rpc::RpcCommand* rcmd) {
+  const Eigen::Vector2d p = est.p_W.head<2>();
+  const bool at_rest_cmd = tel_.v_cmd_B.squaredNorm() == 0.0 && tel_.yaw_rate_cmd == 0.0;
+  if (!at_rest_cmd || !hold_set_) {
+    p_hold_W_ = p;
+    hold_set_ = at_rest_cmd;
+  }
+  if (cfg_.hold_leak_s > 0.0) p_hold_W_ += (p - p_hold_W_) * std::min(1.0, dt / cfg_.hold_leak_s);
+  const Eigen::Vector2d off = p - p_hold_W_;
+  const double dist = off.norm();
+  if (dist > cfg_.hold_radius_m && dist > 0.0) p_hold_W_ = p - off * (cfg_.hold_radius_m / dist);
+  // Not while the body moves fast (a push): the catching steps go where the CoM is going, not back.  The
+  // speed is low-passed (0.2 s) so that a shaking ground's oscillation (±0.25 m/s at 2 Hz) does not count.
+  hold_speed_W_ += (est.v_W.head<2>() - hold_speed_W_) * (dt / (0.2 + dt));
+  rcmd->hold_position = cfg_.hold_radius_m > 0.0 && at_rest_cmd && hold_speed_W_.norm() < cfg_.hold_max_speed_mps;
+  rcmd->p_hold_W = p_hold_W_;
+}
+
+// A foot trajectory point (world frame) as the leg controller's swing reference, relative to the moving body.
+LegReference LocomotionController::swing_reference(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W,
+                                                   const Eigen::Vector3d& a_W) const {
+  const StateEstimate& est = estimator_.estimate();
+  const Eigen::Matrix3d Rt = est.R_WB.transpose();
+  LegReference ref;
+  ref.mode = LegMode::kSwing;
+  ref.p_ref_B = Rt * (p_W - est.p_W);
+  ref.v_ref_B = Rt * (v_W - est.v_W) - est.omega_B.cross(ref.p_ref_B);
+  ref.a_ref_B = Rt * a_W;
+  return ref;
+}
+
 void LocomotionController::balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out) {
   const StateEstimate& est = estimator_.estimate();
   const rpc::StateVec x = state_vector();
@@ -197,22 +231,7 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   rcmd.v_des_B = Eigen::Vector3d(tel_.v_cmd_B.x(), tel_.v_cmd_B.y(), 0.0);
   rcmd.yaw_rate_des = tel_.yaw_rate_cmd;
   rcmd.height_des = height_des_;
-  // Position hold (standing, a recovery, trotting in place): the anchor is where the robot was when the
-  // command last went to zero, dragged along when the body is more than hold_radius from it (a push moves
-  // the robot for good; a shaking ground does not walk it away).
-  const bool at_rest_cmd = tel_.v_cmd_B.squaredNorm() == 0.0 && tel_.yaw_rate_cmd == 0.0;
-  if (!at_rest_cmd || !hold_set_) {
-    p_hold_W_ = est.p_W.head<2>();
-    hold_set_ = at_rest_cmd;
-  }
-  if (cfg_.hold_leak_s > 0.0) p_hold_W_ += (est.p_W.head<2>() - p_hold_W_) * std::min(1.0, dt / cfg_.hold_leak_s);
-  const Eigen::Vector2d off = est.p_W.head<2>() - p_hold_W_;
-  if (off.norm() > cfg_.hold_radius_m && off.norm() > 0.0) p_hold_W_ = est.p_W.head<2>() - off * (cfg_.hold_radius_m / off.norm());
-  // Not while the body moves fast (a push): the catching steps go where the CoM is going, not back.  The
-  // speed is low-passed (0.2 s) so that a shaking ground's oscillation (±0.25 m/s at 2 Hz) does not count.
-  hold_speed_W_ += (est.v_W.head<2>() - hold_speed_W_) * (dt / (0.2 + dt));
-  rcmd.hold_position = cfg_.hold_radius_m > 0.0 && at_rest_cmd && hold_speed_W_.norm() < cfg_.hold_max_speed_mps;
-  rcmd.p_hold_W = p_hold_W_;
+  update_position_hold(est, dt, &rcmd);
 
   // stance: the legs that carry force now, the schedule's stance legs less those in late contact (thesis
   // Fig. 2-9: a scheduled contact that has not happened yet; the controller does not rely on that leg).  A
@@ -222,16 +241,13 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   int n_stance = 0;
   for (int i = 0; i < kLegs; ++i) {
     const bool sched = gait_.in_stance(i);
-    if (sched && !tel_.scheduled_stance[i]) {
-      touched_down_[i] = false;
-      contact_time_s_[i] = 0.0;
-    }
+    if (sched && !tel_.scheduled_stance[i]) contact_time_s_[i] = 0.0;
+    if (sched && est.contact[i].contact) contact_time_s_[i] += dt;
     // Touched down: estimated contact for 10 ms in this stance (at the start of a stance the schedule's prior
     // alone can lift the fused probability over its threshold for a few ticks).
-    if (sched && est.contact[i].contact) contact_time_s_[i] += dt;
-    if (sched && contact_time_s_[i] >= 0.01) touched_down_[i] = true;
+    const bool touched_down = contact_time_s_[i] >= 0.01;
     tel_.scheduled_stance[i] = sched ? 1 : 0;
-    late[i] = sched && !touched_down_[i] && est.events[i].event == GaitEvent::kLateContact ? 1 : 0;
+    late[i] = sched && !touched_down && est.events[i].event == GaitEvent::kLateContact ? 1 : 0;
     stance[i] = tel_.scheduled_stance[i] && !late[i] ? 1 : 0;
     n_stance += stance[i];
   }
@@ -329,13 +345,8 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
       seeking_[i] = true;
       const double depth = std::min(cfg_.seek_depth_m, cfg_.seek_speed_mps * est.events[i].time_in_event_s);
       const bool reaching = depth < cfg_.seek_depth_m;
-      const Eigen::Vector3d p_W = seek_from_W_[i] - Eigen::Vector3d(0, 0, depth);
       const Eigen::Vector3d v_W(0, 0, reaching ? -cfg_.seek_speed_mps : 0.0);
-      const Eigen::Vector3d p_B = R.transpose() * (p_W - est.p_W);
-      ref.mode = LegMode::kSwing;
-      ref.p_ref_B = p_B;
-      ref.v_ref_B = R.transpose() * (v_W - est.v_W) - est.omega_B.cross(p_B);
-      ref.a_ref_B = Eigen::Vector3d::Zero();
+      ref = swing_reference(seek_from_W_[i] - Eigen::Vector3d(0, 0, depth), v_W, Eigen::Vector3d::Zero());
       was_stance_[i] = true;
     } else {
       // Swing: Bezier from the lift-off point to the chosen footstep (world frame), expressed relative to the
@@ -348,11 +359,7 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
         swing_[i].set_target(target_W);
       }
       const SwingSample sw = swing_[i].at(ls.subphase);
-      const Eigen::Vector3d p_B = R.transpose() * (sw.p - est.p_W);
-      ref.mode = LegMode::kSwing;
-      ref.p_ref_B = p_B;
-      ref.v_ref_B = R.transpose() * (sw.v - est.v_W) - est.omega_B.cross(p_B);
-      ref.a_ref_B = R.transpose() * sw.a;
+      ref = swing_reference(sw.p, sw.v, sw.a);
     }
     cheetah::LegCommand lc;
     legs_.update_leg(i, ref, q, qd, R, &lc);  // a fault yields its passive command; finalize() checks again

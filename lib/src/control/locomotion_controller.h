@@ -101,6 +101,8 @@ class LocomotionController {
   void damping(JointCommands* out) const;
   void stand_up(const SensorInput& in, JointCommands* out);
   void balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out);
+  void update_position_hold(const StateEstimate& est, double dt, rpc::RpcCommand* rcmd);
+  LegReference swing_reference(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, const Eigen::Vector3d& a_W) const;
   void ramp_command(const OperatorInput& cmd, double dt);
   void finalize(const SensorInput& in, JointCommands* out);
   rpc::StateVec state_vector() const;
@@ -125,8 +127,8 @@ class LocomotionController {
   std::array<double, 12> q_mode_start_{}, q_stand_{};
   std::array<double, 4> t_leg_valid_{};
   std::array<bool, 4> was_stance_{{true, true, true, true}};
-  std::array<bool, 4> touched_down_{{true, true, true, true}};  // the foot found the ground in this stance
-  std::array<double, 4> contact_time_s_{};                      // estimated contact so far in this stance [s]
+  // Estimated contact so far in the current stance [s]; 10 ms of it is a touchdown (none yet: no stance).
+  std::array<double, 4> contact_time_s_{{1.0, 1.0, 1.0, 1.0}};
   bool hold_set_ = false;                          // p_hold_W_ is the anchor of the current rest command
   Eigen::Vector2d p_hold_W_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d hold_speed_W_ = Eigen::Vector2d::Zero();  // low-passed CoM velocity for the hold's gate

@@ -214,25 +214,21 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
     }
   }
 
-  s.parent.resize(nn);
-  s.lnz.resize(nn);
+  // The elimination tree: the cached one for this pattern and order, else computed (into the cache when the
+  // order is the cached one).
   s.flag.resize(nn);
   OrderCache& c = s.cache;
   const bool same_order = cache_matches(c, N, NZ, h) && std::equal(perm, perm + N, c.perm.begin());
-  const bool cached_tree = same_order && c.nnz_l >= 0;
-  long long nnz_l = 0;
-  if (cached_tree) {
-    s.parent = c.parent;
-    s.lnz = c.lnz;
-    nnz_l = c.nnz_l;
-  } else {
-    ldl::symbolic(N, s.Ap.data(), s.Ai.data(), s.parent.data(), s.lnz.data(), s.flag.data());
-    for (size_t k = 0; k < nn; ++k) nnz_l += s.lnz[k];
-    if (same_order) {
-      c.parent = s.parent;
-      c.lnz = s.lnz;
-      c.nnz_l = nnz_l;
-    }
+  std::vector<int>& tree = same_order ? c.parent : s.parent;
+  std::vector<int>& counts = same_order ? c.lnz : s.lnz;
+  long long nnz_l = same_order ? c.nnz_l : -1;
+  if (nnz_l < 0) {
+    tree.resize(nn);
+    counts.resize(nn);
+    ldl::symbolic(N, s.Ap.data(), s.Ai.data(), tree.data(), counts.data(), s.flag.data());
+    nnz_l = 0;
+    for (size_t k = 0; k < nn; ++k) nnz_l += counts[k];
+    if (same_order) c.nnz_l = nnz_l;
   }
   const long long need_a = static_cast<long long>(NZ) + nnz_l + N;
   const long long need_iw = kHeader + 2LL * N + 1 + nnz_l;
@@ -258,11 +254,11 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   double* D = Lx + nnz_l;
   std::copy(perm, perm + N, iw_perm);
   Lp[0] = 0;
-  for (int k = 0; k < N; ++k) Lp[k + 1] = Lp[k] + s.lnz[static_cast<size_t>(k)];
+  for (int k = 0; k < N; ++k) Lp[k + 1] = Lp[k] + counts[static_cast<size_t>(k)];
   s.y.assign(nn, 0.0);
   s.pattern.resize(nn);
   const int neg = ldl::numeric(N, s.Ap.data(), s.Ai.data(), s.Ax.data(), s.diag.data(), s.scale.data(),
-                               kZeroPivot, Lp, s.parent.data(), Li, Lx, D, s.y.data(), s.pattern.data(),
+                               kZeroPivot, Lp, tree.data(), Li, Lx, D, s.y.data(), s.pattern.data(),
                                s.flag.data(), s.fill.data());
   info[8] = static_cast<int>(nnz_l);  // real words used for the factors, as MA27's INFO(9)
   info[9] = static_cast<int>(need_iw);
