@@ -9,11 +9,11 @@
 namespace cheetah::ctrl_app {
 
 ControlCore::ControlCore(const RobotModel& model, const control::ControllerConfig& config,
-                         const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
+                         const rpc::RpcConfig& rpc_config,
                          std::unique_ptr<control::RpcScheduler> scheduler, const CoreOptions& options)
     : model_(model),
       opt_(options),
-      ctrl_(model, config, rpc_config, heuristics, std::move(scheduler)),
+      ctrl_(model, config, rpc_config, std::move(scheduler)),
       link_(options.heartbeat_timeout_s) {}
 
 void ControlCore::set_event(double t, const std::string& what) {

@@ -47,7 +47,7 @@ enum SafetyHold : uint32_t { kHoldNone = 0, kHoldLegSilent = 1, kHoldImuSilent =
 class ControlCore {
  public:
   ControlCore(const RobotModel& model, const control::ControllerConfig& config, const rpc::RpcConfig& rpc_config,
-              const HeuristicParams& heuristics, std::unique_ptr<control::RpcScheduler> scheduler,
+              std::unique_ptr<control::RpcScheduler> scheduler,
               const CoreOptions& options);
 
   void on_operator(const operator_command_t& m, double wall_s, double t) { link_.on_message(m, wall_s, t); }

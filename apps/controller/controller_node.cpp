@@ -242,7 +242,7 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
     sched = std::make_unique<control::ThreadedRpcScheduler>(control::make_rpc_solver(I.model, rcfg, hp, true));
   }
   I.scheduler = sched.get();
-  I.core = std::make_unique<ControlCore>(I.model, ccfg, rcfg, hp, std::move(sched), opt.core);
+  I.core = std::make_unique<ControlCore>(I.model, ccfg, rcfg, std::move(sched), opt.core);
 
   I.lcm = std::make_unique<lcm::LCM>(opt.lcm_url);
   if (!I.lcm->good()) throw std::runtime_error("--lcm-url " + opt.lcm_url + ": LCM could not be opened");

@@ -94,7 +94,7 @@ void StatusAccumulator::build(const control::ControllerTelemetry& tel, const Sta
                               controller_status_t* out) {
   out->utime = in.utime;
   out->mode = static_cast<int8_t>(tel.mode);
-  out->gait = tel.gait ? tel.gait->name : std::string("stand");
+  out->gait = gait_name(tel.gait);
   out->loop_period_us_mean = finite_or(in.loop.period_us_mean, 0.0);
   out->loop_jitter_us_max = finite_or(in.loop.jitter_us_max, 0.0);
   out->deadline_misses = in.loop.deadline_misses_total;

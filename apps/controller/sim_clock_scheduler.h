@@ -28,6 +28,7 @@ class SimClockRpcScheduler final : public control::RpcScheduler {
   void request(const rpc::RpcRequest& r) override;
   const rpc::RpcPlan* poll(double t, bool* is_new) override;
   control::RpcSchedulerStats stats() const override;
+  const rpc::RpcBuilderContext& context() const override { return thread_->context(); }
   rpc::RpcThreadStats thread_stats() const { return thread_->stats(); }
 
  private:

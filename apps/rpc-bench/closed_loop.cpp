@@ -73,7 +73,7 @@ bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, Sequ
   RpcSolverThread thread(ctx, make_ipopt_backend(L, ctx.config), opt);
 
   RpcRequest r;
-  r.gait = gait;
+  r.gait = *gait;
   r.num_legs = L;
   r.x_hat[2] = 0.29;
   r.command.v_des_B = Eigen::Vector3d(sc.vx_B, sc.vy_B, 0.0);

@@ -120,14 +120,12 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     lat.fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
     lat.rate_hz = o.rpc_rate_hz;
     lat.max_latency_s = rcfg.max_solve_time_s;
-    control::ControllerConfig ccfg_run = ccfg;
-    ccfg_run.rpc_body_scale = o.model_scale;
     auto sched_owned = std::make_unique<control::SimulatedLatencyRpcScheduler>(
         control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale, /*simulated_time=*/true,
                                  lat.fixed_latency_s),
         lat);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
-    control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched_owned));
+    control::LocomotionController ctrl(robot, ccfg, rcfg, std::move(sched_owned));
 
     const GaitDef* gait = find_gait(o.gait);
     if (!gait) throw std::runtime_error("--gait: unknown gait '" + o.gait + "'");

@@ -100,12 +100,12 @@ TEST(OperatorLink, HeartbeatLossStopsAndStands) {
   control::OperatorInput in = link.input(1.49, 1.49);
   EXPECT_EQ(in.mode, Mode::kLocomotion);
   EXPECT_DOUBLE_EQ(in.v_des_B.x(), 0.8);
-  EXPECT_EQ(in.gait->name, "trot");
+  EXPECT_EQ(in.gait->id, GaitId::kTrot);
   in = link.input(1.51, 1.51);
   EXPECT_TRUE(link.loss_just_detected());
   EXPECT_EQ(in.mode, Mode::kStand);
   EXPECT_DOUBLE_EQ(in.v_des_B.norm(), 0.0);
-  EXPECT_EQ(in.gait->name, "stand");
+  EXPECT_EQ(in.gait->id, GaitId::kStand);
   link.input(1.6, 1.6);
   EXPECT_FALSE(link.loss_just_detected());  // once
   EXPECT_EQ(link.stats().heartbeat_losses, 1u);
@@ -154,7 +154,7 @@ TEST(StatusAccumulator, RatesAndFractionsOverControllerTime) {
   StatusAccumulator acc;
   control::ControllerTelemetry tel;
   tel.mode = Mode::kLocomotion;
-  tel.gait = find_gait("trot");
+  tel.gait = GaitId::kTrot;
   for (int k = 0; k < 1000; ++k) {
     tel.fallback = k < 250;
     acc.add_tick(5.0 + k * 0.001, tel);
@@ -216,7 +216,7 @@ struct Rig {
     auto sched = std::make_unique<SimClockRpcScheduler>(
         control::make_rpc_solver(model, rcfg, hp, true, 1.0, /*simulated_time=*/true), rcfg.max_solve_time_s, 0.02);
     scheduler = sched.get();
-    core = std::make_unique<ControlCore>(model, ccfg, rcfg, hp, std::move(sched), CoreOptions{});
+    core = std::make_unique<ControlCore>(model, ccfg, rcfg, std::move(sched), CoreOptions{});
     sim = std::make_unique<sim::Simulator>(model, sim::load_scenario("config/scenarios/flat.yaml"), 1);
   }
   ~Rig() {

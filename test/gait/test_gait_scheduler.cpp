@@ -20,15 +20,15 @@ TEST(GaitScheduler, EveryTableGaitMatchesItsScheduleOverACycle) {
   ASSERT_EQ(standard_gaits().size(), 9u);
   for (const GaitDef& g : standard_gaits()) {
     GaitScheduler s(4);
-    ASSERT_TRUE(s.set_gait(g.name)) << g.name;
+    ASSERT_TRUE(s.set_gait(g.name())) << g.name();
     if (g.is_static()) {
       for (int k = 0; k < 2000; ++k) {
         s.update(kDt);
-        for (int i = 0; i < 4; ++i) ASSERT_TRUE(s.in_stance(i)) << g.name;
+        for (int i = 0; i < 4; ++i) ASSERT_TRUE(s.in_stance(i)) << g.name();
       }
       continue;
     }
-    EXPECT_DOUBLE_EQ(s.period_s(), g.period_s) << g.name;
+    EXPECT_DOUBLE_EQ(s.period_s(), g.period_s) << g.name();
     const int n = static_cast<int>(std::lround(g.period_s / kDt));
     std::vector<int> stance_count(4, 0), mismatches(4, 0);
     for (int k = 0; k < n; ++k) {
@@ -41,13 +41,13 @@ TEST(GaitScheduler, EveryTableGaitMatchesItsScheduleOverACycle) {
         const double to_edge = std::min({std::fabs(phi - g.switching_phase), phi, 1.0 - phi});
         if (got != expected && to_edge > 1.5 * kDt / g.period_s) ++mismatches[i];
         stance_count[i] += got;
-        EXPECT_NEAR(wrapped_diff(s.leg(i).phase, phi), 0.0, 1e-9) << g.name << " leg " << i;
+        EXPECT_NEAR(wrapped_diff(s.leg(i).phase, phi), 0.0, 1e-9) << g.name() << " leg " << i;
       }
       s.update(kDt);
     }
     for (int i = 0; i < 4; ++i) {
-      EXPECT_EQ(mismatches[i], 0) << g.name << " leg " << i;
-      EXPECT_NEAR(stance_count[i] / static_cast<double>(n), g.switching_phase, 2.0 / n) << g.name;
+      EXPECT_EQ(mismatches[i], 0) << g.name() << " leg " << i;
+      EXPECT_NEAR(stance_count[i] / static_cast<double>(n), g.switching_phase, 2.0 / n) << g.name();
     }
   }
 }
@@ -55,10 +55,10 @@ TEST(GaitScheduler, EveryTableGaitMatchesItsScheduleOverACycle) {
 TEST(GaitScheduler, TableOrderAndNames) {
   const char* names[] = {"stand", "amble", "walking_trot", "trot", "running_trot",
                          "pace", "bound", "rotary_gallop", "pronk"};
-  for (int k = 0; k < 9; ++k) EXPECT_EQ(standard_gaits()[k].name, names[k]);
+  for (int k = 0; k < 9; ++k) EXPECT_STREQ(standard_gaits()[k].name(), names[k]);
   GaitScheduler s(4);
   EXPECT_FALSE(s.set_gait("gallop_of_doom"));
-  EXPECT_EQ(s.gait().name, "stand");
+  EXPECT_STREQ(s.gait().name(), "stand");
 }
 
 TEST(GaitScheduler, SwitchKeepsPhaseContinuousAndConverges) {

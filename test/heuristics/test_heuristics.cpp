@@ -73,10 +73,10 @@ TEST(ImpulseScaling, VerticalImpulseOverACycleIsWeight) {
     for (int j = 0; j < n; ++j) {
       const double phi0 = (j + 0.5) / n;
       int ns = 0;
-      for (double o : gait.offset) ns += std::fmod(phi0 + o, 1.0) < gait.switching_phase;
+      for (int i = 0; i < gait.num_legs; ++i) ns += std::fmod(phi0 + gait.offset[i], 1.0) < gait.switching_phase;
       impulse += ns * h::impulse_scaling_force(m, g, xi, ns).z() * gait.period_s / n;
     }
-    EXPECT_NEAR(impulse, m * g * gait.period_s, 1e-3 * m * g * gait.period_s) << gait.name;
+    EXPECT_NEAR(impulse, m * g * gait.period_s, 1e-3 * m * g * gait.period_s) << gait.name();
   }
 }
 

@@ -127,11 +127,11 @@ RpcInstance instance_for_gait(const std::string& gait, double vx, double yaw_rat
 TEST(RpcNlpDerivatives, EveryGaitMatchesFiniteDifferences) {
   std::mt19937 rng(7);
   for (const GaitDef& g : standard_gaits()) {
-    RpcInstance inst = instance_for_gait(g.name, 0.8, 0.5);
+    RpcInstance inst = instance_for_gait(g.name(), 0.8, 0.5);
     RpcNlp nlp(4, 16);
     std::string err;
     ASSERT_TRUE(nlp.configure(inst.problem, &err)) << err;
-    check_derivatives(nlp, &rng, g.name);
+    check_derivatives(nlp, &rng, g.name());
   }
 }
 

@@ -5,13 +5,14 @@
 #include <cmath>
 
 #include "rpc/delay_compensation.h"
-#include "rpc/gait_switch_policy.h"
+#include "control/gait_switch_policy.h"
 #include "rpc/problem_builder.h"
-#include "rpc/solution_filter.h"
+#include "control/solution_filter.h"
 #include "rpc/warm_start.h"
 
 using namespace cheetah;
 using namespace cheetah::rpc;
+using namespace cheetah::control;
 
 TEST(SolveTimeFilter, FirstOrderAverage) {
   SolveTimeFilter f(0.2, 0.01);
@@ -138,7 +139,7 @@ struct FilterRig {
   uint8_t sched[2] = {1, 0};
   Eigen::Vector3d hf[2] = {{0, 0, 44}, {0, 0, 44}};
   Eigen::Vector3d hs[2] = {{1, 1, 0}, {2, 2, 0}};
-  LegCommand out[2];
+  LegTarget out[2];
   FilterInput in(double t) {
     FilterInput f;
     f.t = t;
@@ -157,8 +158,8 @@ TEST(SolutionFilter, UsesThePlanWhenModesAgree) {
   FilterRig rig;
   const RpcPlan plan = small_plan(1, 0.0, 60.0);
   filt.update(&plan, rig.in(0.05), rig.out);
-  EXPECT_EQ(rig.out[0].source, LegCommandSource::kRpc);
-  EXPECT_EQ(rig.out[1].source, LegCommandSource::kRpc);
+  EXPECT_EQ(rig.out[0].source, PlanSource::kRpc);
+  EXPECT_EQ(rig.out[1].source, PlanSource::kRpc);
   EXPECT_NEAR(rig.out[0].f_W.z(), 60.0, 1e-12);
   EXPECT_EQ(rig.out[1].f_W.norm(), 0.0);
   // Swing leg 1: the plan's touchdown point is the CoM at knot 1 plus r in segment 1.
@@ -171,21 +172,21 @@ TEST(SolutionFilter, FallsBackPerLegOnModeMismatchUntilASynchronizedPlan) {
   const RpcPlan plan = small_plan(1, 0.0, 60.0);
   rig.sched[1] = 1;  // the schedule already has leg 1 down; the plan says swing for "now"
   filt.update(&plan, rig.in(0.05), rig.out);
-  EXPECT_EQ(rig.out[0].source, LegCommandSource::kRpc);
-  EXPECT_EQ(rig.out[1].source, LegCommandSource::kHeuristic);
+  EXPECT_EQ(rig.out[0].source, PlanSource::kRpc);
+  EXPECT_EQ(rig.out[1].source, PlanSource::kHeuristic);
   EXPECT_NEAR(rig.out[1].f_W.z(), 44.0, 1e-12);
   EXPECT_EQ(filt.mismatch_count(), 1u);
   // Later in the same plan the modes agree again (segment 1 has leg 1 in stance), but the leg stays on the
   // heuristics until a newer plan arrives.
   filt.update(&plan, rig.in(0.15), rig.out);
-  EXPECT_EQ(rig.out[1].source, LegCommandSource::kHeuristic);
+  EXPECT_EQ(rig.out[1].source, PlanSource::kHeuristic);
   // A new plan that agrees for leg 1 now brings it back to the RPC.
   RpcPlan p2 = small_plan(2, 0.1, 70.0);
   p2.contact[0] = {0, 1};
   p2.f_W[0][1] = Eigen::Vector3d(0, 0, 70.0);
   rig.sched[0] = 0;
   filt.update(&p2, rig.in(0.15), rig.out);
-  EXPECT_EQ(rig.out[1].source, LegCommandSource::kRpc);
+  EXPECT_EQ(rig.out[1].source, PlanSource::kRpc);
   EXPECT_NEAR(rig.out[1].f_W.z(), 70.0, 1e-12);
 }
 
@@ -193,13 +194,13 @@ TEST(SolutionFilter, HeuristicsWithoutAPlanOrAfterItsHorizon) {
   SolutionFilter filt(0.0, 0.0);
   FilterRig rig;
   filt.update(nullptr, rig.in(0.0), rig.out);
-  EXPECT_EQ(rig.out[0].source, LegCommandSource::kHeuristic);
+  EXPECT_EQ(rig.out[0].source, PlanSource::kHeuristic);
   EXPECT_NEAR(rig.out[0].f_W.z(), 44.0, 1e-12);
   EXPECT_EQ(rig.out[1].f_W.norm(), 0.0);  // scheduled swing: no force even from the heuristics
   EXPECT_LT((rig.out[1].footstep_W - rig.hs[1]).norm(), 1e-12);
   const RpcPlan plan = small_plan(1, 0.0, 60.0);
   filt.update(&plan, rig.in(0.5), rig.out);  // the plan ended at 0.2 s
-  EXPECT_EQ(rig.out[0].source, LegCommandSource::kHeuristic);
+  EXPECT_EQ(rig.out[0].source, PlanSource::kHeuristic);
 }
 
 TEST(SolutionFilter, SmoothsForcesAndFootstepsAcrossSolutions) {
@@ -235,7 +236,7 @@ TEST(SolutionFilter, SwingLegForceDropsAtOnce) {
   rig.sched[0] = 0;
   filt.update(&p1, rig.in(0.11), rig.out);  // leg 0 lifts off at 0.1 s in both plan and schedule
   EXPECT_EQ(rig.out[0].f_W.norm(), 0.0);
-  EXPECT_EQ(rig.out[0].source, LegCommandSource::kRpc);
+  EXPECT_EQ(rig.out[0].source, PlanSource::kRpc);
 }
 
 namespace {
@@ -257,18 +258,18 @@ TEST(GaitSwitchPolicy, PushedStandingRobotTrotsThenStandsAgain) {
   StateVec x = StateVec::Zero();
   EXPECT_EQ(pol.update(stand, x, 0.0), stand);
   x[7] = 1.5;  // the push
-  EXPECT_EQ(pol.update(stand, x, 0.1)->name, "trot");
+  EXPECT_EQ(pol.update(stand, x, 0.1)->id, GaitId::kTrot);
   EXPECT_TRUE(pol.recovering());
   x[7] = 0.2;  // slowing, but above the settle speed: keep trotting (hysteresis)
-  EXPECT_EQ(pol.update(stand, x, 0.5)->name, "trot");
+  EXPECT_EQ(pol.update(stand, x, 0.5)->id, GaitId::kTrot);
   x[7] = 0.05;
-  EXPECT_EQ(pol.update(stand, x, 0.6)->name, "trot");   // calm since 0.6 s ...
-  EXPECT_EQ(pol.update(stand, x, 1.0)->name, "trot");
+  EXPECT_EQ(pol.update(stand, x, 0.6)->id, GaitId::kTrot);   // calm since 0.6 s ...
+  EXPECT_EQ(pol.update(stand, x, 1.0)->id, GaitId::kTrot);
   x[4] = 0.1;                                             // ... a pitch excursion restarts the settle clock
-  EXPECT_EQ(pol.update(stand, x, 1.05)->name, "trot");
+  EXPECT_EQ(pol.update(stand, x, 1.05)->id, GaitId::kTrot);
   x[4] = 0.0;
-  EXPECT_EQ(pol.update(stand, x, 1.1)->name, "trot");
-  EXPECT_EQ(pol.update(stand, x, 1.5)->name, "trot");
+  EXPECT_EQ(pol.update(stand, x, 1.1)->id, GaitId::kTrot);
+  EXPECT_EQ(pol.update(stand, x, 1.5)->id, GaitId::kTrot);
   EXPECT_EQ(pol.update(stand, x, 1.61), stand);            // 0.51 s calm
   EXPECT_FALSE(pol.recovering());
   EXPECT_EQ(pol.num_triggers(), 1);
@@ -278,11 +279,11 @@ TEST(GaitSwitchPolicy, TiltTriggersAndOperatorGaitsPassThrough) {
   GaitSwitchPolicy pol(switch_config());
   StateVec x = StateVec::Zero();
   x[3] = -0.3;
-  EXPECT_EQ(pol.update(find_gait("stand"), x, 0.0)->name, "trot");
-  EXPECT_EQ(pol.update(find_gait("bound"), x, 0.01)->name, "bound");
+  EXPECT_EQ(pol.update(find_gait("stand"), x, 0.0)->id, GaitId::kTrot);
+  EXPECT_EQ(pol.update(find_gait("bound"), x, 0.01)->id, GaitId::kBound);
   EXPECT_FALSE(pol.recovering());
   x[3] = NAN;  // never trigger on garbage
-  EXPECT_EQ(pol.update(find_gait("stand"), x, 0.02)->name, "stand");
+  EXPECT_EQ(pol.update(find_gait("stand"), x, 0.02)->id, GaitId::kStand);
   RpcConfig bad = switch_config();
   bad.recovery_gait = "stand";
   EXPECT_THROW(GaitSwitchPolicy{bad}, std::invalid_argument);
@@ -302,7 +303,7 @@ TEST(GaitSwitchPolicy, RecoveryGaitRunsAtTheConfiguredPeriod) {
   c.recovery_period_s = 0.3;
   GaitSwitchPolicy pol(c);
   const GaitDef* g = pol.update(find_gait("stand"), x, 0.0);
-  EXPECT_EQ(g->name, "trot");
+  EXPECT_EQ(g->id, GaitId::kTrot);
   EXPECT_DOUBLE_EQ(g->period_s, 0.3);
   EXPECT_DOUBLE_EQ(g->switching_phase, trot->switching_phase);
   EXPECT_EQ(g->offset, trot->offset);

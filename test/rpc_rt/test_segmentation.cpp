@@ -14,24 +14,24 @@ namespace {
 // one contact mode throughout (sampled at interior points), modes change only at segment ends, long modes
 // are split evenly near the nominal step, and flight segments have every foot in swing.
 void check_against_schedule(const GaitDef& gait, double phi0, const Segmentation& s, double dt_nom) {
-  const int F = static_cast<int>(gait.offset.size());
+  const int F = gait.num_legs;
   double t = 0.0;
   for (int k = 0; k < s.num_segments(); ++k) {
-    ASSERT_GT(s.dt[k], 1e-6) << gait.name << " k=" << k;
+    ASSERT_GT(s.dt[k], 1e-6) << gait.name() << " k=" << k;
     EXPECT_NEAR(s.t_start[k], t, 1e-12);
     for (double frac : {0.01, 0.5, 0.99}) {
       const double tau = t + frac * s.dt[k];
       for (int i = 0; i < F; ++i) {
         const double ph = std::fmod(phi0 + gait.offset[i] + tau / gait.period_s, 1.0);
         const bool stance = gait.is_static() || ph < gait.switching_phase;
-        EXPECT_EQ(stance, s.contact[k][i] != 0) << gait.name << " k=" << k << " leg " << i << " frac " << frac;
+        EXPECT_EQ(stance, s.contact[k][i] != 0) << gait.name() << " k=" << k << " leg " << i << " frac " << frac;
       }
     }
     int n_swing = 0;
     for (int i = 0; i < F; ++i) n_swing += !s.contact[k][i];
-    EXPECT_EQ(s.flight[k] != 0, n_swing == F) << gait.name << " k=" << k;
+    EXPECT_EQ(s.flight[k] != 0, n_swing == F) << gait.name() << " k=" << k;
     if (!s.flight[k]) {
-      EXPECT_LE(s.dt[k], 1.5 * dt_nom + 1e-12) << gait.name << " k=" << k;
+      EXPECT_LE(s.dt[k], 1.5 * dt_nom + 1e-12) << gait.name() << " k=" << k;
     }
     t += s.dt[k];
   }
@@ -99,8 +99,9 @@ TEST(Segmentation, EveryGaitOfTable61AtManyPhases) {
       check_against_schedule(g, phi0, s, 0.05);
       for (auto f : s.flight) any_flight = any_flight || f;
     }
-    const bool has_flight = g.name == "pronk" || g.name == "running_trot" || g.name == "bound" || g.name == "rotary_gallop";
-    EXPECT_EQ(any_flight, has_flight) << g.name;
+    const std::string n = g.name();
+    const bool has_flight = n == "pronk" || n == "running_trot" || n == "bound" || n == "rotary_gallop";
+    EXPECT_EQ(any_flight, has_flight) << n;
   }
 }
 

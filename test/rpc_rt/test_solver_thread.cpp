@@ -6,11 +6,12 @@
 #include <mutex>
 #include <thread>
 
-#include "rpc/solution_filter.h"
+#include "control/solution_filter.h"
 #include "rpc/solver_thread.h"
 
 using namespace cheetah;
 using namespace cheetah::rpc;
+using namespace cheetah::control;
 
 namespace {
 
@@ -67,14 +68,14 @@ RpcBuilderContext context() {
 RpcRequest request_at(const RpcBuilderContext& ctx, double t, const std::string& gait = "trot") {
   RpcRequest r;
   r.t = t;
-  r.gait = find_gait(gait);
+  r.gait = *find_gait(gait);
   r.num_legs = 4;
   r.x_hat[2] = 0.29;
-  const auto ph = leg_phases(*r.gait, 0.1);
+  const auto ph = leg_phases(r.gait, 0.1);
   for (int i = 0; i < 4; ++i) {
     r.leg_phase[i] = ph[i];
     r.p_foot_W[i] = Eigen::Vector3d(ctx.physics.hip_B[i].x(), ctx.physics.hip_B[i].y(), 0.0);
-    r.foot_in_contact[i] = scheduled_stance(*r.gait, ph[i]);
+    r.foot_in_contact[i] = scheduled_stance(r.gait, ph[i]);
     r.f_applied_W[i] = r.foot_in_contact[i] ? Eigen::Vector3d(0, 0, 9.0 * 9.81 / 2) : Eigen::Vector3d::Zero();
   }
   return r;
@@ -190,7 +191,7 @@ TEST(SolverThread, PredictsStateAndPhasesForwardByTheFilteredSolveTime) {
   EXPECT_LT((prob.x0 - x0).norm(), 1e-12);
   EXPECT_NEAR(prob.x0[0], 0.02, 1e-3);
   // Phases 0.1 + 0.02 / 0.5 = 0.14 into the trot: the first mode lasts (0.5 - 0.14) * 0.5 = 0.18 s.
-  const Segmentation seg = segment_horizon(*r.gait, leg_phases(*r.gait, 0.14), rig.ctx.config.dt_nominal_s,
+  const Segmentation seg = segment_horizon(r.gait, leg_phases(r.gait, 0.14), rig.ctx.config.dt_nominal_s,
                                            rig.ctx.config.num_segments);
   ASSERT_EQ(prob.dt.size(), seg.dt.size());
   for (size_t k = 0; k < seg.dt.size(); ++k) EXPECT_NEAR(prob.dt[k], seg.dt[k], 1e-12);
@@ -252,12 +253,18 @@ TEST(SolverThread, InvalidRequestsAreRefused) {
   r.x_hat[3] = NAN;
   EXPECT_EQ(rig.thread->request(r), RequestResult::kInvalid);
   r = request_at(rig.ctx, 1.0);
-  r.gait = nullptr;
+  r.gait = GaitDef{};  // no gait: no legs
+  EXPECT_EQ(rig.thread->request(r), RequestResult::kInvalid);
+  r = request_at(rig.ctx, 1.0);
+  r.gait.offset[1] = NAN;
+  EXPECT_EQ(rig.thread->request(r), RequestResult::kInvalid);
+  r = request_at(rig.ctx, 1.0);
+  r.gait.switching_phase = 0.0;
   EXPECT_EQ(rig.thread->request(r), RequestResult::kInvalid);
   r = request_at(rig.ctx, 1.0);
   r.num_legs = 3;
   EXPECT_EQ(rig.thread->request(r), RequestResult::kInvalid);
-  EXPECT_EQ(rig.thread->stats().requests_invalid, 3u);
+  EXPECT_EQ(rig.thread->stats().requests_invalid, 5u);
 }
 
 TEST(SolverThread, WarmStartComesFromThePreviousSolution) {
@@ -336,7 +343,7 @@ TEST(SolverThread, ControlLoopAndWorkerTogether) {
         hs[i] = Eigen::Vector3d::Zero();
       }
       FilterInput in{t, 4, sched, hf, hs};
-      LegCommand out[4];
+      LegTarget out[4];
       filter.update(p, in, out);
       for (auto& c : out) EXPECT_TRUE(c.f_W.allFinite());
     }

@@ -55,7 +55,7 @@ CHEETAH_API const char* cheetah_gait_last_error(const cheetah_gait* gait);
 
 /* Selects a table gait by name (CHEETAH_ERR_INVALID_ARGUMENT if unknown; the gait in force is kept). */
 CHEETAH_API cheetah_status cheetah_gait_set(cheetah_gait* gait, const char* name);
-/* Selects any gait definition with num_legs offsets (name may be NULL: "custom"). */
+/* Selects any gait definition with num_legs offsets; it is reported as "custom" (def->name is not kept). */
 CHEETAH_API cheetah_status cheetah_gait_set_custom(cheetah_gait* gait, const cheetah_gait_def* def);
 /* Sets the period from now on (ignored in stand), clamped to the bounds when clamp != 0; no phase jump. */
 CHEETAH_API cheetah_status cheetah_gait_set_period(cheetah_gait* gait, double period_s, int clamp);

@@ -1,5 +1,6 @@
 // C API shim of the gait table and scheduler (lib/include/cheetahrpc/gait.h).
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -22,10 +23,10 @@ using cheetah::capi::require_not_null;
 using cheetah::capi::StatusError;
 
 void table_entry(const cheetah::GaitDef& g, cheetah_gait_def* out) {
-  out->name = g.name.c_str();
+  out->name = g.name();
   out->period_s = g.period_s;
   out->switching_phase = g.switching_phase;
-  out->num_legs = static_cast<int>(g.offset.size());
+  out->num_legs = g.num_legs;
   for (int i = 0; i < CHEETAH_NUM_LEGS_MAX; ++i) out->offset[i] = i < out->num_legs ? g.offset[i] : 0.0;
 }
 
@@ -75,7 +76,7 @@ CHEETAH_API cheetah_status cheetah_gait_table_find(const char* name, int* out_in
   if (!name || !out_index) return CHEETAH_ERR_NULL_ARGUMENT;
   const auto& table = cheetah::standard_gaits();
   for (std::size_t i = 0; i < table.size(); ++i)
-    if (table[i].name == name) {
+    if (std::strcmp(table[i].name(), name) == 0) {
       *out_index = static_cast<int>(i);
       return CHEETAH_OK;
     }
@@ -150,10 +151,11 @@ CHEETAH_API cheetah_status cheetah_gait_set_custom(cheetah_gait* gait, const che
     require(!std::isnan(def->period_s) && def->period_s != -std::numeric_limits<double>::infinity(),
             CHEETAH_ERR_NOT_FINITE, "def->period_s must be finite or +INFINITY");
     cheetah::GaitDef g;
-    g.name = def->name ? def->name : "custom";
+    g.id = cheetah::GaitId::kCustom;  // reported as "custom" whatever def->name says
     g.period_s = def->period_s;
     g.switching_phase = def->switching_phase;
-    g.offset.assign(def->offset, def->offset + def->num_legs);
+    g.num_legs = def->num_legs;
+    for (int i = 0; i < def->num_legs; ++i) g.offset[static_cast<std::size_t>(i)] = def->offset[i];
     s.set_gait(g);  // range checks throw std::invalid_argument
   });
 }
@@ -192,7 +194,7 @@ CHEETAH_API cheetah_status cheetah_gait_update(cheetah_gait* gait, double dt) {
 CHEETAH_API cheetah_status cheetah_gait_current(cheetah_gait* gait, const char** out_name, double* out_period_s,
                                                 double* out_overall_phase) {
   return on_handle(gait, [&](cheetah::GaitScheduler& s) {
-    if (out_name) *out_name = s.gait().name.c_str();
+    if (out_name) *out_name = s.gait().name();
     if (out_period_s) *out_period_s = s.period_s();
     if (out_overall_phase) *out_overall_phase = s.overall_phase();
   });

@@ -69,7 +69,7 @@ void to_request(const cheetah_rpc* h, const cheetah_rpc_input* in, rpc::RpcReque
     r->x_hat[6 + j] = in->v_W[j];
     r->x_hat[9 + j] = in->rpy_rate[j];
   }
-  r->gait = &gaits[static_cast<std::size_t>(in->gait)];
+  r->gait = gaits[static_cast<std::size_t>(in->gait)];
   r->num_legs = in->num_legs;
   for (int i = 0; i < in->num_legs; ++i) {
     r->leg_phase[i] = in->leg_phase[i];
@@ -193,7 +193,7 @@ cheetah_status cheetah_rpc_gait_index(const char* name, int* out_index) {
   if (!name || !out_index) return CHEETAH_ERR_NULL_ARGUMENT;
   const auto& g = cheetah::standard_gaits();
   for (std::size_t i = 0; i < g.size(); ++i)
-    if (g[i].name == name) {
+    if (std::strcmp(g[i].name(), name) == 0) {
       *out_index = static_cast<int>(i);
       return CHEETAH_OK;
     }

@@ -41,9 +41,6 @@ struct ControllerConfig {
   // Safety.
   double leg_timeout_s = 0.02;        // a leg without fresh data this long -> damping
   double max_tilt_rad = 1.0;          // beyond: damping (fallen)
-  // The RPC's idea of the body: hip positions scaled by this in x and y (model-inaccuracy experiments,
-  // thesis 6.3.2); 1 = the true robot.  Not read from the file.
-  double rpc_body_scale = 1.0;
   // Files the controller loads at create time (relative to the repository root or absolute).
   std::string rpc_config = "config/rpc/rpc.yaml";
   std::string heuristics = "config/heuristics/mini_cheetah.yaml";

@@ -3,7 +3,27 @@
 #include <algorithm>
 #include <chrono>
 
+#include "rpc/ipopt_backend.h"
+
 namespace cheetah::control {
+
+std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
+                                                      const HeuristicParams& heuristics, bool start_thread,
+                                                      double body_scale, bool simulated_time,
+                                                      double fixed_latency_s) {
+  rpc::RpcBuilderContext ctx = rpc::make_builder_context(model, rpc_config, heuristics);
+  for (auto& hip : ctx.physics.hip_B) hip.head<2>() *= body_scale;
+  rpc::RpcThreadOptions opt = rpc::thread_options_from_config(rpc_config);
+  opt.start_thread = start_thread;
+  opt.thread_cpu_clock = simulated_time;
+  opt.fixed_delay_s = fixed_latency_s;
+  rpc::RpcConfig backend_config = rpc_config;
+  // Simulated time: no time limit inside IPOPT (it would make results depend on the host's load); the
+  // iteration limit bounds the solve and the scheduler drops plans that come too late in simulated time.
+  if (simulated_time) backend_config.max_cpu_time_s = 1e6;
+  auto backend = rpc::make_ipopt_backend(model.num_legs(), backend_config);
+  return std::make_unique<rpc::RpcSolverThread>(std::move(ctx), std::move(backend), opt);
+}
 
 void ThreadedRpcScheduler::request(const rpc::RpcRequest& r) {
   if (thread_->request(r) == rpc::RequestResult::kAccepted) ++requests_;

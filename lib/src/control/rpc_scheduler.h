@@ -32,7 +32,21 @@ class RpcScheduler {
   // The newest plan visible at time t (nullptr before the first); *is_new when it appeared since last poll.
   virtual const rpc::RpcPlan* poll(double t, bool* is_new) = 0;
   virtual RpcSchedulerStats stats() const = 0;
+  // The solver's builder context (physics, heuristics, the RPC's body model): the controller's heuristic
+  // fallback and plan tracking use this one, so the loop and the solver cannot disagree.
+  virtual const rpc::RpcBuilderContext& context() const = 0;
 };
+
+// The solver factory: the RPC solver (IPOPT backend, builder context, thread options) for a robot.
+// body_scale scales the RPC model's hip positions in x, y (model-inaccuracy experiments, thesis 6.3.2; 1 =
+// the true robot).  simulated_time: solve times are measured on the solving thread's CPU clock and IPOPT
+// gets no time limit of its own (the simulated-latency scheduler drops late plans in simulated time).
+// fixed_latency_s >= 0: the delay compensation predicts by exactly that (a forced latency), which makes a
+// simulated run deterministic.  The caller wraps it in a scheduler.
+std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
+                                                      const HeuristicParams& heuristics, bool start_thread,
+                                                      double body_scale = 1.0, bool simulated_time = false,
+                                                      double fixed_latency_s = -1.0);
 
 class ThreadedRpcScheduler final : public RpcScheduler {
  public:
@@ -41,6 +55,7 @@ class ThreadedRpcScheduler final : public RpcScheduler {
   void request(const rpc::RpcRequest& r) override;
   const rpc::RpcPlan* poll(double t, bool* is_new) override;
   RpcSchedulerStats stats() const override;
+  const rpc::RpcBuilderContext& context() const override { return thread_->context(); }
   rpc::RpcSolverThread& thread() { return *thread_; }
 
  private:
@@ -62,6 +77,7 @@ class SimulatedLatencyRpcScheduler final : public RpcScheduler {
   void request(const rpc::RpcRequest& r) override;
   const rpc::RpcPlan* poll(double t, bool* is_new) override;
   RpcSchedulerStats stats() const override { return stats_; }
+  const rpc::RpcBuilderContext& context() const override { return solver_->context(); }
   const rpc::RpcSolverThread& solver() const { return *solver_; }
 
  private:

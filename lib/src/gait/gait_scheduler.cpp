@@ -30,10 +30,11 @@ GaitScheduler::GaitScheduler(int num_legs, const GaitSchedulerParams& params)
     throw std::invalid_argument("GaitScheduler: max_phase_correction must be in [0, 1)");
   if (!(params.phase_correction_gain >= 0.0) || !std::isfinite(params.phase_correction_gain))
     throw std::invalid_argument("GaitScheduler: phase_correction_gain must be finite and >= 0");
-  gait_.name = "stand";
+  gait_.id = GaitId::kStand;
   gait_.period_s = kInf;
   gait_.switching_phase = 1.0;
-  gait_.offset.assign(num_legs, 0.5);
+  gait_.num_legs = num_legs;
+  for (int i = 0; i < num_legs; ++i) gait_.offset[i] = 0.5;
   previous_ = gait_;
   period_s_ = kInf;
   moving_period_s_ = 0.5;
@@ -45,22 +46,22 @@ GaitScheduler::GaitScheduler(int num_legs, const GaitSchedulerParams& params)
 
 bool GaitScheduler::set_gait(const std::string& name) {
   const GaitDef* g = find_gait(name);
-  if (!g || static_cast<int>(g->offset.size()) != num_legs_) return false;
+  if (!g || g->num_legs != num_legs_) return false;
   set_gait(*g);
   return true;
 }
 
 void GaitScheduler::set_gait(const GaitDef& g) {
-  if (static_cast<int>(g.offset.size()) != num_legs_)
-    throw std::invalid_argument("GaitScheduler::set_gait: gait '" + g.name + "' has " +
-                                std::to_string(g.offset.size()) + " offsets, expected " +
+  if (g.num_legs != num_legs_)
+    throw std::invalid_argument(std::string("GaitScheduler::set_gait: gait '") + g.name() + "' has " +
+                                std::to_string(g.num_legs) + " offsets, expected " +
                                 std::to_string(num_legs_));
   if (!(g.switching_phase > 0.0 && g.switching_phase <= 1.0))
-    throw std::invalid_argument("GaitScheduler::set_gait: switching_phase of '" + g.name + "' not in (0, 1]");
+    throw std::invalid_argument(std::string("GaitScheduler::set_gait: switching_phase of '") + g.name() + "' not in (0, 1]");
   if (!g.is_static() && !(g.period_s > 0.0))
-    throw std::invalid_argument("GaitScheduler::set_gait: period of '" + g.name + "' must be > 0");
-  for (double o : g.offset)
-    if (!std::isfinite(o)) throw std::invalid_argument("GaitScheduler::set_gait: non-finite offset");
+    throw std::invalid_argument(std::string("GaitScheduler::set_gait: period of '") + g.name() + "' must be > 0");
+  for (int i = 0; i < g.num_legs; ++i)
+    if (!std::isfinite(g.offset[i])) throw std::invalid_argument("GaitScheduler::set_gait: non-finite offset");
 
   bool all_standing = gait_.is_static();
   for (int i = 0; i < num_legs_ && all_standing; ++i) all_standing = phase_[i] <= sw_[i];

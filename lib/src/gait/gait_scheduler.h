@@ -23,7 +23,7 @@
 
 namespace cheetah {
 
-constexpr int kGaitMaxLegs = 8;
+
 
 struct GaitSchedulerParams {
   double max_phase_correction = 0.5;   // bound on c_i: phase rate stays within [0.5, 1.5] / T_P

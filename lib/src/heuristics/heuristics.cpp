@@ -43,7 +43,8 @@ double gait_impulse_factor(const GaitDef& gait) {
   // midpoint of every elementary interval for "some foot in stance".
   auto wrap = [](double x) { return x - std::floor(x); };
   std::vector<double> ev = {0.0, 1.0};
-  for (double o : gait.offset) {
+  for (int i = 0; i < gait.num_legs; ++i) {
+    const double o = gait.offset[i];
     ev.push_back(wrap(-o));
     ev.push_back(wrap(-o + gait.switching_phase));
   }
@@ -54,7 +55,7 @@ double gait_impulse_factor(const GaitDef& gait) {
     if (b - a <= 0.0) continue;
     const double mid = 0.5 * (a + b);
     bool any = false;
-    for (double o : gait.offset) any = any || wrap(mid + o) < gait.switching_phase;
+    for (int i = 0; i < gait.num_legs; ++i) any = any || wrap(mid + gait.offset[i]) < gait.switching_phase;
     if (any) contact += b - a;
   }
   return contact > 0.0 ? 1.0 / contact : 1.0;

@@ -130,8 +130,8 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
                        Segmentation* seg_out) {
   if (!in.gait) throw std::invalid_argument("rpc problem: no gait given");
   const int F = static_cast<int>(ctx.physics.hip_B.size());
-  if (static_cast<int>(in.gait->offset.size()) != F)
-    throw std::invalid_argument("rpc problem: gait '" + in.gait->name + "' has " + std::to_string(in.gait->offset.size()) +
+  if (in.gait->num_legs != F)
+    throw std::invalid_argument(std::string("rpc problem: gait '") + in.gait->name() + "' has " + std::to_string(in.gait->num_legs) +
                                 " legs, the robot " + std::to_string(F));
   if (static_cast<int>(in.leg_phase.size()) != F) throw std::invalid_argument("rpc problem: leg_phase needs one value per leg");
   if (static_cast<int>(in.p_foot_W.size()) != F) throw std::invalid_argument("rpc problem: p_foot_W needs one value per leg");

@@ -28,7 +28,7 @@ int Segmentation::num_switches() const {
 }
 
 std::vector<double> leg_phases(const GaitDef& gait, double phi0) {
-  std::vector<double> out(gait.offset.size());
+  std::vector<double> out(static_cast<std::size_t>(gait.num_legs));
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = wrap01(phi0 + gait.offset[i]);
   return out;
 }
@@ -46,7 +46,7 @@ Segmentation segment_horizon(const GaitDef& gait, const std::vector<double>& leg
 
 void segment_horizon(const GaitDef& gait, const std::vector<double>& leg_phase, double dt_nominal,
                      int num_segments, Segmentation* out) {
-  const int F = static_cast<int>(gait.offset.size());
+  const int F = gait.num_legs;
   if (static_cast<int>(leg_phase.size()) != F)
     throw std::invalid_argument("segmentation: " + std::to_string(leg_phase.size()) + " leg phases for a gait of " +
                                 std::to_string(F) + " legs");

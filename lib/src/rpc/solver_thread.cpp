@@ -89,7 +89,10 @@ void RpcSolverThread::stop() {
 }
 
 bool RpcSolverThread::valid(const RpcRequest& r, int num_legs) {
-  if (!r.gait || r.num_legs != num_legs || static_cast<int>(r.gait->offset.size()) != num_legs) return false;
+  if (r.num_legs != num_legs || r.gait.num_legs != num_legs) return false;
+  if (!(r.gait.switching_phase > 0.0 && r.gait.switching_phase <= 1.0) || !(r.gait.period_s > 0.0)) return false;
+  for (int i = 0; i < num_legs; ++i)
+    if (!std::isfinite(r.gait.offset[i])) return false;
   if (!std::isfinite(r.t) || !r.x_hat.allFinite() || !r.command.v_des_B.allFinite() ||
       !std::isfinite(r.command.yaw_rate_des) || !std::isfinite(r.command.height_des) || !(r.command.height_des > 0.0) ||
       !std::isfinite(r.ground_z))
@@ -152,11 +155,11 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
     u.p_foot_W = r.p_foot_W.data();
     u.stance = r.foot_in_contact.data();
     x0 = predict_state(r.x_hat, u, ctx_.physics, delay);
-    predict_phases(*r.gait, delay, local_.leg_phase.data(), F);
+    predict_phases(r.gait, delay, local_.leg_phase.data(), F);
   }
   RpcBuildInput in;
   in.x = x0;
-  in.gait = r.gait;
+  in.gait = &local_.gait;
   in.leg_phase.assign(local_.leg_phase.begin(), local_.leg_phase.begin() + F);
   in.p_foot_W.assign(r.p_foot_W.begin(), r.p_foot_W.begin() + F);
   in.foot_in_contact.assign(r.foot_in_contact.begin(), r.foot_in_contact.begin() + F);

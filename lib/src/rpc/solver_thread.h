@@ -30,7 +30,7 @@ namespace cheetah::rpc {
 struct RpcRequest {
   double t = 0.0;                                   // controller time [s]
   StateVec x_hat = StateVec::Zero();                // estimated state now
-  const GaitDef* gait = nullptr;                    // must outlive the solve (standard_gaits(), or the owner's)
+  GaitDef gait;                                     // by value: nothing the caller owns crosses threads
   int num_legs = 0;
   std::array<double, kPlanMaxLegs> leg_phase{};     // scheduled leg phases now
   std::array<Eigen::Vector3d, kPlanMaxLegs> p_foot_W{};
@@ -105,6 +105,8 @@ class RpcSolverThread {
   bool solve_blocking(const RpcRequest& r, RpcPlan* out);
 
   RpcThreadStats stats() const;  // takes a short lock; not for every control tick
+  // The builder context every solve uses (immutable after construction: safe to read from any thread).
+  const RpcBuilderContext& context() const { return ctx_; }
   const std::string& last_error() const;  // of the last failed solve_blocking (caller's thread only)
   void stop();                   // idempotent; also done by the destructor
   bool running() const { return worker_.joinable(); }

@@ -12,14 +12,17 @@
 
 #include "rpc/rpc_plan.h"
 
-namespace cheetah::rpc {
+namespace cheetah::control {
 
-enum class LegCommandSource : uint8_t { kNone = 0, kRpc = 1, kHeuristic = 2 };
+using rpc::kPlanMaxLegs;
+using rpc::RpcPlan;
 
-struct LegCommand {
+enum class PlanSource : uint8_t { kNone = 0, kRpc = 1, kHeuristic = 2 };
+
+struct LegTarget {
   Eigen::Vector3d f_W = Eigen::Vector3d::Zero();         // force to apply (stance) [N]
   Eigen::Vector3d footstep_W = Eigen::Vector3d::Zero();  // where the foot should land (swing) [m]
-  LegCommandSource source = LegCommandSource::kNone;
+  PlanSource source = PlanSource::kNone;
 };
 
 struct FilterInput {
@@ -36,7 +39,7 @@ class SolutionFilter {
   SolutionFilter(double force_tau_s, double footstep_tau_s);
 
   // plan may be nullptr (no solution yet).  Writes num_legs commands.
-  void update(const RpcPlan* plan, const FilterInput& in, LegCommand* out);
+  void update(const RpcPlan* plan, const FilterInput& in, LegTarget* out);
   void reset();
   // Number of leg-ticks that used the heuristics because of a mode mismatch (not for lack of a plan).
   uint64_t mismatch_count() const { return mismatches_; }
@@ -52,4 +55,4 @@ class SolutionFilter {
   std::array<uint8_t, kPlanMaxLegs> have_step_{};
 };
 
-}  // namespace cheetah::rpc
+}  // namespace cheetah::control

@@ -10,7 +10,10 @@
 #include "rpc/rpc_config.h"
 #include "rpc/rpc_problem.h"
 
-namespace cheetah::rpc {
+namespace cheetah::control {
+
+using rpc::RpcConfig;
+using rpc::StateVec;
 
 class GaitSwitchPolicy {
  public:
@@ -33,4 +36,4 @@ class GaitSwitchPolicy {
   int triggers_ = 0;
 };
 
-}  // namespace cheetah::rpc
+}  // namespace cheetah::control

@@ -1,8 +1,8 @@
-#include "rpc/solution_filter.h"
+#include "control/solution_filter.h"
 
 #include <cmath>
 
-namespace cheetah::rpc {
+namespace cheetah::control {
 
 SolutionFilter::SolutionFilter(double force_tau_s, double footstep_tau_s)
     : force_tau_(force_tau_s), step_tau_(footstep_tau_s) {
@@ -22,7 +22,7 @@ namespace {
 double blend(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
 }  // namespace
 
-void SolutionFilter::update(const RpcPlan* plan, const FilterInput& in, LegCommand* out) {
+void SolutionFilter::update(const RpcPlan* plan, const FilterInput& in, LegTarget* out) {
   const double dt = started_ ? std::max(0.0, in.t - t_last_) : 0.0;
   const double a_f = started_ ? blend(dt, force_tau_) : 1.0;
   const double a_s = blend(dt, step_tau_);
@@ -65,7 +65,7 @@ void SolutionFilter::update(const RpcPlan* plan, const FilterInput& in, LegComma
       }
       if (!found && !stance) step_target = in.heuristic_footstep_W[i];
     }
-    out[i].source = use_rpc ? LegCommandSource::kRpc : LegCommandSource::kHeuristic;
+    out[i].source = use_rpc ? PlanSource::kRpc : PlanSource::kHeuristic;
 
     if (!stance) {
       f_[i].setZero();
@@ -83,4 +83,4 @@ void SolutionFilter::update(const RpcPlan* plan, const FilterInput& in, LegComma
   }
 }
 
-}  // namespace cheetah::rpc
+}  // namespace cheetah::control

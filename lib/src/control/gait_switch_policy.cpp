@@ -1,10 +1,10 @@
-#include "rpc/gait_switch_policy.h"
+#include "control/gait_switch_policy.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace cheetah::rpc {
+namespace cheetah::control {
 
 GaitSwitchPolicy::GaitSwitchPolicy(const RpcConfig& c)
     : trigger_speed_(c.step_trigger_speed_mps),
@@ -57,4 +57,4 @@ const GaitDef* GaitSwitchPolicy::update(const GaitDef* commanded, const StateVec
   return recovering_ ? &recovery_ : commanded;
 }
 
-}  // namespace cheetah::rpc
+}  // namespace cheetah::control
