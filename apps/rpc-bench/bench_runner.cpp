@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <ctime>
 
-#include "rpc/mini_json.h"
+#include <nlohmann/json.hpp>
 
 namespace cheetah::rpc::bench {
 namespace {
@@ -65,29 +65,27 @@ bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, Bench
 }
 
 std::string results_to_json(const std::vector<BenchResult>& results) {
-  json::Writer w;
-  w.begin_array();
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
   for (const auto& r : results) {
-    w.begin_object();
-    w.key("name"); w.string(r.name);
-    w.key("num_segments"); w.integer(r.num_segments);
-    w.key("n"); w.integer(r.n);
-    w.key("m"); w.integer(r.m);
-    w.key("nnz_jacobian"); w.integer(r.nnz_jacobian);
-    w.key("nnz_hessian"); w.integer(r.nnz_hessian);
-    w.key("status"); w.integer(r.status);
-    w.key("iterations"); w.integer(r.iterations);
-    w.key("cost"); w.number(r.cost);
-    w.key("median_ms"); w.number(r.median_ms);
-    w.key("p99_ms"); w.number(r.p99_ms);
-    w.key("min_ms"); w.number(r.min_ms);
-    w.key("cpu_median_ms"); w.number(r.cpu_median_ms);
-    w.key("warm_iterations"); w.integer(r.warm_iterations);
-    w.key("warm_median_ms"); w.number(r.warm_median_ms);
-    w.end_object();
+    nlohmann::ordered_json o;
+    o["name"] = r.name;
+    o["num_segments"] = r.num_segments;
+    o["n"] = r.n;
+    o["m"] = r.m;
+    o["nnz_jacobian"] = r.nnz_jacobian;
+    o["nnz_hessian"] = r.nnz_hessian;
+    o["status"] = r.status;
+    o["iterations"] = r.iterations;
+    o["cost"] = r.cost;  // non-finite numbers are written as null
+    o["median_ms"] = r.median_ms;
+    o["p99_ms"] = r.p99_ms;
+    o["min_ms"] = r.min_ms;
+    o["cpu_median_ms"] = r.cpu_median_ms;
+    o["warm_iterations"] = r.warm_iterations;
+    o["warm_median_ms"] = r.warm_median_ms;
+    all.push_back(std::move(o));
   }
-  w.end_array();
-  return w.str() + "\n";
+  return all.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string results_to_table(const std::vector<BenchResult>& results) {

@@ -5,8 +5,9 @@
 #include <cstdio>
 #include <ctime>
 
+#include <nlohmann/json.hpp>
+
 #include "rpc/ipopt_backend.h"
-#include "rpc/mini_json.h"
 #include "rpc/segmentation.h"
 #include "rpc/solver_thread.h"
 
@@ -146,21 +147,19 @@ std::string sequence_results_to_table(const std::vector<SequenceResult>& results
 }
 
 std::string sequence_results_to_json(const std::vector<SequenceResult>& results) {
-  json::Writer w;
-  w.begin_array();
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
   for (const auto& r : results) {
-    w.begin_object();
-    w.key("name"); w.string(r.name);
-    w.key("solves"); w.integer(r.solves);
-    w.key("failures"); w.integer(r.failures);
-    w.key("mean_iterations"); w.number(r.mean_iterations);
-    w.key("median_ms"); w.number(r.median_ms);
-    w.key("p99_ms"); w.number(r.p99_ms);
-    w.key("cpu_median_ms"); w.number(r.cpu_median_ms);
-    w.end_object();
+    nlohmann::ordered_json o;
+    o["name"] = r.name;
+    o["solves"] = r.solves;
+    o["failures"] = r.failures;
+    o["mean_iterations"] = r.mean_iterations;
+    o["median_ms"] = r.median_ms;
+    o["p99_ms"] = r.p99_ms;
+    o["cpu_median_ms"] = r.cpu_median_ms;
+    all.push_back(std::move(o));
   }
-  w.end_array();
-  return w.str() + "\n";
+  return all.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace cheetah::rpc::bench

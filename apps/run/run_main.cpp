@@ -3,8 +3,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/run/experiment.h"
-#include "rpc/mini_json.h"
 
 int main(int argc, char** argv) {
   using namespace cheetah::run;
@@ -54,10 +55,10 @@ int main(int argc, char** argv) {
     // before the first simulated step (a bad file or flag) has no metrics at all: zeros would read as
     // "did not fall, recovered".
     if (opt.json) {
-      cheetah::rpc::json::Writer msg;
-      msg.string(r.error);
+      const std::string msg =
+          nlohmann::json(r.error).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
       std::string j = r.summary.duration_s > 0.0 ? RunMetrics::to_json(r.summary) : std::string("{}");
-      j.insert(1, "\"error\": " + msg.str() + (j.size() > 2 ? ", " : ""));
+      j.insert(1, "\"error\": " + msg + (j.size() > 2 ? ", " : ""));
       std::printf("%s\n", j.c_str());
     }
     return 1;
