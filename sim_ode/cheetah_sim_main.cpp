@@ -4,9 +4,9 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
+#include "apps/common/cli_args.h"
 #include "sim_ode/sim_process.h"
 #include "sim_ode/stand_test.h"
 
@@ -20,24 +20,19 @@ const char* const kUsage =
     "  --dt S                 physics step [s] (default 0.001)\n"
     "  --solver NAME          dantzig (dWorldStep, default) or quickstep (dWorldQuickStep)\n"
     "  --fixed-base           weld the trunk in the air (leg tests)\n"
-    "  --lcm-url URL          default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --lcm-url URL          LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --realtime             pace to the wall clock (default)\n"
     "  --lockstep             advance step k only when all four legs answered k\n"
     "  --lockstep-timeout-ms N  hold the last torques after N ms without an answer (default 100)\n"
     "  --truth-rate-hz F      SIM_TRUTH rate (default 100)\n"
     "  --duration S           stop after S s of simulated time (default: run until quit)\n"
     "  --stand-test [S]       hold the nominal stance in-process for S s (default 5), print JSON, exit\n"
-    "  --bench                dWorldStep vs dWorldQuickStep (50, 20 iterations) real-time factors, print JSON lines, exit\n";
+    "  --bench                dWorldStep vs dWorldQuickStep (50, 20 iterations) real-time factors, print JSON lines, exit\n"
+    "  -h, --help             print this help and exit\n";
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "cheetah-sim: %s\n", msg.c_str());
   return 2;
-}
-
-bool parse_double(const char* s, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(s, &end);
-  return end != s && *end == '\0' && std::isfinite(*out);
 }
 
 }  // namespace
@@ -45,60 +40,35 @@ bool parse_double(const char* s, double* out) {
 int main(int argc, char** argv) {
   using namespace cheetah;
   using namespace cheetah::sim;
-  std::string robot_path = "config/robots/mini_cheetah.yaml", scenario_path = "config/scenarios/flat.yaml";
-  double seed = 1, stand_s = 0, timeout_ms = 100;
+  if (apps::help_requested(argc, argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  std::string robot_path, scenario_path;
+  long seed = 1;
+  double stand_s = 0, timeout_ms = 100;
   bool bench = false;
   SimOptions so;
   ProcessOptions po;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)what;
-      return argv[++i];
-    };
-    auto number = [&](double* out, double lo, double hi) {
-      const char* v = value(a.c_str());
-      return v && parse_double(v, out) && *out >= lo && *out <= hi;
-    };
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    } else if (a == "--robot" || a == "--scenario" || a == "--lcm-url" || a == "--solver") {
-      const char* v = value(a.c_str());
-      if (!v) return fail(a + " needs a value");
-      if (a == "--robot") robot_path = v;
-      else if (a == "--scenario") scenario_path = v;
-      else if (a == "--lcm-url") po.lcm_url = v;
-      else if (std::string(v) == "dantzig") so.solver = StepSolver::kDantzig;
-      else if (std::string(v) == "quickstep") so.solver = StepSolver::kQuickStep;
-      else return fail("--solver must be dantzig or quickstep, got '" + std::string(v) + "'");
-    } else if (a == "--seed") {
-      if (!number(&seed, 0, 9e15)) return fail("--seed needs a non-negative integer");
-    } else if (a == "--dt") {
-      if (!number(&so.dt_s, 1e-5, 0.01)) return fail("--dt needs a step in [1e-5, 0.01] s");
-    } else if (a == "--fixed-base") {
-      so.fixed_base = true;
-    } else if (a == "--realtime") {
-      po.lockstep = false;
-    } else if (a == "--lockstep") {
-      po.lockstep = true;
-    } else if (a == "--lockstep-timeout-ms") {
-      if (!number(&timeout_ms, 1, 60000)) return fail("--lockstep-timeout-ms needs a value in [1, 60000]");
-    } else if (a == "--truth-rate-hz") {
-      if (!number(&po.truth_rate_hz, 0.1, 1e5)) return fail("--truth-rate-hz needs a value in [0.1, 1e5]");
-    } else if (a == "--duration") {
-      if (!number(&po.duration_s, 0, 1e7)) return fail("--duration needs a non-negative number of seconds");
-    } else if (a == "--stand-test") {
-      stand_s = 5.0;
-      if (i + 1 < argc && argv[i + 1][0] != '-') {
-        if (!number(&stand_s, 0.1, 1e4)) return fail("--stand-test takes a duration in [0.1, 1e4] s");
-      }
-    } else if (a == "--bench") {
-      bench = true;
-    } else {
-      return fail("unknown option '" + a + "' (see --help)");
-    }
+  try {
+    apps::CliArgs args(argc, argv);
+    robot_path = args.value("--robot").value_or("config/robots/mini_cheetah.yaml");
+    scenario_path = args.value("--scenario").value_or("config/scenarios/flat.yaml");
+    po.lcm_url = args.lcm_url();
+    so.solver = args.choice("--solver", "dantzig", {"dantzig", "quickstep"}) == "quickstep" ? StepSolver::kQuickStep
+                                                                                              : StepSolver::kDantzig;
+    seed = args.integer("--seed", 1, 0, 9000000000000000L);
+    so.dt_s = args.number("--dt", so.dt_s, 1e-5, 0.01);
+    so.fixed_base = args.flag("--fixed-base");
+    if (const auto mode = args.last_flag_of({"--realtime", "--lockstep"})) po.lockstep = *mode == "--lockstep";
+    timeout_ms = args.number("--lockstep-timeout-ms", timeout_ms, 1, 60000);
+    po.truth_rate_hz = args.number("--truth-rate-hz", po.truth_rate_hz, 0.1, 1e5);
+    po.duration_s = args.number("--duration", po.duration_s, 0, 1e7);
+    stand_s = args.optional_number("--stand-test", 5.0, 0.1, 1e4).value_or(0.0);
+    bench = args.flag("--bench");
+    args.finish();
+  } catch (const apps::CliError& e) {
+    return apps::usage_error("cheetah-sim", e.what(), kUsage);
   }
   po.lockstep_timeout_s = timeout_ms * 1e-3;
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace cheetah {
@@ -74,15 +75,18 @@ std::optional<std::string> CliArgs::value(const std::string& name) {
     return out;
 }
 
-double CliArgs::number(const std::string& name, double fallback, double min, double max) {
-    const auto text = value(name);
-    if (!text) return fallback;
-    const auto v = parse_finite_double(*text);
-    if (!v) throw CliError(name + ": '" + *text + "' is not a finite number");
+double CliArgs::checked_number(const std::string& name, const std::string& text, double min, double max) const {
+    const auto v = parse_finite_double(text);
+    if (!v) throw CliError(name + ": '" + text + "' is not a finite number");
     if (*v < min || *v > max) {
-        throw CliError(name + ": " + *text + " is outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+        throw CliError(name + ": " + text + " is outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     }
     return *v;
+}
+
+double CliArgs::number(const std::string& name, double fallback, double min, double max) {
+    const auto text = value(name);
+    return text ? checked_number(name, *text, min, max) : fallback;
 }
 
 long CliArgs::integer(const std::string& name, long fallback, long min, long max) {
@@ -96,6 +100,71 @@ long CliArgs::integer(const std::string& name, long fallback, long min, long max
     return static_cast<long>(*v);
 }
 
+std::vector<std::string> CliArgs::values(const std::string& name) {
+    std::vector<std::string> out;
+    for (size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i]) continue;
+        if (args_[i] == name) {
+            if (i + 1 >= args_.size()) throw CliError(name + " needs a value");
+            used_[i] = used_[i + 1] = true;
+            out.push_back(args_[i + 1]);
+            ++i;
+        } else if (args_[i].rfind(name + "=", 0) == 0) {
+            used_[i] = true;
+            out.push_back(args_[i].substr(name.size() + 1));
+        }
+    }
+    return out;
+}
+
+std::string CliArgs::choice(const std::string& name, const std::string& fallback,
+                            const std::vector<std::string>& allowed) {
+    const auto text = value(name);
+    if (!text) return fallback;
+    for (const auto& a : allowed)
+        if (*text == a) return a;
+    std::string list;
+    for (size_t i = 0; i < allowed.size(); ++i) list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + allowed[i];
+    throw CliError(name + ": '" + *text + "' is not one of " + list);
+}
+
+std::optional<double> CliArgs::optional_number(const std::string& name, double bare, double min, double max) {
+    std::optional<double> out;
+    for (size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i]) continue;
+        if (args_[i] == name) {
+            used_[i] = true;
+            if (i + 1 < args_.size() && !used_[i + 1] && args_[i + 1].rfind('-', 0) != 0) {
+                used_[i + 1] = true;
+                out = checked_number(name, args_[i + 1], min, max);
+                ++i;
+            } else {
+                out = bare;
+            }
+        } else if (args_[i].rfind(name + "=", 0) == 0) {
+            used_[i] = true;
+            out = checked_number(name, args_[i].substr(name.size() + 1), min, max);
+        }
+    }
+    return out;
+}
+
+std::optional<std::string> CliArgs::last_flag_of(const std::vector<std::string>& names) {
+    std::optional<std::string> out;
+    for (size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i]) continue;
+        for (const auto& n : names) {
+            if (args_[i] == n) {
+                used_[i] = true;
+                out = n;
+            } else if (args_[i].rfind(n + "=", 0) == 0) {
+                throw CliError(n + " takes no value");
+            }
+        }
+    }
+    return out;
+}
+
 std::string CliArgs::lcm_url() {
     const std::string url = value("--lcm-url").value_or(kDefaultLcmUrl);
     const std::string problem = lcm_url_problem(url);
@@ -107,6 +176,20 @@ void CliArgs::finish() const {
     for (size_t i = 0; i < args_.size(); ++i) {
         if (!used_[i]) throw CliError("unknown argument '" + args_[i] + "' (see --help)");
     }
+}
+
+bool help_requested(int argc, const char* const* argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i] ? argv[i] : "";
+        if (a == "--help" || a == "-h") return true;
+    }
+    return false;
+}
+
+int usage_error(const std::string& program, const std::string& message, const std::string& usage) {
+    std::fprintf(stderr, "%s: %s\n%s", program.c_str(), message.c_str(), usage.c_str());
+    if (!usage.empty() && usage.back() != '\n') std::fputc('\n', stderr);
+    return 2;
 }
 
 }  // namespace apps

@@ -8,6 +8,9 @@
 //   const double rate_hz = args.number("--rate", 50.0, 1.0, 1000.0);
 //   const bool lockstep = args.flag("--lockstep");
 //   args.finish();
+//
+// The shared `--help` convention: `--help` or `-h` prints the usage (every option, one line each) on stdout and
+// exits 0; a CliError prints "program: message" and the usage on stderr and exits 2 (usage_error()).
 #pragma once
 
 #include <optional>
@@ -42,16 +45,32 @@ public:
     // A finite number within [min, max]; `fallback` when absent.
     double number(const std::string& name, double fallback, double min, double max);
     long integer(const std::string& name, long fallback, long min, long max);
+    // Every value of a repeatable `--name V` / `--name=V`, in command-line order (all consumed).
+    std::vector<std::string> values(const std::string& name);
+    // One of `allowed`; `fallback` when absent; anything else throws naming the choices.
+    std::string choice(const std::string& name, const std::string& fallback, const std::vector<std::string>& allowed);
+    // `--name [V]`: nullopt when absent, `bare` when given without a value (last argument, or the next one
+    // starts with '-'), else V as a finite number within [min, max].
+    std::optional<double> optional_number(const std::string& name, double bare, double min, double max);
+    // Of mutually exclusive bare flags (e.g. --realtime / --lockstep), the one given last; nullopt when none.
+    std::optional<std::string> last_flag_of(const std::vector<std::string>& names);
     // `--lcm-url URL`, default kDefaultLcmUrl, validated with lcm_url_problem().
     std::string lcm_url();
     // Throws CliError naming the first argument that no call above consumed.
     void finish() const;
 
 private:
+    double checked_number(const std::string& name, const std::string& text, double min, double max) const;
+
     std::string program_;
     std::vector<std::string> args_;
     std::vector<bool> used_;
 };
+
+// True when any argument is `--help` or `-h`: main then prints its usage on stdout and returns 0.
+bool help_requested(int argc, const char* const* argv);
+// Prints "program: message" and `usage` on stderr; returns 2, the exit code for bad usage.
+int usage_error(const std::string& program, const std::string& message, const std::string& usage);
 
 // Parses a whole string as a finite double; nullopt otherwise (empty, trailing junk, nan, inf).
 std::optional<double> parse_finite_double(const std::string& text);

@@ -11,11 +11,10 @@
 
 int main(int argc, char** argv) {
   using namespace cheetah;
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::fputs(ctrl_app::kCtrlUsage, stdout);
-      return 0;
-    }
+  if (apps::help_requested(argc, argv)) {
+    std::fputs(ctrl_app::kCtrlUsage, stdout);
+    return 0;
+  }
   try {
     apps::StopSignals stop;  // first, so the solver thread inherits the blocked signals
     const ctrl_app::NodeOptions opt = ctrl_app::parse_ctrl_options(argc, argv);
@@ -39,8 +38,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     return node.run(stop.fd());
   } catch (const apps::CliError& e) {
-    std::fprintf(stderr, "cheetah-ctrl: %s\n%s", e.what(), ctrl_app::kCtrlUsage);
-    return 2;
+    return apps::usage_error("cheetah-ctrl", e.what(), ctrl_app::kCtrlUsage);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cheetah-ctrl: %s\n", e.what());
     return 1;

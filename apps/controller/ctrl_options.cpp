@@ -11,7 +11,7 @@ const char* const kCtrlUsage =
     "  --can ADDR             first leg bus: udp:can0 (default; legs FR FL BR BL on can0..can3, the UDP\n"
     "                         fallback bus), socketcan:can0 or socketcan:vcan0, udp:bus4@17610, or four\n"
     "                         addresses separated by commas\n"
-    "  --lcm-url URL          default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --lcm-url URL          LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --lockstep             one tick per SIM_IMU sample on the simulator clock (with cheetah-sim --lockstep)\n"
     "  --rpc-latency-ms X     with --lockstep: plans apply X ms of simulator time after their request (a forced\n"
     "                         latency: runs repeat); default: each solve's own CPU time\n"
@@ -30,6 +30,7 @@ const char* const kCtrlUsage =
     "  --imu-timeout-ms N     no IMU sample this long -> damping (default 50)\n"
     "  --firmware v1|v2       motor-controller ranges (default v2)\n"
     "  --duration S           stop after S s of controller time\n"
+    "  -h, --help             print this help and exit\n"
     "Prints READY when running; SIGINT/SIGTERM stop it (damping, then motor mode off).\n";
 
 NodeOptions parse_ctrl_options(int argc, const char* const* argv) {

@@ -2,8 +2,15 @@
  * Usage: print_feet ROBOT.yaml        (e.g. config/robots/mini_cheetah.yaml)
  * A small user of the C API: load, query, destroy, with every status checked. */
 #include <stdio.h>
+#include <string.h>
 
 #include "cheetahrpc.h"
+
+static const char* const kUsage =
+    "usage: print_feet ROBOT.yaml\n"
+    "  ROBOT.yaml   robot parameter file (e.g. config/robots/mini_cheetah.yaml)\n"
+    "  -h, --help   print this help and exit\n"
+    "Prints each foot position in the body frame at the nominal stance.\n";
 
 static int fail(const char* what, cheetah_model* model, cheetah_status status) {
   fprintf(stderr, "print_feet: %s: %s: %s\n", what, cheetah_status_string(status), cheetah_model_last_error(model));
@@ -20,8 +27,14 @@ int main(int argc, char** argv) {
   int num_legs = 0;
   int leg;
 
-  if (argc != 2) {
-    fprintf(stderr, "usage: %s ROBOT.yaml\n", argv[0]);
+  if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+    fputs(kUsage, stdout);
+    return 0;
+  }
+  if (argc != 2 || argv[1][0] == '-') {
+    if (argc == 2) fprintf(stderr, "print_feet: unknown argument '%s' (see --help)\n", argv[1]);
+    else fprintf(stderr, "print_feet: expected one robot file, got %d arguments\n", argc - 1);
+    fputs(kUsage, stderr);
     return 2;
   }
   status = cheetah_model_load_ex(argv[1], &model, err, sizeof err);

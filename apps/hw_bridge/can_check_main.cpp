@@ -1,6 +1,5 @@
 // cheetah-can-check: conformance check of the three motors on one CAN bus.
-//   cheetah-can-check --can socketcan:vcan0|udp:<bus> [--firmware v1|v2] [--reply-dlc 6|7]
-//                     [--robot FILE] [--leg FR] [--timeout-ms N] [--sweep N] [--log candump.log]
+//   cheetah-can-check --can socketcan:vcan0|udp:<bus> [options]   (kUsage, --help)
 // Prints PASS/FAIL lines; exits 0 when every check passed, 1 when one failed, 2 on bad usage.
 #include <cstdio>
 
@@ -9,15 +8,34 @@
 #include "apps/hw_bridge/can_check.h"
 #include "model/robot_model.h"
 
+namespace {
+
+const char* const kUsage =
+    "usage: cheetah-can-check --can ADDR [options]\n"
+    "  --can ADDR             the bus to check: socketcan:<ifname> (e.g. socketcan:vcan0) or udp:<bus>\n"
+    "  --firmware v1|v2       motor-controller firmware ranges (default v2)\n"
+    "  --reply-dlc 6|7        expected reply frame length (default 6)\n"
+    "  --robot FILE           robot parameter file for the torque limits (default config/robots/mini_cheetah.yaml)\n"
+    "  --leg NAME             which leg's motors: FR, FL, BR or BL (default FR)\n"
+    "  --timeout-ms N         wait at most N ms for each reply (default 200)\n"
+    "  --sweep N              commands per motor in the sweep (default 12)\n"
+    "  --log FILE             write every frame sent and received as a candump log\n"
+    "  -h, --help             print this help and exit\n"
+    "Prints PASS/FAIL lines; exits 0 when every check passed, 1 when one failed, 2 on bad usage.\n";
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using cheetah::apps::CliError;
+  if (cheetah::apps::help_requested(argc, argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
   cheetah::hw::CanCheckOptions opt;
   std::string address, log_path;
   try {
     cheetah::apps::CliArgs args(argc, argv);
     const auto can = args.value("--can");
-    if (!can) throw CliError("--can socketcan:<ifname> | udp:<bus> is required");
-    address = *can;
     if (const auto fw = args.value("--firmware"))
       if (mc_firmware_parse(fw->c_str(), &opt.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
     opt.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
@@ -28,7 +46,9 @@ int main(int argc, char** argv) {
     const std::string leg_name = args.value("--leg").value_or("FR");
     const int leg = cheetah::hw::leg_index_from_name(leg_name);
     if (leg < 0) throw CliError("--leg " + leg_name + ": expected FR, FL, BR or BL");
-    args.finish();
+    args.finish();  // a stray argument first: it may be a misspelt --can
+    if (!can) throw CliError("--can socketcan:<ifname> | udp:<bus> is required");
+    address = *can;
     cheetah::RobotModel model;
     try {
       model = cheetah::load_robot_model(robot);
@@ -37,6 +57,8 @@ int main(int argc, char** argv) {
     }
     const legboard_params p = cheetah::hw::legboard_params_for_leg(model.legs.at(leg), leg, cheetah::hw::ActuatorOptions{});
     for (int j = 0; j < 3; ++j) opt.torque_limit_frame[j] = p.motor[j].tau_max_joint_Nm / p.motor[j].output_ratio;
+  } catch (const CliError& e) {
+    return cheetah::apps::usage_error("cheetah-can-check", e.what(), kUsage);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cheetah-can-check: %s\n", e.what());
     return 2;

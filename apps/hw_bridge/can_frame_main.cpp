@@ -11,7 +11,7 @@
 //                                                             "malformed id=... dlc=... why=..."
 //   cheetah-can-frame [...] --batch          one such request per line on stdin, one answer line each
 // Values are printed with 9 significant digits (float precision).  Exit 0; 2 on bad usage (one line on
-// stderr; in --batch mode a bad line answers "error <why>" and the run goes on, exit 1 at the end).
+// stderr, followed by the usage for a bad option; in --batch mode a bad line answers "error <why>" and the run goes on, exit 1 at the end).
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -28,6 +28,22 @@ extern "C" {
 }
 
 namespace {
+
+const char* const kUsage =
+    "usage: cheetah-can-frame [options] REQUEST  |  cheetah-can-frame [options] --batch\n"
+    "  command ID P V KP KD T   pack a motor command (position, velocity, gains, feed-forward torque)\n"
+    "  special ID enter|exit|zero|0xNN  pack a special frame (motor mode on/off, zero position, any code)\n"
+    "  reply ID P V T [HEADROOM]  pack a motor reply (with HEADROOM: the 7-byte form)\n"
+    "  decode III#HEX           decode one frame\n"
+    "  --firmware v1|v2         motor-controller firmware ranges (default v2)\n"
+    "  --reply-dlc 6|7          reply frame length without HEADROOM (default 6)\n"
+    "  --batch                  one request per line on stdin, one answer line each\n"
+    "  -h, --help               print this help and exit\n";
+
+// Bad options (as opposed to a bad request): the usage follows the message.
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 struct Options {
   mc_firmware firmware = MC_FIRMWARE_V2;
@@ -170,31 +186,35 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
         return argv[++i];
       };
       if (a == "--firmware") {
         const std::string v = next();
-        if (mc_firmware_parse(v.c_str(), &o.firmware) != 0) throw std::invalid_argument("--firmware " + v + ": expected v1 or v2");
+        if (mc_firmware_parse(v.c_str(), &o.firmware) != 0) throw UsageError("--firmware " + v + ": expected v1 or v2");
       } else if (a == "--reply-dlc") {
         const std::string v = next();
-        if (v != "6" && v != "7") throw std::invalid_argument("--reply-dlc " + v + ": expected 6 or 7");
+        if (v != "6" && v != "7") throw UsageError("--reply-dlc " + v + ": expected 6 or 7");
         o.reply_dlc = v == "7" ? MC_REPLY_DLC_EXT : MC_REPLY_DLC;
       } else if (a == "--batch") {
         batch = true;
       } else if (a == "-h" || a == "--help") {
-        std::puts("usage: cheetah-can-frame [--firmware v1|v2] [--reply-dlc 6|7] command ID P V KP KD T | special ID "
-                  "enter|exit|zero|0xNN | reply ID P V T [HEADROOM] | decode III#HEX | --batch");
+        std::fputs(kUsage, stdout);
         return 0;
+      } else if (a.rfind("--", 0) == 0) {  // a single '-' starts a negative number
+        throw UsageError("unknown argument '" + a + "' (see --help)");
       } else {
         rest.push_back(a);
       }
     }
-    if (batch && !rest.empty()) throw std::invalid_argument("--batch reads its requests from stdin, not the command line");
+    if (batch && !rest.empty()) throw UsageError("--batch reads its requests from stdin, not the command line");
     if (!batch) {
       std::puts(handle(rest, o).c_str());
       return 0;
     }
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "cheetah-can-frame: %s\n%s", e.what(), kUsage);
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cheetah-can-frame: %s\n", e.what());
     return 2;

@@ -1,6 +1,5 @@
 // cheetah-legboard: firmware-like leg boards on CAN, fed by the simulator over LCM.
-//   cheetah-legboard --leg FR|FL|BR|BL|all --can socketcan:can0|udp:<bus> [--robot FILE] [--lcm-url URL|none]
-//                    [--firmware v1|v2] [--reply-dlc 6|7] [--lockstep [--lockstep-wait-ms N]]
+//   cheetah-legboard --leg FR|FL|BR|BL|all --can socketcan:can0|udp:<bus> [options]   (kUsage, --help)
 #include <cstdio>
 #include <string>
 
@@ -11,26 +10,27 @@
 
 namespace {
 
+const char* const kUsage =
+    "usage: cheetah-legboard --leg FR|FL|BR|BL|all --can ADDR [options]\n"
+    "  --leg NAME             the leg this board drives: FR, FL, BR, BL, or all four (one bus each)\n"
+    "  --can ADDR             socketcan:<ifname> or udp:<bus>[@port]; with --leg all the first of four\n"
+    "                         consecutive buses, or four addresses separated by commas\n"
+    "  --robot FILE           robot parameter file (default config/robots/mini_cheetah.yaml)\n"
+    "  --lcm-url URL|none     the simulator's LCM (default udpm://239.255.76.67:7667?ttl=0, optional;\n"
+    "                         none: no simulator, the motors hold their state)\n"
+    "  --firmware v1|v2       motor-controller firmware ranges (default v2)\n"
+    "  --reply-dlc 6|7        reply frame length (default 6; 7 adds the voltage headroom byte)\n"
+    "  --lockstep             answer each simulator step after the controller's commands for it\n"
+    "  --lockstep-wait-ms N   with --lockstep: wait at most N ms for those commands (default 50)\n"
+    "  -h, --help             print this help and exit\n"
+    "Prints READY when running; SIGINT/SIGTERM stop it.\n";
+
 cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
   using cheetah::apps::CliError;
   cheetah::apps::CliArgs args(argc, argv);
   cheetah::legboard_app::NodeOptions o;
   const auto leg = args.value("--leg");
   const auto can = args.value("--can");
-  if (!leg) throw CliError("--leg FR|FL|BR|BL|all is required");
-  if (!can) throw CliError("--can socketcan:<ifname> | udp:<bus> is required");
-  if (*leg == "all") {
-    o.legs = {0, 1, 2, 3};
-  } else {
-    const int i = cheetah::hw::leg_index_from_name(*leg);
-    if (i < 0) throw CliError("--leg " + *leg + ": expected FR, FL, BR, BL or all");
-    o.legs = {i};
-  }
-  try {
-    o.can = cheetah::legboard_app::expand_bus_addresses(*can, static_cast<int>(o.legs.size()));
-  } catch (const std::exception& e) {
-    throw CliError(e.what());
-  }
   if (const auto r = args.value("--robot")) o.robot_file = *r;
   if (const auto fw = args.value("--firmware")) {
     if (mc_firmware_parse(fw->c_str(), &o.actuators.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
@@ -51,13 +51,31 @@ cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
     o.lcm_url = cheetah::apps::kDefaultLcmUrl;
     o.lcm_optional = true;
   }
-  args.finish();
+  args.finish();  // a stray argument first: it may be a misspelt --leg or --can
+  if (!leg) throw CliError("--leg FR|FL|BR|BL|all is required");
+  if (!can) throw CliError("--can socketcan:<ifname> | udp:<bus> is required");
+  if (*leg == "all") {
+    o.legs = {0, 1, 2, 3};
+  } else {
+    const int i = cheetah::hw::leg_index_from_name(*leg);
+    if (i < 0) throw CliError("--leg " + *leg + ": expected FR, FL, BR, BL or all");
+    o.legs = {i};
+  }
+  try {
+    o.can = cheetah::legboard_app::expand_bus_addresses(*can, static_cast<int>(o.legs.size()));
+  } catch (const std::exception& e) {
+    throw CliError(e.what());
+  }
   return o;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (cheetah::apps::help_requested(argc, argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
   try {
     cheetah::apps::StopSignals stop;
     const auto opt = parse(argc, argv);
@@ -65,6 +83,8 @@ int main(int argc, char** argv) {
     std::printf("READY %s\n", node.describe().c_str());
     std::fflush(stdout);
     return node.run(stop.fd());
+  } catch (const cheetah::apps::CliError& e) {
+    return cheetah::apps::usage_error("cheetah-legboard", e.what(), kUsage);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cheetah-legboard: %s\n", e.what());
     return 2;

@@ -29,9 +29,13 @@ constexpr int kFinalStandMessages = 10;  // 0.2 s at 50 Hz, so a lost datagram o
 
 const char* const kUsage =
     "usage: cheetah-operator (--script FILE | --keyboard | --gamepad /dev/input/jsN) [options]\n"
+    "  --script FILE    play a command script (timed velocity, gait and mode commands)\n"
+    "  --keyboard       drive from the terminal's keys (the key map is printed at start)\n"
+    "  --gamepad DEV    drive from a joystick device, e.g. /dev/input/js0\n"
     "  --limits FILE    command ranges, rate, key steps, gamepad map (default config/operator/limits.yaml)\n"
-    "  --lcm-url URL    default udpm://239.255.76.67:7667?ttl=0\n"
+    "  --lcm-url URL    LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --sim-time       run the script on the simulator clock (SIM_TRUTH utime) instead of the wall clock\n"
+    "  -h, --help       print this help and exit\n"
     "Publishes OPERATOR_CMD; prints READY when publishing; exits at the end of a script after a final\n"
     "stop-and-stand command, on q (keyboard), the quit button, SIGINT or SIGTERM.\n";
 
@@ -141,19 +145,16 @@ int run(const Options& o, apps::StopSignals& stop) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    for (int i = 1; i < argc; ++i) {
-        if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-            std::fputs(kUsage, stdout);
-            return 0;
-        }
+    if (cheetah::apps::help_requested(argc, argv)) {
+        std::fputs(kUsage, stdout);
+        return 0;
     }
     try {
         cheetah::apps::StopSignals stop;
         const Options o = parse_options(argc, argv);
         return run(o, stop);
     } catch (const cheetah::apps::CliError& e) {
-        std::fprintf(stderr, "%s: %s\n%s", kProgram, e.what(), kUsage);
-        return 2;
+        return cheetah::apps::usage_error(kProgram, e.what(), kUsage);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "%s: error: %s\n", kProgram, e.what());
         return 1;

@@ -1,17 +1,13 @@
 // rpc-bench: solves the deterministic RPC instances (or instance files) and reports iterations, median / p99
 // solve time, IPOPT status and cost.
-//   rpc-bench [--repeats R] [--json] [--instance FILE]... [--write-instances DIR] [--write-solutions DIR]
-//   rpc-bench --closed-loop [--steps S] [--json]   solve sequences through the solver thread's pipeline (closed_loop.h)
-// --linear-solver ldl|mumps picks IPOPT's KKT solver (default: ldl, as config/rpc/rpc.yaml);
-// --compare-linear-solvers runs every instance or sequence with both, one after the other, and prints the
-// CPU-time ratio (exit 3 if their optima disagree).
+// Options: kUsage below (rpc-bench --help).
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "apps/common/cli_args.h"
 #include "bench_instances.h"
 #include "bench_runner.h"
 #include "closed_loop.h"
@@ -22,16 +18,23 @@ using namespace cheetah::rpc;
 
 namespace {
 
-int usage(const char* msg) {
-  std::fprintf(stderr,
-               "rpc-bench: %s\nusage: rpc-bench [--repeats R] [--json] [--instance FILE]... "
-               "[--write-instances DIR] [--write-solutions DIR]\n       rpc-bench --closed-loop [--steps S] [--json]\n"
-               "       either with [--linear-solver ldl|mumps] or [--compare-linear-solvers]\n",
-               msg);
-  return 2;
-}
+const char* const kUsage =
+    "usage: rpc-bench [--repeats R] [--json] [--instance FILE]... [--write-instances DIR] [--write-solutions DIR]\n"
+    "       rpc-bench --closed-loop [--steps S] [--json]\n"
+    "       either with [--linear-solver ldl|mumps] or [--compare-linear-solvers]\n"
+    "  --repeats R              timed solves per instance, in [1, 100000] (default 30)\n"
+    "  --json                   print the results as JSON instead of a table\n"
+    "  --instance FILE          solve this instance file (repeatable; default: the built-in instances)\n"
+    "  --write-instances DIR    write each instance as DIR/NAME.json (then exit unless solving is asked for)\n"
+    "  --write-solutions DIR    write each solution as DIR/NAME.solution.json\n"
+    "  --closed-loop            solve the closed-loop sequences through the solver thread's pipeline\n"
+    "  --steps S                closed-loop steps per sequence, in [1, 100000] (default: each sequence's own)\n"
+    "  --linear-solver NAME     IPOPT's KKT solver: ldl or mumps (default: ldl, as config/rpc/rpc.yaml)\n"
+    "  --compare-linear-solvers run everything with both KKT solvers and print the CPU-time ratios\n"
+    "                           (exit 3 if their optima disagree)\n"
+    "  -h, --help               print this help and exit\n";
 
-// The closed-loop sequences with the shipped robot, RPC and heuristic files (run from the repository root).
+// The KKT solvers --compare-linear-solvers runs, in this order.
 const char* const kLinearSolvers[] = {"mumps", "ldl"};
 
 double geometric_mean(const std::vector<double>& v) {
@@ -130,56 +133,33 @@ int compare_linear_solvers(const std::vector<RpcInstance>& instances, int repeat
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeats = 30;
-  bool as_json = false;
-  std::vector<std::string> files;
-  std::string write_instances, write_solutions;
-  bool closed_loop = false, compare = false;
-  int steps = 0;
-  std::string linear_solver;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    auto next = [&]() -> const char* { return a + 1 < argc ? argv[++a] : nullptr; };
-    if (arg == "--json") {
-      as_json = true;
-    } else if (arg == "--closed-loop") {
-      closed_loop = true;
-    } else if (arg == "--compare-linear-solvers") {
-      compare = true;
-    } else if (arg == "--linear-solver") {
-      const char* v = next();
-      if (!v || (std::string(v) != "ldl" && std::string(v) != "mumps"))
-        return usage("--linear-solver needs ldl or mumps");
-      linear_solver = v;
-    } else if (arg == "--steps" || arg == "--repeats") {
-      const char* v = next();
-      char* end = nullptr;
-      const long r = v ? std::strtol(v, &end, 10) : 0;
-      if (!v || *end != '\0' || r < 1 || r > 100000) return usage((arg + " needs an integer in [1, 100000]").c_str());
-      (arg == "--steps" ? steps : repeats) = static_cast<int>(r);
-    } else if (arg == "--instance") {
-      const char* v = next();
-      if (!v) return usage("--instance needs a file");
-      files.push_back(v);
-    } else if (arg == "--write-instances") {
-      const char* v = next();
-      if (!v) return usage("--write-instances needs a folder");
-      write_instances = v;
-    } else if (arg == "--write-solutions") {
-      const char* v = next();
-      if (!v) return usage("--write-solutions needs a folder");
-      write_solutions = v;
-    } else if (arg == "-h" || arg == "--help") {
-      usage("help");
-      return 0;
-    } else {
-      return usage(("unknown argument '" + arg + "'").c_str());
-    }
+  using cheetah::apps::CliError;
+  if (cheetah::apps::help_requested(argc, argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
   }
-
-  if (compare && !linear_solver.empty()) return usage("--compare-linear-solvers runs both: no --linear-solver");
-  if (compare && (as_json || !write_solutions.empty()))
-    return usage("--compare-linear-solvers prints a table only (no --json, --write-solutions)");
+  int repeats = 30, steps = 0;
+  bool as_json = false, closed_loop = false, compare = false;
+  std::vector<std::string> files;
+  std::string write_instances, write_solutions, linear_solver;
+  try {
+    cheetah::apps::CliArgs args(argc, argv);
+    as_json = args.flag("--json");
+    closed_loop = args.flag("--closed-loop");
+    compare = args.flag("--compare-linear-solvers");
+    linear_solver = args.choice("--linear-solver", "", {"ldl", "mumps"});
+    steps = static_cast<int>(args.integer("--steps", 0, 1, 100000));
+    repeats = static_cast<int>(args.integer("--repeats", repeats, 1, 100000));
+    files = args.values("--instance");
+    write_instances = args.value("--write-instances").value_or("");
+    write_solutions = args.value("--write-solutions").value_or("");
+    args.finish();
+    if (compare && !linear_solver.empty()) throw CliError("--compare-linear-solvers runs both: no --linear-solver");
+    if (compare && (as_json || !write_solutions.empty()))
+      throw CliError("--compare-linear-solvers prints a table only (no --json, --write-solutions)");
+  } catch (const CliError& e) {
+    return cheetah::apps::usage_error("rpc-bench", e.what(), kUsage);
+  }
   if (closed_loop) return run_closed_loop(as_json, steps, linear_solver, compare);
 
   std::vector<RpcInstance> instances;

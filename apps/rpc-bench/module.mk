@@ -2,7 +2,7 @@
 BINS += $(BUILD)/bin/rpc-bench
 RPC_BENCH_OBJS := $(BUILD)/obj/apps/rpc-bench/main.o $(BUILD)/obj/apps/rpc-bench/bench_runner.o \
                   $(BUILD)/obj/apps/rpc-bench/bench_instances.o $(BUILD)/obj/apps/rpc-bench/closed_loop.o
-$(BUILD)/bin/rpc-bench: $(RPC_BENCH_OBJS) $(LIB_A)
+$(BUILD)/bin/rpc-bench: $(RPC_BENCH_OBJS) $(BUILD)/obj/apps/common/cli_args.o $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL)
 # Our solve times next to the CasADi formulation's, on the same instances, in one run (exit 1 if they disagree).
 BENCH_NAMES += rpc_casadi

@@ -5,13 +5,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/common/cli_args.h"
 #include "apps/run/experiment.h"
 
 int main(int argc, char** argv) {
   using namespace cheetah::run;
+  if (cheetah::apps::help_requested(argc, argv)) {
+    std::fputs(run_usage().c_str(), stdout);
+    return 0;
+  }
   RunOptions opt;
   try {
     opt = parse_run_options(argc, argv);
+  } catch (const cheetah::apps::CliError& e) {
+    return cheetah::apps::usage_error("cheetah-run", e.what(), run_usage());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cheetah-run: %s\n", e.what());
     return 2;

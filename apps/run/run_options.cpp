@@ -39,14 +39,34 @@ bool repeatable_value(const char* flag, const char* shape, int argc, const char*
 }  // namespace
 
 std::string run_usage() {
-  return "usage: cheetah-run [--robot NAME] [--gait NAME] [--vx M_S] [--vy M_S] [--yaw-rate RAD_S]\n"
-         "                   [--timeline T:VX:VY:WZ,...] [--duration S] [--start S] [--terrain NAME]\n"
-         "                   [--scenario FILE] [--push T:NS:AZ_DEG]... [--drop M] [--model-scale K]\n"
-         "                   [--rpc-latency-ms X] [--rpc-rate-hz F] [--seed N] [--ideal-actuators]\n"
-         "                   [--controller FILE] [--body-height M] [--trace FILE.csv] [--plan-trace FILE.jsonl]\n"
-         "                   [--gait-at T:GAIT]... [--json]\n";
+  return "usage: cheetah-run [options]\n"
+         "  --robot NAME           config/robots/NAME.yaml, or a path ending in .yaml (default mini_cheetah)\n"
+         "  --gait NAME            stand, amble, walking_trot, trot, running_trot, pace, bound, rotary_gallop\n"
+         "                         or pronk (default trot)\n"
+         "  --vx M_S               forward velocity command after the start [m/s] (default 0)\n"
+         "  --vy M_S               lateral velocity command [m/s] (default 0)\n"
+         "  --yaw-rate RAD_S       turn-rate command [rad/s] (default 0)\n"
+         "  --timeline T:VX:VY:WZ,...  velocity commands from T s after the start on (replaces --vx/--vy/--yaw-rate)\n"
+         "  --gait-at T:GAIT       switch to GAIT T s after the start (repeatable)\n"
+         "  --duration S           simulated time [s] (default 5)\n"
+         "  --start S              stand-up and settle before locomotion starts [s] (default 1.5)\n"
+         "  --terrain NAME         config/scenarios/NAME.yaml (default flat)\n"
+         "  --scenario FILE        an explicit scenario file (overrides --terrain)\n"
+         "  --push T:NS:AZ_DEG     push the trunk at T s with NS N s towards AZ_DEG (0 forward, 90 left; repeatable)\n"
+         "  --drop M               start M m above the standing height (default 0)\n"
+         "  --model-scale K        the controller's body length and width relative to the robot's (default 1)\n"
+         "  --rpc-latency-ms X     plans apply X ms after their request (default: each solve's measured time)\n"
+         "  --rpc-rate-hz F        at most F RPC requests per simulated second (default 0: no limit)\n"
+         "  --seed N               sensor-noise seed (default 1)\n"
+         "  --ideal-actuators      torques applied as commanded (no motor model)\n"
+         "  --controller FILE      controller file (default config/controller/<robot>.yaml)\n"
+         "  --body-height M        commanded body height [m] (default: the robot's nominal)\n"
+         "  --trace FILE.csv       write a per-step CSV trace (for plots)\n"
+         "  --plan-trace FILE.jsonl  write every arriving RPC plan, one JSON object per line\n"
+         "  --json                 print the metrics as one JSON object\n"
+         "  -h, --help             print this help and exit\n"
+         "Exit 0 when the run finished, 3 when the robot fell, 1 on an error, 2 on bad usage.\n";
 }
-
 
 RunOptions parse_run_options(int argc, const char* const* argv) {
   // --push and --gait-at may repeat: collect those first, the rest goes through CliArgs.
@@ -74,7 +94,6 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
     rest.push_back(argv[i]);
   }
   apps::CliArgs args(static_cast<int>(rest.size()), rest.data());
-  if (args.flag("--help")) throw apps::CliError(run_usage());
   if (auto v = args.value("--robot")) o.robot = *v;
   if (auto v = args.value("--gait")) o.gait = *v;
   if (auto v = args.value("--terrain")) o.terrain = *v;

@@ -58,6 +58,46 @@ TEST(CliArgs, RefusesBadNumbersMissingValuesAndStrays) {
     }
 }
 
+TEST(CliArgs, RepeatedValuesChoicesOptionalNumbersAndLastFlag) {
+    CliArgs a = make_args({"--instance", "a.json", "--json", "--instance=b.json", "--solver", "quickstep",
+                           "--stand-test", "--lockstep", "--realtime"});
+    EXPECT_EQ(a.values("--instance"), (std::vector<std::string>{"a.json", "b.json"}));
+    EXPECT_EQ(a.choice("--solver", "dantzig", {"dantzig", "quickstep"}), "quickstep");
+    EXPECT_EQ(a.choice("--absent", "dantzig", {"dantzig", "quickstep"}), "dantzig");
+    EXPECT_EQ(a.optional_number("--stand-test", 5.0, 0.1, 100.0), 5.0);  // bare: the next argument is a flag
+    EXPECT_EQ(a.last_flag_of({"--realtime", "--lockstep"}), "--realtime");
+    EXPECT_TRUE(a.flag("--json"));
+    EXPECT_NO_THROW(a.finish());
+
+    CliArgs b = make_args({"--stand-test", "2.5", "--lockstep"});
+    EXPECT_EQ(b.optional_number("--stand-test", 5.0, 0.1, 100.0), 2.5);
+    EXPECT_EQ(b.last_flag_of({"--realtime", "--lockstep"}), "--lockstep");
+    EXPECT_NO_THROW(b.finish());
+    EXPECT_FALSE(make_args({}).optional_number("--stand-test", 5.0, 0.1, 100.0).has_value());
+    EXPECT_EQ(make_args({"--stand-test"}).optional_number("--stand-test", 5.0, 0.1, 100.0), 5.0);
+    EXPECT_TRUE(make_args({}).values("--instance").empty());
+}
+
+TEST(CliArgs, RefusesBadChoicesAndOptionalNumbers) {
+    try {
+        make_args({"--solver", "lu"}).choice("--solver", "dantzig", {"dantzig", "quickstep"});
+        FAIL() << "bad choice accepted";
+    } catch (const CliError& e) {
+        EXPECT_NE(std::string(e.what()).find("dantzig or quickstep"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(make_args({"--stand-test", "x"}).optional_number("--stand-test", 5, 0.1, 100), CliError);
+    EXPECT_THROW(make_args({"--stand-test", "1000"}).optional_number("--stand-test", 5, 0.1, 100), CliError);
+    EXPECT_THROW(make_args({"--instance"}).values("--instance"), CliError);
+    EXPECT_THROW(make_args({"--lockstep=1"}).last_flag_of({"--lockstep"}), CliError);
+}
+
+TEST(CliArgs, HelpRequestedAnywhere) {
+    const char* with[] = {"prog", "--rate", "3", "-h"};
+    const char* without[] = {"prog", "--rate", "3"};
+    EXPECT_TRUE(help_requested(4, with));
+    EXPECT_FALSE(help_requested(3, without));
+}
+
 TEST(CliArgs, LcmUrlChecked) {
     EXPECT_EQ(lcm_url_problem("udpm://239.255.76.67:7667?ttl=1"), "");
     EXPECT_EQ(lcm_url_problem("memq://"), "");
