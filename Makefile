@@ -136,29 +136,36 @@ $(BUILD)/lib/pkgconfig/cheetahrpc.pc: lib/cheetahrpc.pc.in Makefile
 	@mkdir -p $(@D)
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@REQUIRES@|$(PKGS_CORE)|g' $< > $@
 
+## all: build the library, every program (build/bin) and every test binary (the default)
 all: lcmtypes $(LIB_SO) $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(BINS) $(TEST_BINS)
 
 # setup: installs what is missing (every other goal already did, while the Makefile was read)
+## setup: install the missing Debian and Python packages (scripts/setup.sh)
 setup:
 	@bash scripts/setup.sh
 
+## test: build, then run every test: GoogleTest binaries, test/python, test/scripts/*.sh (~15 min)
 test: all
 	@python3 scripts/run_tests.py --build $(BUILD) $(TEST_BINS)
 
+## bench: build, then run every benchmark (CAN transport, periodic loop, ODE solvers, RPC solves and KKT solvers, CasADi)
 bench: all
 	@set -e; $(foreach n,$(BENCH_NAMES),echo "== $(BENCH_$(n))"; $(BENCH_$(n));)
 
 # DEMO_ARGS: run_sim.sh options; lockstep by default (the simulator waits for the controller, so a loaded
 # machine slows the run instead of changing it); `make demo DEMO_ARGS=` runs on the wall clock.
 DEMO_ARGS ?= --lockstep
+## demo: the multi-process simulation trotting a scripted demo (DEMO_ARGS: run_sim.sh options)
 demo: all
 	@bash scripts/run_sim.sh --build $(BUILD) --script config/operator/demo.yaml --summary $(DEMO_ARGS)
 
 # The thesis experiments through cheetah-run, two at a time -> docs/results.md, docs/plots/ (EXPERIMENTS_ARGS:
 # e.g. --only 'push_*', --report-only, --jobs 1; see scripts/experiments.py).
+## experiments: the thesis experiments -> docs/results.md, docs/plots/ (EXPERIMENTS_ARGS)
 experiments: $(BUILD)/bin/cheetah-run
 	@python3 scripts/experiments.py --build $(BUILD) $(EXPERIMENTS_ARGS)
 
+## install: install library, headers, pkg-config file, programs and config (PREFIX=..., DESTDIR=...)
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/cheetahrpc
 	install -m 0755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/
@@ -172,11 +179,14 @@ install: all
 	cp -r config $(DESTDIR)$(PREFIX)/share/cheetahrpc/
 	$(if $(BINS),install -m 0755 $(BINS) $(DESTDIR)$(PREFIX)/bin/)
 
+## clean: remove the build folder (build/, or BUILD=...)
 clean:
 	rm -rf $(BUILD)
 
+## help: this list (a target is listed by a "## name: what it does" line above its rule, in any .mk file)
 help:
-	@echo "make [all] | setup | test | bench | demo | experiments | lcmtypes | install PREFIX=... DESTDIR=... | clean"
+	@sed -n 's/^## \([a-zA-Z0-9_-]*\): \(.*\)$$/\1\t\2/p' $(filter %Makefile %.mk,$(MAKEFILE_LIST)) | \
+	  awk -F'\t' '{ printf "  make %-12s %s\n", $$1, $$2 }'
 
 .PHONY: all setup test bench demo install clean help lcmtypes experiments
 

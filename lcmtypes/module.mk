@@ -28,6 +28,7 @@ $(LCMTYPES_JAR): $(LCM_STAMP)
 	javac -nowarn -cp $(LCM_JAR) -d $(BUILD)/lcmtypes/classes $$(find $(BUILD)/lcmtypes/java -name '*.java')
 	jar cf $@ -C $(BUILD)/lcmtypes/classes .
 
+## lcmtypes: generate the LCM message types (C, C++, Java jar, Python) and build their library
 lcmtypes: $(LCM_STAMP) $(LCMTYPES_A) $(LCMTYPES_JAR)
 
 # Everything that includes generated headers waits for them.
