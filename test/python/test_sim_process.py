@@ -248,16 +248,18 @@ def test_sigint_stops_cleanly():
 
 
 @pytest.mark.parametrize("args, needle", [
-    (["--bogus"], "unknown option"),
+    (["--bogus"], "unknown argument '--bogus'"),
     (["--scenario", "config/scenarios/nope.yaml"], "cannot open"),
     (["--dt", "abc"], "--dt"),
     (["--robot", "config/scenarios/flat.yaml"], "config/scenarios/flat.yaml"),
 ])
 def test_bad_input_is_one_clear_line_and_nonzero(args, needle):
+    """One line naming the problem; a bad option (exit 2) is followed by the usage, a bad file (exit 2) is not."""
     p = subprocess.run([SIM] + args, cwd=ROOT, capture_output=True, text=True, timeout=20)
     assert p.returncode != 0
     lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and needle in lines[0], p.stderr
+    assert needle in lines[0] and lines[0].startswith("cheetah-sim: "), p.stderr
+    assert len(lines) == 1 or lines[1].startswith("usage: cheetah-sim"), p.stderr
 
 
 def test_stand_test_holds_height():
