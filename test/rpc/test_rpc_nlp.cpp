@@ -372,6 +372,20 @@ TEST(RpcInstanceJson, MalformedFilesNameTheKey) {
   bad.replace(pos, 1, "null");
   EXPECT_FALSE(instance_from_json(bad, &b, &err));
   EXPECT_NE(err.find("x0"), std::string::npos) << err;
+  // Wrong JSON types name the key and what was expected.
+  bad = text;
+  bad.replace(bad.find("\"num_legs\":4"), 12, "\"num_legs\":\"4\"");
+  EXPECT_FALSE(instance_from_json(bad, &b, &err));
+  EXPECT_NE(err.find("key 'num_legs': must be a finite number"), std::string::npos) << err;
+  bad = text;
+  const size_t w = bad.find("\"weights\":{") + 10;
+  bad.replace(w, bad.find('}', w) - w + 1, "[]");
+  EXPECT_FALSE(instance_from_json(bad, &b, &err));
+  EXPECT_NE(err.find("key 'weights': must be an object"), std::string::npos) << err;
+  EXPECT_FALSE(instance_from_json("[1, 2]", &b, &err));
+  EXPECT_NE(err.find("must be a JSON object"), std::string::npos) << err;
+  EXPECT_FALSE(solution_from_json("{\"status\": 0", 4, nullptr, &err));
+  EXPECT_NE(err.find("JSON: parse error at line 1"), std::string::npos) << err;
 }
 
 }  // namespace
