@@ -104,6 +104,15 @@ CHEETAH_API cheetah_status cheetah_rpc_request(cheetah_rpc* rpc, const cheetah_r
 CHEETAH_API cheetah_status cheetah_rpc_poll(cheetah_rpc* rpc, cheetah_rpc_plan* out, int* out_is_new);
 CHEETAH_API cheetah_status cheetah_rpc_statistics(cheetah_rpc* rpc, cheetah_rpc_stats* out);
 
+/* Solves an RPC instance file (`rpc-bench --write-instances DIR`, format in docs/rpc_nlp.md) exactly as
+ * rpc-bench does, without a handle: a solver of its own with the default NLP options (max 100 iterations,
+ * tol 1e-6, the ldl KKT solver) and no time limit, a cold start from the instance's references.  The plan has
+ * knot 0 at t = 0 (id 0).  Errors: CHEETAH_ERR_FILE, CHEETAH_ERR_PARSE (the offending key in the message),
+ * CHEETAH_ERR_INVALID_ARGUMENT (more segments or legs than a plan holds), CHEETAH_ERR_SOLVER (IPOPT did not
+ * succeed; the plan is still written).  The message goes to err[errlen] ("" on success). */
+CHEETAH_API cheetah_status cheetah_rpc_solve_instance_file(const char* path, cheetah_rpc_plan* out, char* err,
+                                                           size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif

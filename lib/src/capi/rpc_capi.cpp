@@ -8,6 +8,8 @@
 #include "cheetahrpc/rpc.h"
 #include "gait/gait_table.h"
 #include "rpc/ipopt_backend.h"
+#include "rpc/rpc_instance_json.h"
+#include "rpc/rpc_solver.h"
 #include "rpc/solver_thread.h"
 
 static_assert(CHEETAH_RPC_MAX_SEGMENTS == cheetah::rpc::kPlanMaxSegments, "plan capacity");
@@ -265,6 +267,34 @@ cheetah_status cheetah_rpc_statistics(cheetah_rpc* h, cheetah_rpc_stats* out) {
       out->status_code[i] = i < static_cast<int>(rpc::kIpoptStatusCodes.size()) ? rpc::kIpoptStatusCodes[i] : -1000;
       out->status_count[i] = s.status_counts[i];
     }
+    return CHEETAH_OK;
+  });
+}
+
+// The same solve as rpc-bench's (apps/rpc-bench/main.cpp, bench_runner.cpp): default NLP options without the
+// real-time limit, a solver sized for this instance, no warm start.
+cheetah_status cheetah_rpc_solve_instance_file(const char* path, cheetah_rpc_plan* out, char* err, size_t errlen) {
+  return cheetah::capi::create_guarded(err, errlen, [&] {
+    require_not_null(path, "path");
+    require_not_null(out, "out");
+    std::string text, error;
+    require(rpc::read_text_file(path, &text, &error), CHEETAH_ERR_FILE, error);
+    rpc::RpcInstance inst;
+    require(rpc::instance_from_json(text, &inst, &error), CHEETAH_ERR_PARSE, std::string(path) + ": " + error);
+    const int N = inst.problem.num_segments(), F = inst.problem.num_legs;
+    require(N >= 1 && N <= CHEETAH_RPC_MAX_SEGMENTS && F >= 1 && F <= CHEETAH_NUM_LEGS_MAX,
+            CHEETAH_ERR_INVALID_ARGUMENT, std::string(path) + ": the instance does not fit a cheetah_rpc_plan");
+    rpc::RpcSolverOptions options;
+    options.max_cpu_time_s = 1e4;  // as rpc-bench: a measurement, not the real-time budget
+    rpc::RpcNlpSolver solver(F, N, options);
+    rpc::RpcSolution sol;
+    require(solver.solve(inst.problem, nullptr, &sol), CHEETAH_ERR_INTERNAL, std::string(path) + ": " + solver.last_error());
+    auto plan = std::make_unique<rpc::RpcPlan>();
+    require(rpc::make_plan(inst.problem, sol, plan.get()), CHEETAH_ERR_INTERNAL, "solution does not match the instance");
+    plan->solve_time_s = sol.solve_time_ms * 1e-3;
+    from_plan(*plan, out);
+    require(sol.ok(), CHEETAH_ERR_SOLVER, std::string(path) + ": IPOPT status " + std::to_string(sol.status) + " (" +
+                                              rpc::ipopt_status_name(sol.status) + ")");
     return CHEETAH_OK;
   });
 }
