@@ -159,6 +159,14 @@ demo: all
 experiments: $(BUILD)/bin/cheetah-run
 	@python3 scripts/experiments.py --build $(BUILD) $(EXPERIMENTS_ARGS)
 
+# The Python package (python/, docs/python.md) installed into a venv under the build folder, which records
+# this build's library; then a smoke check.  Use it as $(BUILD)/python-venv/bin/python.
+PYTHON_VENV := $(BUILD)/python-venv
+python: $(LIB_SO)
+	@test -x $(PYTHON_VENV)/bin/python || python3 -m venv $(PYTHON_VENV)
+	CHEETAHRPC_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON_VENV)/bin/python -m pip install -q --disable-pip-version-check ./python
+	cd $(PYTHON_VENV) && env -u CHEETAHRPC_LIB bin/python -m cheetahrpc info
+
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/cheetahrpc
 	install -m 0755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/
@@ -176,8 +184,8 @@ clean:
 	rm -rf $(BUILD)
 
 help:
-	@echo "make [all] | setup | test | bench | demo | experiments | lcmtypes | install PREFIX=... DESTDIR=... | clean"
+	@echo "make [all] | setup | test | bench | demo | experiments | python | lcmtypes | install PREFIX=... DESTDIR=... | clean"
 
-.PHONY: all setup test bench demo install clean help lcmtypes experiments
+.PHONY: all setup test bench demo install clean help lcmtypes experiments python
 
 -include $(LIB_OBJS:.o=.d) $(SIM_OBJS:.o=.d) $(LEGBOARD_OBJS:.o=.d) $(APP_OBJS:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/apps/*/*.d)
