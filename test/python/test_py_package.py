@@ -245,7 +245,7 @@ def test_instance_file_errors(tmp_path):
         cheetahrpc.solve_instance_file(tmp_path / "missing.json")
     broken = tmp_path / "broken.json"
     broken.write_text('{"format":"cheetah-rpc-instance-1","name":"x","num_legs":4}')
-    with pytest.raises(cheetahrpc.ParseError, match="broken.json"):
+    with pytest.raises(cheetahrpc.ParseError, match=r"broken.json: key 'dt': missing"):
         cheetahrpc.solve_instance_file(broken)
     with pytest.raises(cheetahrpc.ParseError, match="not JSON"):
         (tmp_path / "t.json").write_text("{")

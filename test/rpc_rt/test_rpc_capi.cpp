@@ -163,3 +163,19 @@ TEST(RpcCapi, BadInputAndFilesAreRefusedWithAMessage) {
   EXPECT_NE(std::string(err).find("horizon"), std::string::npos) << err;
   cheetah_rpc_destroy(nullptr);
 }
+
+// The instance solve's error paths (its results against rpc-bench are checked by test/python/test_py_package.py).
+TEST(RpcCapi, InstanceFileErrorsNameTheFileAndKey) {
+  cheetah_rpc_plan plan;
+  char err[256];
+  EXPECT_EQ(cheetah_rpc_solve_instance_file("no/such/instance.json", &plan, err, sizeof err), CHEETAH_ERR_FILE);
+  EXPECT_NE(std::string(err).find("no/such/instance.json"), std::string::npos) << err;
+  const std::string path = ::testing::TempDir() + "capi_bad_instance.json";
+  std::ofstream(path) << "{\"format\":\"cheetah-rpc-instance-1\",\"name\":\"x\",\"num_legs\":4}";
+  EXPECT_EQ(cheetah_rpc_solve_instance_file(path.c_str(), &plan, err, sizeof err), CHEETAH_ERR_PARSE);
+  EXPECT_NE(std::string(err).find(path), std::string::npos) << err;
+  EXPECT_NE(std::string(err).find("dt"), std::string::npos) << err;
+  std::remove(path.c_str());
+  EXPECT_EQ(cheetah_rpc_solve_instance_file(nullptr, &plan, err, sizeof err), CHEETAH_ERR_NULL_ARGUMENT);
+  EXPECT_EQ(cheetah_rpc_solve_instance_file(path.c_str(), nullptr, nullptr, 0), CHEETAH_ERR_NULL_ARGUMENT);
+}

@@ -278,9 +278,11 @@ cheetah_status cheetah_rpc_solve_instance_file(const char* path, cheetah_rpc_pla
     require_not_null(path, "path");
     require_not_null(out, "out");
     std::string text, error;
-    require(rpc::read_text_file(path, &text, &error), CHEETAH_ERR_FILE, error);
+    // (the message is built after the call: argument evaluation order is unspecified)
+    if (!rpc::read_text_file(path, &text, &error)) throw cheetah::capi::StatusError(CHEETAH_ERR_FILE, error);
     rpc::RpcInstance inst;
-    require(rpc::instance_from_json(text, &inst, &error), CHEETAH_ERR_PARSE, std::string(path) + ": " + error);
+    if (!rpc::instance_from_json(text, &inst, &error))
+      throw cheetah::capi::StatusError(CHEETAH_ERR_PARSE, std::string(path) + ": " + error);
     const int N = inst.problem.num_segments(), F = inst.problem.num_legs;
     require(N >= 1 && N <= CHEETAH_RPC_MAX_SEGMENTS && F >= 1 && F <= CHEETAH_NUM_LEGS_MAX,
             CHEETAH_ERR_INVALID_ARGUMENT, std::string(path) + ": the instance does not fit a cheetah_rpc_plan");
@@ -288,7 +290,8 @@ cheetah_status cheetah_rpc_solve_instance_file(const char* path, cheetah_rpc_pla
     options.max_cpu_time_s = 1e4;  // as rpc-bench: a measurement, not the real-time budget
     rpc::RpcNlpSolver solver(F, N, options);
     rpc::RpcSolution sol;
-    require(solver.solve(inst.problem, nullptr, &sol), CHEETAH_ERR_INTERNAL, std::string(path) + ": " + solver.last_error());
+    if (!solver.solve(inst.problem, nullptr, &sol))
+      throw cheetah::capi::StatusError(CHEETAH_ERR_INTERNAL, std::string(path) + ": " + solver.last_error());
     auto plan = std::make_unique<rpc::RpcPlan>();
     require(rpc::make_plan(inst.problem, sol, plan.get()), CHEETAH_ERR_INTERNAL, "solution does not match the instance");
     plan->solve_time_s = sol.solve_time_ms * 1e-3;
