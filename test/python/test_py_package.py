@@ -234,9 +234,8 @@ def test_misspelt_gait_is_an_error_naming_it():
     with pytest.raises(cheetahrpc.InvalidArgumentError, match="trott"):
         cheetahrpc.make_input(gait="trott")
     with cheetahrpc.GaitScheduler() as g:
-        with pytest.raises(cheetahrpc.InvalidArgumentError) as e:
+        with pytest.raises(cheetahrpc.InvalidArgumentError, match="unknown gait 'trott'"):
             g.set("trott")
-        assert "trott" in str(e.value) or str(e.value) == "invalid argument"
         assert g.current()[0] == "stand"  # the gait in force is kept
 
 
