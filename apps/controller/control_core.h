@@ -1,13 +1,9 @@
 // One control tick of cheetah-ctrl without the I/O: IMU sample, joint data from CAN and the operator link
-// in, joint commands out, through the locomotion controller (lib/src/control) with the process's safety
-// rules on top:
-//  - a leg silent (no fresh reply from all three motors) for leg_silent_s -> damping for the whole robot;
-//  - the IMU silent for imu_timeout_s -> damping;
-//  - operator heartbeat lost -> stop and stand (OperatorLink); e-stop -> damping;
-//  - never a NaN: any non-finite output goes to damping for that joint and is counted.
-// Until the IMU and every leg have been heard once the controller is not stepped and the legs get passive
-// commands (zero gains) that still draw their replies.  All times are the controller's clock (the wall
-// clock in real time, the simulator's in lockstep) except the operator's heartbeat (wall clock).
+// in, joint commands out, through the library's safety layer (control/safety_core.h: leg silent or IMU
+// silent -> damping, started only after all heard, never a NaN out) around the locomotion controller, with
+// the process's own rule on top: operator heartbeat lost -> stop and stand (OperatorLink); e-stop ->
+// damping.  All times are the controller's clock (the wall clock in real time, the simulator's in lockstep)
+// except the operator's heartbeat (wall clock).
 #pragma once
 
 #include <array>
@@ -18,6 +14,7 @@
 #include "apps/controller/operator_link.h"
 #include "apps/hw_bridge/actuator_path.h"
 #include "control/locomotion_controller.h"
+#include "control/safety_core.h"
 
 namespace cheetah::ctrl_app {
 
@@ -42,7 +39,9 @@ struct LegsInput {
 };
 
 // Why the core holds the robot in damping (bit set), for the status and tests.
-enum SafetyHold : uint32_t { kHoldNone = 0, kHoldLegSilent = 1, kHoldImuSilent = 2 };
+using control::kHoldImuSilent;
+using control::kHoldLegSilent;
+using control::kHoldNone;
 
 class ControlCore {
  public:
@@ -55,35 +54,24 @@ class ControlCore {
   void tick(double t, double wall_s, const ImuSample& imu, double imu_age_s, const LegsInput& legs,
             hw::JointCommands12* out);
 
-  bool started() const { return started_; }
-  uint32_t holds() const { return holds_; }
-  const control::ControllerTelemetry& telemetry() const { return ctrl_.telemetry(); }
-  const control::LocomotionController& controller() const { return ctrl_; }
-  control::LocomotionController& controller() { return ctrl_; }
+  bool started() const { return safe_.started(); }
+  uint32_t holds() const { return safe_.holds(); }
+  const control::ControllerTelemetry& telemetry() const { return safe_.controller().telemetry(); }
+  const control::LocomotionController& controller() const { return safe_.controller(); }
+  control::LocomotionController& controller() { return safe_.controller(); }
+  const control::SafeController& safety() const { return safe_; }
   const OperatorLink& operator_link() const { return link_; }
   // The last notable event ("leg FL silent for 21 ms: damping"), for the status; `take_new_event` returns
   // it once when it changed (for the log), else nullptr.
-  const std::string& event() const { return event_; }
-  const char* take_new_event();
+  std::string event() const { return safe_.event(); }
+  const char* take_new_event() { return safe_.take_new_event(); }
   // Time of the last transition into a safety hold (controller clock), -1 when none.
-  double hold_since_t() const { return hold_since_t_; }
-  uint64_t nonfinite_outputs() const { return nonfinite_outputs_; }
+  double hold_since_t() const { return safe_.hold_since_t(); }
+  uint64_t nonfinite_outputs() const { return safe_.nonfinite_outputs(); }
 
  private:
-  void set_event(double t, const std::string& what);
-
-  const RobotModel& model_;
-  CoreOptions opt_;
-  control::LocomotionController ctrl_;
+  control::SafeController safe_;
   OperatorLink link_;
-  bool started_ = false;
-  uint32_t holds_ = kHoldNone;
-  double hold_since_t_ = -1.0;
-  std::string event_;
-  bool event_new_ = false;
-  std::array<bool, 4> leg_silent_{};
-  uint64_t nonfinite_outputs_ = 0;
-  control::Mode last_mode_ = control::Mode::kPassive;
 };
 
 }  // namespace cheetah::ctrl_app

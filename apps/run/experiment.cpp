@@ -10,6 +10,8 @@
 
 #include "apps/hw_bridge/actuator_path.h"
 #include "control/locomotion_controller.h"
+#include "control/safety_core.h"
+#include "apps/run/io_record.h"
 #include "heuristics/heuristic_params.h"
 #include "model/robot_model.h"
 #include "rpc/rpc_config.h"
@@ -95,7 +97,8 @@ void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const st
 ExperimentResult run_experiment(const RunOptions& o, const std::function<void(const TraceRow&)>& on_tick) {
   ExperimentResult res;
   try {
-    const RobotModel robot = load_robot_model(config_path(o.robot, "robots"));
+    const std::string robot_file = config_path(o.robot, "robots");
+    const RobotModel robot = load_robot_model(robot_file);
     const std::string ctrl_file =
         o.controller_config.empty() ? config_path(robot.name, "controller") : o.controller_config;
     const control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
@@ -127,7 +130,16 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
                                  lat.fixed_latency_s),
         lat);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
-    control::LocomotionController ctrl(robot, ccfg_run, rcfg, hp, std::move(sched_owned));
+    // The same safety layer as the robot's controller process and the C API (control/safety_core.h); here
+    // the legs always answer and the IMU is fresh every tick, so it never holds.
+    control::SafeController safe(robot, ccfg_run, rcfg, hp, std::move(sched_owned), control::SafetyOptions{});
+    control::FreshnessTracker freshness;
+    const control::LocomotionController& ctrl = safe.controller();
+    std::unique_ptr<IoRecorder> rec;
+    if (!o.record_io.empty())
+      rec = std::make_unique<IoRecorder>(o.record_io,
+                                         IoHeader{robot_file, ctrl_file, lat.fixed_latency_s, lat.rate_hz,
+                                                  o.model_scale, robot.num_legs()});
 
     const GaitDef* gait = find_gait(o.gait);
     if (!gait) throw std::runtime_error("--gait: unknown gait '" + o.gait + "'");
@@ -199,7 +211,9 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         in.qd = s.qd;
       }
       for (int i = 0; i < 4; ++i) in.leg_valid[i] = k == 0 || jd.valid[i];
-      ctrl.step(in, op, &jc);
+      const std::array<bool, 4> leg_fresh = in.leg_valid;
+      safe.step(in, freshness.update(t, /*imu_fresh=*/true, leg_fresh), op, &jc);
+      if (rec) rec->write(in, op, jc);
       hc.q_des = jc.q_des;
       hc.qd_des = jc.qd_des;
       hc.kp = jc.kp;
@@ -254,7 +268,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     metrics.set_real_time_factor(wall > 0 ? sim.time_s() / wall : 0.0);
     res.summary = metrics.summary();
-    res.summary.rpc_failures = static_cast<long>(ctrl.rpc().stats().failures);
+    res.summary.rpc_failures = static_cast<long>(safe.controller().rpc().stats().failures);
     const rpc::RpcThreadStats st = sched->solver().stats();
     for (int i = 0; i < rpc::kNumStatusSlots; ++i)
       if (st.status_counts[i] > 0 && (i >= static_cast<int>(rpc::kIpoptStatusCodes.size()) || rpc::kIpoptStatusCodes[i] > 1))

@@ -1,5 +1,5 @@
 # cheetah-run: in-process closed-loop experiments (controller + simulator + leg boards, simulated latency).
-RUN_SRCS := apps/run/run_metrics.cpp apps/run/run_options.cpp apps/run/experiment.cpp
+RUN_SRCS := apps/run/run_metrics.cpp apps/run/run_options.cpp apps/run/experiment.cpp apps/run/io_record.cpp
 RUN_OBJS := $(patsubst %.cpp,$(BUILD)/obj/%.o,$(RUN_SRCS))
 BINS += $(BUILD)/bin/cheetah-run
 $(BUILD)/bin/cheetah-run: $(BUILD)/obj/apps/run/run_main.o $(RUN_OBJS) $(HW_BRIDGE_OBJS) $(APP_COMMON_OBJS) \

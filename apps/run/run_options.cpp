@@ -44,7 +44,7 @@ std::string run_usage() {
          "                   [--scenario FILE] [--push T:NS:AZ_DEG]... [--drop M] [--model-scale K]\n"
          "                   [--rpc-latency-ms X] [--rpc-rate-hz F] [--seed N] [--ideal-actuators]\n"
          "                   [--controller FILE] [--body-height M] [--trace FILE.csv] [--plan-trace FILE.jsonl]\n"
-         "                   [--gait-at T:GAIT]... [--json]\n";
+         "                   [--gait-at T:GAIT]... [--record-io FILE] [--json]\n";
 }
 
 
@@ -82,6 +82,7 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   if (auto v = args.value("--controller")) o.controller_config = *v;
   if (auto v = args.value("--trace")) o.trace = *v;
   if (auto v = args.value("--plan-trace")) o.plan_trace = *v;
+  if (auto v = args.value("--record-io")) o.record_io = *v;
   o.vx = args.number("--vx", 0.0, -5.0, 5.0);
   o.vy = args.number("--vy", 0.0, -5.0, 5.0);
   o.yaw_rate = args.number("--yaw-rate", 0.0, -6.0, 6.0);

@@ -47,6 +47,8 @@ struct RunOptions {
   std::string plan_trace;                    // write every arriving RPC plan here, one JSON object per line
   std::vector<GaitStep> gait_steps;          // --gait-at T:GAIT (repeatable): gait switches during the run
   double body_height = 0.0;                  // 0: nominal
+  std::string record_io;                     // write the controller's inputs and outputs per tick here
+                                             // (apps/run/io_record.h; replayed by test/capi/replay_io.c)
 };
 
 // Parses argv; throws std::runtime_error with a one-line message naming the flag.

@@ -1,3 +1,4 @@
 # The locomotion controller (thesis Fig. 2-5 / 3-1) assembled from estimation, gait, RPC and leg control.
 LIB_SRCS += lib/src/control/controller_config.cpp lib/src/control/rpc_scheduler.cpp \
-            lib/src/control/locomotion_controller.cpp lib/src/control/plan_tracking.cpp
+            lib/src/control/locomotion_controller.cpp lib/src/control/plan_tracking.cpp \
+            lib/src/control/safety_core.cpp
