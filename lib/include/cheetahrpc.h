@@ -12,5 +12,6 @@
 #include "cheetahrpc/gait.h"
 #include "cheetahrpc/legctl.h"
 #include "cheetahrpc/rpc.h"
+#include "cheetahrpc/controller.h"
 
 #endif /* CHEETAHRPC_H */

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "capi/capi_util.h"
+#include "capi/capi_convert.h"
 #include "cheetahrpc/estimation.h"
 #include "estimation/state_estimator.h"
 
@@ -119,6 +120,40 @@ cheetah_status on_handle(cheetah_estimator* h, Body&& body) noexcept {
 
 
 }  // namespace
+
+namespace cheetah::capi {
+
+void estimate_to_c(const StateEstimate& s, cheetah_estimate* out) {
+  out->quat_WB[0] = s.quat_WB.w();
+  out->quat_WB[1] = s.quat_WB.x();
+  out->quat_WB[2] = s.quat_WB.y();
+  out->quat_WB[3] = s.quat_WB.z();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out->R_WB[3 * r + c] = s.R_WB(r, c);
+    out->rpy[r] = s.rpy[r];
+    out->omega_B[r] = s.omega_B[r];
+    out->p_W[r] = s.p_W[r];
+    out->v_W[r] = s.v_W[r];
+  }
+  for (int i = 0; i < kLegs; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      out->foot_W[i][k] = s.foot_W[i][k];
+      out->f_grf_W[i][k] = s.f_grf_W[i][k];
+    }
+    out->foot_height[i] = s.foot_height[i];
+    out->contact_probability[i] = s.contact[i].probability;
+    out->contact_prior[i] = s.contact[i].prior;
+    out->contact_p_height[i] = s.contact[i].p_height;
+    out->contact_p_force[i] = s.contact[i].p_force;
+    out->contact[i] = s.contact[i].contact ? 1 : 0;
+    out->event[i] = static_cast<int>(s.events[i].event);
+    out->action[i] = static_cast<int>(s.events[i].action);
+    out->use_for_force[i] = s.events[i].use_for_force ? 1 : 0;
+    out->time_in_event_s[i] = s.events[i].time_in_event_s;
+  }
+}
+
+}  // namespace cheetah::capi
 
 extern "C" {
 
@@ -263,34 +298,7 @@ CHEETAH_API cheetah_status cheetah_estimator_update(cheetah_estimator* estimator
 CHEETAH_API cheetah_status cheetah_estimator_get(cheetah_estimator* estimator, cheetah_estimate* out) {
   return on_handle(estimator, [&](cheetah::StateEstimator& e) {
     require_not_null(out, "out");
-    const cheetah::StateEstimate& s = e.estimate();
-    out->quat_WB[0] = s.quat_WB.w();
-    out->quat_WB[1] = s.quat_WB.x();
-    out->quat_WB[2] = s.quat_WB.y();
-    out->quat_WB[3] = s.quat_WB.z();
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) out->R_WB[3 * r + c] = s.R_WB(r, c);
-      out->rpy[r] = s.rpy[r];
-      out->omega_B[r] = s.omega_B[r];
-      out->p_W[r] = s.p_W[r];
-      out->v_W[r] = s.v_W[r];
-    }
-    for (int i = 0; i < kLegs; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        out->foot_W[i][k] = s.foot_W[i][k];
-        out->f_grf_W[i][k] = s.f_grf_W[i][k];
-      }
-      out->foot_height[i] = s.foot_height[i];
-      out->contact_probability[i] = s.contact[i].probability;
-      out->contact_prior[i] = s.contact[i].prior;
-      out->contact_p_height[i] = s.contact[i].p_height;
-      out->contact_p_force[i] = s.contact[i].p_force;
-      out->contact[i] = s.contact[i].contact ? 1 : 0;
-      out->event[i] = static_cast<int>(s.events[i].event);
-      out->action[i] = static_cast<int>(s.events[i].action);
-      out->use_for_force[i] = s.events[i].use_for_force ? 1 : 0;
-      out->time_in_event_s[i] = s.events[i].time_in_event_s;
-    }
+    cheetah::capi::estimate_to_c(e.estimate(), out);
   });
 }
 

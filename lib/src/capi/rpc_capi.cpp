@@ -5,6 +5,7 @@
 #include <string>
 
 #include "capi/capi_util.h"
+#include "capi/capi_convert.h"
 #include "cheetahrpc/rpc.h"
 #include "gait/gait_table.h"
 #include "rpc/ipopt_backend.h"
@@ -116,6 +117,10 @@ cheetah_status on_handle(cheetah_rpc* h, Body&& body) noexcept {
 }
 
 }  // namespace
+
+namespace cheetah::capi {
+void plan_to_c(const rpc::RpcPlan& p, cheetah_rpc_plan* out) { from_plan(p, out); }
+}  // namespace cheetah::capi
 
 extern "C" {
 
