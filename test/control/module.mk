@@ -1,4 +1,4 @@
 TEST_BINS += $(BUILD)/test/test_control
-TEST_CONTROL_OBJS := $(BUILD)/obj/test/control/test_plan_tracking.o
+TEST_CONTROL_OBJS := $(BUILD)/obj/test/control/test_plan_tracking.o $(BUILD)/obj/test/control/test_safety_core.o
 $(BUILD)/test/test_control: $(TEST_CONTROL_OBJS) $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL) $(GTEST_LIBS)
