@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "heuristics/heuristics.h"
 #include "rpc/ipopt_backend.h"
 
 namespace cheetah::control {
+namespace {
+constexpr std::size_t kMessageCapacity = 160;
+}  // namespace
 namespace h = cheetah::heuristics;
 namespace {
 
@@ -96,6 +100,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
   gait_.set_gait("stand");
   height_des_ = model.nominal_body_height;
   tel_.gait = current_gait_;
+  tel_.message.reserve(kMessageCapacity);  // every message fits: step() never grows it
 }
 
 // The scheduler goes first: its solver thread may still be working on a request whose gait is the switch
@@ -128,8 +133,13 @@ void LocomotionController::enter(Mode m, const SensorInput& in) {
   airborne_seen_ = false;
   low_g_since_ = -1.0;
   // Keep the reason a caller gave just before (e.g. "tilt beyond the limit: damping").
-  const std::string why = tel_.message.find(": damping") != std::string::npos ? " (" + tel_.message + ")" : "";
-  tel_.message = std::string("mode ") + mode_name(m) + why;
+  // Built in a fixed buffer and copied into the message's reserved capacity: no allocation in the tick.
+  char buf[kMessageCapacity];
+  if (tel_.message.find(": damping") != std::string::npos)
+    std::snprintf(buf, sizeof buf, "mode %s (%s)", mode_name(m), tel_.message.c_str());
+  else
+    std::snprintf(buf, sizeof buf, "mode %s", mode_name(m));
+  tel_.message.assign(buf);
   if (m == Mode::kStand || m == Mode::kLocomotion) {
     filter_.reset();
     switch_policy_.reset();
