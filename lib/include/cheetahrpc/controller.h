@@ -124,8 +124,11 @@ CHEETAH_API cheetah_status cheetah_controller_set_command(cheetah_controller* co
                                                           const cheetah_command* command);
 /* Shorthand: the command in force with another wanted mode. */
 CHEETAH_API cheetah_status cheetah_controller_set_mode(cheetah_controller* controller, int mode);
-/* One tick.  Always writes safe commands to out; returns CHEETAH_ERR_NOT_FINITE when the sensors could not be
- * used (the tick went to damping). */
+/* One tick.  Always writes safe commands to out (when out is not NULL).  When the sensors cannot be used the
+ * tick goes to damping (left only by an explicit stand-up) and returns CHEETAH_ERR_NOT_FINITE (a NaN or
+ * infinite value) or CHEETAH_ERR_INVALID_ARGUMENT (num_legs not the model's, t going back, quat_WB not a unit
+ * quaternion); CHEETAH_ERR_NULL_ARGUMENT for NULL sensors.  Until the IMU and every leg have been valid once
+ * the commands are passive (zero gains) and the controller is not stepped. */
 CHEETAH_API cheetah_status cheetah_controller_step(cheetah_controller* controller, const cheetah_sensors* sensors,
                                                    cheetah_joint_commands* out);
 CHEETAH_API cheetah_status cheetah_controller_get_status(cheetah_controller* controller,
