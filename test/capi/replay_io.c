@@ -8,7 +8,8 @@
  * simulated-latency mode with the run's robot, controller file, forced latency, solve rate and model scale,
  * feeds it the same sensors and commands, and compares every joint command (exactly by default: the same
  * library code on the same inputs must give the same doubles).  --latency-s replaces the recorded latency
- * (a replay that should fail).  Exit 0: all equal; 1: a difference; 2: bad usage or file.  Strict C99. */
+ * (a replay that should fail).  A robot or controller path "-" in the file means the library's default (NULL:
+ * looked up in the working directory, then in the installed share folder).  Exit 0: all equal; 1: a difference; 2: bad usage or file.  Strict C99. */
 #include <cheetahrpc.h>
 
 #include <math.h>
@@ -143,8 +144,8 @@ int main(int argc, char** argv) {
   }
 
   cheetah_controller_options_default(&opt);
-  opt.robot_file = h.robot;
-  opt.controller_file = h.controller;
+  opt.robot_file = strcmp(h.robot, "-") == 0 ? NULL : h.robot;
+  opt.controller_file = strcmp(h.controller, "-") == 0 ? NULL : h.controller;
   opt.solver_mode = CHEETAH_SOLVER_SIMULATED_LATENCY;
   opt.forced_latency_s = latency_override >= -1.0 ? latency_override : h.latency_s;
   opt.solve_rate_hz = h.rate_hz;

@@ -5,7 +5,8 @@
 # with a forced RPC latency of 10 ms recording the controller's per-tick inputs and outputs
 # (cheetah-run --record-io), and the program feeds the recorded sensors and commands through
 # cheetah_controller_* and compares every joint command exactly.  The same replay at a forced latency of
-# 20 ms must differ (the comparison can fail).
+# 20 ms must differ (the comparison can fail).  Run from outside the source tree with the default files
+# (robot and controller NULL), the installed library finds them in PREFIX/share/cheetahrpc.
 set -u
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
@@ -37,3 +38,9 @@ check capi_replay_exact '[[ $rc == 0 ]] && grep -q "2500 ticks.*: 0 ticks differ
 
 "$TMP/replay_io" "$TMP/run.io" --latency-s 0.02 > "$TMP/replay20.out" 2>&1; rc=$?
 check capi_replay_other_latency_differs '[[ $rc == 1 ]] && grep -q "first difference" $TMP/replay20.out' "$TMP/replay20.out"
+
+# Default files from the installed share folder (the working directory has no config/).
+sed -e 's|^robot .*|robot -|' -e 's|^controller .*|controller -|' "$TMP/run.io" > "$TMP/run_default.io"
+mkdir -p "$TMP/elsewhere"
+( cd "$TMP/elsewhere" && "$TMP/replay_io" "$TMP/run_default.io" ) > "$TMP/replay_share.out" 2>&1; rc=$?
+check capi_default_files_from_installed_share '[[ $rc == 0 ]] && grep -q ": 0 ticks differ" $TMP/replay_share.out' "$TMP/replay_share.out"
