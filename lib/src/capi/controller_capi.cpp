@@ -155,9 +155,9 @@ int gait_index_of(const cheetah::GaitDef* g) {
 }
 
 // The one place that reads the controller's telemetry (its shape may change; the C struct does not).
-void fill_status(const control::SafeController& safe, cheetah_controller_status* out) {
+void fill_status(control::SafeController& safe, cheetah_controller_status* out) {
   std::memset(out, 0, sizeof *out);
-  const control::LocomotionController& c = safe.controller();
+  control::LocomotionController& c = safe.controller();
   const control::ControllerTelemetry& tel = c.telemetry();
   out->mode = static_cast<int>(tel.mode);
   out->gait = tel.gait ? gait_index_of(tel.gait) : -1;
@@ -182,7 +182,7 @@ void fill_status(const control::SafeController& safe, cheetah_controller_status*
   out->nonfinite_inputs = tel.nonfinite_inputs + safe.bad_orientation_inputs();
   out->nonfinite_outputs = safe.nonfinite_outputs();
   out->stale_leg_events = tel.stale_leg_events;
-  const control::RpcSchedulerStats st = const_cast<control::LocomotionController&>(c).rpc().stats();
+  const control::RpcSchedulerStats st = c.rpc().stats();
   out->plans = st.solves;
   out->solve_failures = st.failures;
   out->last_solve_time_s = st.last_solve_ms * 1e-3;
