@@ -286,6 +286,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     if (!sched->solver().last_error().empty())
       std::fprintf(stderr, "cheetah-run: last failed solve: %s\n", sched->solver().last_error().c_str());
     path.stop(sim.time_s());  // leave motor mode, as the host side does on a real stop
+    if (rec && !rec->close() && res.error.empty()) res.error = "--record-io: writing " + rec->path() + " failed";
   } catch (const std::exception& e) {
     res.error = e.what();
   }

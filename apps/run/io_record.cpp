@@ -21,8 +21,14 @@ IoRecorder::IoRecorder(const std::string& path, const IoHeader& h) : path_(path)
                h.robot_file.c_str(), h.controller_file.c_str(), h.latency_s, h.rate_hz, h.model_scale, h.num_legs);
 }
 
-IoRecorder::~IoRecorder() {
-  if (f_) std::fclose(f_);
+IoRecorder::~IoRecorder() { close(); }
+
+bool IoRecorder::close() {
+  if (!f_) return ok_;
+  ok_ = !std::ferror(f_);
+  ok_ = std::fclose(f_) == 0 && ok_;
+  f_ = nullptr;
+  return ok_;
 }
 
 void IoRecorder::write(const control::SensorInput& in, const control::OperatorInput& op,

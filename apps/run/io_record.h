@@ -35,9 +35,13 @@ class IoRecorder {
   IoRecorder(const IoRecorder&) = delete;
   IoRecorder& operator=(const IoRecorder&) = delete;
   void write(const control::SensorInput& in, const control::OperatorInput& op, const control::JointCommands& out);
+  // Flushes and closes; false when any write failed (disk full).
+  bool close();
+  const std::string& path() const { return path_; }
 
  private:
   std::FILE* f_ = nullptr;
+  bool ok_ = true;
   std::string path_;
 };
 
