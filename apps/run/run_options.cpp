@@ -63,6 +63,8 @@ std::string run_usage() {
          "  --body-height M        commanded body height [m] (default: the robot's nominal)\n"
          "  --trace FILE.csv       write a per-step CSV trace (for plots)\n"
          "  --plan-trace FILE.jsonl  write every arriving RPC plan, one JSON object per line\n"
+         "  --record-io FILE       write every tick's controller inputs and joint commands (%.17g text; the C API\n"
+         "                         replay test reads it)\n"
          "  --json                 print the metrics as one JSON object\n"
          "  -h, --help             print this help and exit\n"
          "Exit 0 when the run finished, 3 when the robot fell, 1 on an error, 2 on bad usage.\n";
@@ -101,6 +103,7 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   if (auto v = args.value("--controller")) o.controller_config = *v;
   if (auto v = args.value("--trace")) o.trace = *v;
   if (auto v = args.value("--plan-trace")) o.plan_trace = *v;
+  if (auto v = args.value("--record-io")) o.record_io = *v;
   o.vx = args.number("--vx", 0.0, -5.0, 5.0);
   o.vy = args.number("--vy", 0.0, -5.0, 5.0);
   o.yaw_rate = args.number("--yaw-rate", 0.0, -6.0, 6.0);

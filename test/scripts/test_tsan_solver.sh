@@ -26,7 +26,7 @@ SRCS="lib/src/rpc/solver_thread.cpp lib/src/rpc/problem_builder.cpp lib/src/rpc/
       lib/src/rpc/ipopt_adapter.cpp lib/src/rpc/kkt_ma27.cpp lib/src/rpc/sparse_ldl.cpp
       lib/src/heuristics/heuristics.cpp lib/src/heuristics/heuristic_params.cpp
       lib/src/gait/gait_table.cpp lib/src/model/robot_model.cpp lib/src/model/kinematics.cpp
-      lib/src/capi/common_capi.cpp lib/src/capi/rpc_capi.cpp"
+      lib/src/rpc/rpc_instance_json.cpp lib/src/capi/common_capi.cpp lib/src/capi/rpc_capi.cpp"
 TESTS="test/rpc_rt/test_solver_thread.cpp test/rpc_rt/test_rpc_capi.cpp"
 LOG="$OUT/build.log"
 mkdir -p "$OUT"
