@@ -86,7 +86,7 @@ LEGBOARD_A  := $(BUILD)/lib/liblegboard.a
 APP_A       := $(BUILD)/lib/libcheetahapps.a
 
 # The fragments, in dependency order.  A fragment that does not exist yet is skipped.
-MODULES := lcmtypes lib/src/model lib/src/estimation lib/src/gait lib/src/legctl \
+MODULES := lcmtypes lib/src/config lib/src/model lib/src/estimation lib/src/gait lib/src/legctl \
            lib/src/heuristics lib/src/rpc lib/src/control lib/src/capi \
            sim_ode legboard apps test
 -include $(addsuffix /module.mk,$(MODULES))

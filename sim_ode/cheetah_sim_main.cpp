@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "config/data_files.h"
 #include "sim_ode/sim_process.h"
 #include "sim_ode/stand_test.h"
 
@@ -14,8 +15,8 @@ namespace {
 
 const char* const kUsage =
     "usage: cheetah-sim [options]\n"
-    "  --robot FILE           robot parameter file (default config/robots/mini_cheetah.yaml)\n"
-    "  --scenario FILE        scenario file (default config/scenarios/flat.yaml)\n"
+    "  --robot NAME|FILE      robot parameter file (default mini_cheetah: config/robots/mini_cheetah.yaml)\n"
+    "  --scenario NAME|FILE   scenario file (default flat: config/scenarios/flat.yaml)\n"
     "  --seed N               sensor-noise seed (default 1)\n"
     "  --dt S                 physics step [s] (default 0.001)\n"
     "  --solver NAME          dantzig (dWorldStep, default) or quickstep (dWorldQuickStep)\n"
@@ -45,7 +46,7 @@ bool parse_double(const char* s, double* out) {
 int main(int argc, char** argv) {
   using namespace cheetah;
   using namespace cheetah::sim;
-  std::string robot_path = "config/robots/mini_cheetah.yaml", scenario_path = "config/scenarios/flat.yaml";
+  std::string robot_path = "mini_cheetah", scenario_path = "flat";
   double seed = 1, stand_s = 0, timeout_ms = 100;
   bool bench = false;
   SimOptions so;
@@ -103,8 +104,8 @@ int main(int argc, char** argv) {
   po.lockstep_timeout_s = timeout_ms * 1e-3;
 
   try {
-    const RobotModel model = load_robot_model(robot_path);
-    const Scenario scenario = load_scenario(scenario_path);
+    const RobotModel model = load_robot_model(config::find_data_file("robots", robot_path));
+    const Scenario scenario = load_scenario(config::find_data_file("scenarios", scenario_path));
     if (bench) {
       std::printf("%s", run_solver_bench(model, scenario, so.dt_s, 4.0).c_str());
       return 0;

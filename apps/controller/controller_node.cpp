@@ -1,4 +1,5 @@
 // The cheetah-ctrl process logic (see controller_node.h).
+#include "config/data_files.h"
 #include "apps/controller/controller_node.h"
 
 #include <poll.h>
@@ -73,7 +74,7 @@ class TickTimer {
 };
 
 std::string controller_file_for(const NodeOptions& o, const RobotModel& m) {
-  return o.controller_file.empty() ? "config/controller/" + m.name + ".yaml" : o.controller_file;
+  return config::find_data_file("controller", o.controller_file.empty() ? m.name : o.controller_file);
 }
 
 }  // namespace
@@ -213,7 +214,7 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   rpc::RpcConfig rcfg;
   HeuristicParams hp;
   try {
-    I.model = load_robot_model(opt.robot_file);
+    I.model = load_robot_model(config::find_data_file("robots", opt.robot_file));
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("--robot: ") + e.what());
   }

@@ -19,7 +19,7 @@
 namespace cheetah::ctrl_app {
 
 struct NodeOptions {
-  std::string robot_file = "config/robots/mini_cheetah.yaml";
+  std::string robot_file = "mini_cheetah";  // a name (config search path) or a file
   std::string controller_file;           // empty: config/controller/<robot name>.yaml
   std::vector<std::string> can;          // four bus addresses, FR FL BR BL
   std::string lcm_url;

@@ -4,6 +4,7 @@
 // Prints PASS/FAIL lines; exits 0 when every check passed, 1 when one failed, 2 on bad usage.
 #include <cstdio>
 
+#include "config/data_files.h"
 #include "apps/common/cli_args.h"
 #include "apps/hw_bridge/actuator_config.h"
 #include "apps/hw_bridge/can_check.h"
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
     opt.timeout_ms = static_cast<int>(args.integer("--timeout-ms", opt.timeout_ms, 1, 60000));
     opt.sweep_per_motor = static_cast<int>(args.integer("--sweep", opt.sweep_per_motor, 1, 10000));
     log_path = args.value("--log").value_or("");
-    const std::string robot = args.value("--robot").value_or("config/robots/mini_cheetah.yaml");
+    const std::string robot = cheetah::config::find_data_file("robots", args.value("--robot").value_or("mini_cheetah"));
     const std::string leg_name = args.value("--leg").value_or("FR");
     const int leg = cheetah::hw::leg_index_from_name(leg_name);
     if (leg < 0) throw CliError("--leg " + leg_name + ": expected FR, FL, BR or BL");

@@ -1,4 +1,5 @@
 // The leg-board process logic (see legboard_node.h).
+#include "config/data_files.h"
 #include "apps/legboard/legboard_node.h"
 
 #include <poll.h>
@@ -169,7 +170,7 @@ Node::Node(const NodeOptions& opt) : impl_(std::make_unique<Impl>()) {
   if (opt.legs.size() != opt.can.size() || opt.legs.empty()) throw std::runtime_error("one CAN address per leg is needed");
   RobotModel model;
   try {
-    model = load_robot_model(opt.robot_file);
+    model = load_robot_model(config::find_data_file("robots", opt.robot_file));
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("--robot: ") + e.what());
   }

@@ -17,7 +17,7 @@ namespace cheetah::legboard_app {
 struct NodeOptions {
   std::vector<int> legs;               // 0..3
   std::vector<std::string> can;        // one address per leg
-  std::string robot_file = "config/robots/mini_cheetah.yaml";
+  std::string robot_file = "mini_cheetah";  // a name (config search path) or a file
   std::string lcm_url;                 // empty: no LCM
   bool lcm_optional = false;           // the default URL: run on without LCM when it cannot open
   hw::ActuatorOptions actuators;

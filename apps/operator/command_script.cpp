@@ -28,7 +28,7 @@ struct Ramp {
 ScriptEntry parse_entry(const std::string& file, const YAML::Node& node, double previous_t) {
     if (!node.IsMap()) throw ConfigError(field_error(file, node, "timeline", "each entry must be a map with t: ..."));
     static const char* const kKeys[] = {"t", "ramp", "vx", "vy", "yaw_rate", "body_height", "gait", "mode", "estop", nullptr};
-    only_keys(file, node, kKeys, "a timeline entry");
+    only_keys(file, node, kKeys, "");
     ScriptEntry e;
     e.line = node.Mark().line + 1;
     if (!node["t"]) throw ConfigError(field_error(file, node, "t", "every timeline entry needs a time"));
@@ -102,7 +102,7 @@ CommandScript CommandScript::from_node(const void* root_node, const std::string&
     const YAML::Node& root = *static_cast<const YAML::Node*>(root_node);
     if (!root.IsMap()) throw ConfigError(file + ": expected a map with a 'timeline' list");
     static const char* const kTop[] = {"timeline", "duration", "description", nullptr};
-    only_keys(file, root, kTop, "the top level");
+    only_keys(file, root, kTop, "");
     const YAML::Node timeline = root["timeline"];
     if (!timeline || !timeline.IsSequence() || timeline.size() == 0) {
         throw ConfigError(field_error(file, timeline ? timeline : root, "timeline", "needs a non-empty list of entries"));

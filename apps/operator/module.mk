@@ -6,5 +6,5 @@ OPERATOR_SRCS := apps/operator/operator_command.cpp apps/operator/yaml_fields.cp
 APP_SRCS += $(OPERATOR_SRCS)
 OPERATOR_OBJS := $(patsubst %.cpp,$(BUILD)/obj/%.o,$(OPERATOR_SRCS))
 BINS += $(BUILD)/bin/cheetah-operator
-$(BUILD)/bin/cheetah-operator: $(BUILD)/obj/apps/operator/operator_main.o $(OPERATOR_OBJS) $(APP_COMMON_OBJS)
-	$(link_cxx) $(LINK_LCM) $(call PKG_LIBS,yaml-cpp) -lpthread
+$(BUILD)/bin/cheetah-operator: $(BUILD)/obj/apps/operator/operator_main.o $(OPERATOR_OBJS) $(APP_COMMON_OBJS) $(LIB_A)
+	$(link_cxx) $(LINK_INTERNAL) $(LINK_LCM)

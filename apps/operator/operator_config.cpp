@@ -1,92 +1,64 @@
 #include "apps/operator/operator_config.h"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "apps/operator/yaml_fields.h"
+#include "config/config_reader.h"
 
 namespace cheetah {
 namespace operator_app {
 
 namespace {
 
-Range read_range(const std::string& file, const YAML::Node& parent, const std::string& key, Range fallback) {
-    const YAML::Node node = parent[key];
-    if (!node) return fallback;
-    if (!node.IsMap()) throw ConfigError(field_error(file, node, key, "expected {min: .., max: ..}"));
-    static const char* const kAllowed[] = {"min", "max", nullptr};
-    only_keys(file, node, kAllowed, key);
-    Range r = fallback;
-    if (node["min"]) r.min = finite_number(file, node["min"], key + ".min");
-    if (node["max"]) r.max = finite_number(file, node["max"], key + ".max");
-    if (r.min > r.max) throw ConfigError(field_error(file, node, key, "min is above max"));
-    return r;
-}
+constexpr config::Raise kRaise = &config::raise_as<ConfigError>;
 
-int read_index(const std::string& file, const YAML::Node& parent, const std::string& key, int fallback) {
-    const YAML::Node node = parent[key];
-    if (!node) return fallback;
-    const double v = finite_number(file, node, key);
-    if (v != std::floor(v) || v < -1 || v > 255) {
-        throw ConfigError(field_error(file, node, key, "expected an index 0..255 (or -1 for none)"));
-    }
-    return static_cast<int>(v);
+Range read_range(const config::Map& parent, const std::string& key, Range fallback) {
+    const std::optional<config::Map> m = parent.optional_map(key, {"min", "max"});
+    if (!m) return fallback;
+    constexpr double inf = HUGE_VAL;
+    Range r = fallback;
+    r.min = m->number("min", -inf, inf, r.min);
+    r.max = m->number("max", -inf, inf, r.max);
+    if (r.min > r.max) parent.fail(key, "min is above max");
+    return r;
 }
 
 }  // namespace
 
 OperatorConfig load_operator_config(const std::string& path) {
-    YAML::Node root;
-    try {
-        root = YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-        throw ConfigError(path + ": cannot open the operator configuration");
-    } catch (const YAML::Exception& e) {
-        throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-    }
+    const config::Document doc = config::Document::load(path, kRaise);
     OperatorConfig c;
-    if (!root || root.IsNull()) return c;
-    if (!root.IsMap()) throw ConfigError(path + ": expected a map at the top level");
-    static const char* const kTop[] = {"vx", "vy", "yaw_rate", "body_height", "publish_rate_hz", "keyboard", "gamepad", nullptr};
-    only_keys(path, root, kTop, "the top level");
-    c.vx_mps = read_range(path, root, "vx", c.vx_mps);
-    c.vy_mps = read_range(path, root, "vy", c.vy_mps);
-    c.yaw_rate_radps = read_range(path, root, "yaw_rate", c.yaw_rate_radps);
-    c.body_height_m = read_range(path, root, "body_height", c.body_height_m);
-    if (c.body_height_m.min < 0.0) throw ConfigError(field_error(path, root["body_height"], "body_height.min", "must be >= 0"));
-    if (root["publish_rate_hz"]) {
-        c.publish_rate_hz = finite_number(path, root["publish_rate_hz"], "publish_rate_hz");
-        if (c.publish_rate_hz < 1.0 || c.publish_rate_hz > 1000.0) {
-            throw ConfigError(field_error(path, root["publish_rate_hz"], "publish_rate_hz", "must be within [1, 1000]"));
-        }
+    if (doc.empty()) return c;
+    const config::Map root = doc.root({"vx", "vy", "yaw_rate", "body_height", "publish_rate_hz", "keyboard", "gamepad"});
+    c.vx_mps = read_range(root, "vx", c.vx_mps);
+    c.vy_mps = read_range(root, "vy", c.vy_mps);
+    c.yaw_rate_radps = read_range(root, "yaw_rate", c.yaw_rate_radps);
+    c.body_height_m = read_range(root, "body_height", c.body_height_m);
+    if (c.body_height_m.min < 0.0) root.map("body_height", {"min", "max"}).fail("min", "must be >= 0");
+    c.publish_rate_hz = root.number("publish_rate_hz", 1.0, 1000.0, c.publish_rate_hz);
+    constexpr double inf = HUGE_VAL;
+    if (const auto k = root.optional_map("keyboard", {"vx_step", "vy_step", "yaw_rate_step"})) {
+        c.keyboard.vx_mps = k->number("vx_step", -inf, inf, c.keyboard.vx_mps);
+        c.keyboard.vy_mps = k->number("vy_step", -inf, inf, c.keyboard.vy_mps);
+        c.keyboard.yaw_rate_radps = k->number("yaw_rate_step", -inf, inf, c.keyboard.yaw_rate_radps);
     }
-    if (const YAML::Node k = root["keyboard"]) {
-        static const char* const kKeys[] = {"vx_step", "vy_step", "yaw_rate_step", nullptr};
-        only_keys(path, k, kKeys, "keyboard");
-        if (k["vx_step"]) c.keyboard.vx_mps = finite_number(path, k["vx_step"], "keyboard.vx_step");
-        if (k["vy_step"]) c.keyboard.vy_mps = finite_number(path, k["vy_step"], "keyboard.vy_step");
-        if (k["yaw_rate_step"]) c.keyboard.yaw_rate_radps = finite_number(path, k["yaw_rate_step"], "keyboard.yaw_rate_step");
-    }
-    if (const YAML::Node g = root["gamepad"]) {
-        static const char* const kKeys[] = {"axis_vx", "axis_vy", "axis_yaw", "deadband", "button_stand_up", "button_estop",
-                                            "button_stand", "button_locomotion", "button_gait_prev", "button_gait_next",
-                                            "button_quit", "button_release_estop", nullptr};
-        only_keys(path, g, kKeys, "gamepad");
+    if (const auto g = root.optional_map("gamepad", {"axis_vx", "axis_vy", "axis_yaw", "deadband", "button_stand_up",
+                                                     "button_estop", "button_stand", "button_locomotion",
+                                                     "button_gait_prev", "button_gait_next", "button_quit",
+                                                     "button_release_estop"})) {
         GamepadMap& m = c.gamepad;
-        m.axis_vx = read_index(path, g, "axis_vx", m.axis_vx);
-        m.axis_vy = read_index(path, g, "axis_vy", m.axis_vy);
-        m.axis_yaw = read_index(path, g, "axis_yaw", m.axis_yaw);
-        if (g["deadband"]) {
-            m.deadband = finite_number(path, g["deadband"], "gamepad.deadband");
-            if (m.deadband < 0.0 || m.deadband >= 1.0) throw ConfigError(field_error(path, g["deadband"], "gamepad.deadband", "must be within [0, 1)"));
-        }
-        m.button_stand_up = read_index(path, g, "button_stand_up", m.button_stand_up);
-        m.button_estop = read_index(path, g, "button_estop", m.button_estop);
-        m.button_stand = read_index(path, g, "button_stand", m.button_stand);
-        m.button_locomotion = read_index(path, g, "button_locomotion", m.button_locomotion);
-        m.button_gait_prev = read_index(path, g, "button_gait_prev", m.button_gait_prev);
-        m.button_gait_next = read_index(path, g, "button_gait_next", m.button_gait_next);
-        m.button_quit = read_index(path, g, "button_quit", m.button_quit);
-        m.button_release_estop = read_index(path, g, "button_release_estop", m.button_release_estop);
+        // An index 0..255, or -1 for none.
+        for (auto [key, dst] : {std::pair<const char*, int*>{"axis_vx", &m.axis_vx}, {"axis_vy", &m.axis_vy},
+                                {"axis_yaw", &m.axis_yaw}, {"button_stand_up", &m.button_stand_up},
+                                {"button_estop", &m.button_estop}, {"button_stand", &m.button_stand},
+                                {"button_locomotion", &m.button_locomotion}, {"button_gait_prev", &m.button_gait_prev},
+                                {"button_gait_next", &m.button_gait_next}, {"button_quit", &m.button_quit},
+                                {"button_release_estop", &m.button_release_estop}})
+            *dst = g->integer(key, -1, 255, *dst);
+        m.deadband = g->number("deadband", 0.0, 1.0, m.deadband);
+        if (m.deadband >= 1.0) g->fail("deadband", "must be within [0, 1)");
     }
     return c;
 }

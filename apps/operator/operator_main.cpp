@@ -8,6 +8,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "config/data_files.h"
 #include "apps/common/cli_args.h"
 #include "apps/common/clock.h"
 #include "apps/common/periodic_loop.h"
@@ -29,14 +30,14 @@ constexpr int kFinalStandMessages = 10;  // 0.2 s at 50 Hz, so a lost datagram o
 
 const char* const kUsage =
     "usage: cheetah-operator (--script FILE | --keyboard | --gamepad /dev/input/jsN) [options]\n"
-    "  --limits FILE    command ranges, rate, key steps, gamepad map (default config/operator/limits.yaml)\n"
+    "  --limits NAME|FILE  command ranges, rate, key steps, gamepad map (default limits: config/operator/limits.yaml)\n"
     "  --lcm-url URL    default udpm://239.255.76.67:7667?ttl=0\n"
     "  --sim-time       run the script on the simulator clock (SIM_TRUTH utime) instead of the wall clock\n"
     "Publishes OPERATOR_CMD; prints READY when publishing; exits at the end of a script after a final\n"
     "stop-and-stand command, on q (keyboard), the quit button, SIGINT or SIGTERM.\n";
 
 struct Options {
-    std::string script, gamepad, limits = "config/operator/limits.yaml", lcm_url;
+    std::string script, gamepad, limits = "limits", lcm_url;
     bool keyboard = false, sim_time = false;
 };
 
@@ -57,13 +58,13 @@ Options parse_options(int argc, char** argv) {
 }
 
 std::unique_ptr<CommandSource> make_source(const Options& o, const OperatorConfig& config) {
-    if (!o.script.empty()) return std::make_unique<ScriptSource>(CommandScript::load_file(o.script), o.script);
+    if (!o.script.empty()) return std::make_unique<ScriptSource>(CommandScript::load_file(config::find_data_file("operator", o.script)), o.script);
     if (o.keyboard) return std::make_unique<KeyboardSource>(config);
     return std::make_unique<GamepadSource>(config, o.gamepad);
 }
 
 int run(const Options& o, apps::StopSignals& stop) {
-    const OperatorConfig config = load_operator_config(o.limits);
+    const OperatorConfig config = load_operator_config(config::find_data_file("operator", o.limits));
     lcm::LCM lcm(o.lcm_url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + o.lcm_url);
     std::unique_ptr<CommandSource> source = make_source(o, config);

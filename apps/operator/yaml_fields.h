@@ -1,4 +1,5 @@
-// Reading checked fields from YAML: every error names the file, the line and the key.
+// Reading checked fields of the operator script: every error names the file, the line and the key.  Thin
+// wrappers of the library's one config reader (config/config_reader.h) for ConfigError.
 #pragma once
 
 #include <stdexcept>
@@ -18,8 +19,9 @@ public:
 std::string field_error(const std::string& file, const YAML::Node& node, const std::string& key, const std::string& what);
 // A finite number; NaN, infinity and text are refused.
 double finite_number(const std::string& file, const YAML::Node& node, const std::string& key);
-// Refuses keys of a map that are not in `allowed` (nullptr-terminated), naming the first stray key.
-void only_keys(const std::string& file, const YAML::Node& map, const char* const* allowed, const std::string& where);
+// Refuses keys of a map that are not in `allowed` (nullptr-terminated), naming the first stray key with the
+// key path `parent` ("" for the top level).
+void only_keys(const std::string& file, const YAML::Node& map, const char* const* allowed, const std::string& parent);
 
 }  // namespace operator_app
 }  // namespace cheetah

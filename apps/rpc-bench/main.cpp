@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "config/data_files.h"
 #include "bench_instances.h"
 #include "bench_runner.h"
 #include "closed_loop.h"
@@ -45,11 +46,11 @@ double geometric_mean(const std::vector<double>& v) {
 int run_closed_loop(bool as_json, int steps, const std::string& linear_solver, bool compare) {
   RpcBuilderContext ctx;
   try {
-    RpcConfig config = load_rpc_config("config/rpc/rpc.yaml");
+    RpcConfig config = load_rpc_config(cheetah::config::find_data_file("rpc", "rpc"));
     config.max_cpu_time_s = 1e4;  // a measurement, not the real-time budget
     if (!linear_solver.empty()) config.linear_solver = linear_solver;
-    ctx = make_builder_context(cheetah::load_robot_model("config/robots/mini_cheetah.yaml"), config,
-                               cheetah::load_heuristic_params("config/heuristics/mini_cheetah.yaml"));
+    ctx = make_builder_context(cheetah::load_robot_model(cheetah::config::find_data_file("robots", "mini_cheetah")), config,
+                               cheetah::load_heuristic_params(cheetah::config::find_data_file("heuristics", "mini_cheetah")));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rpc-bench: %s\n", e.what());
     return 1;

@@ -1,3 +1,4 @@
+#include "config/data_files.h"
 #include "apps/run/experiment.h"
 
 #include <chrono>
@@ -19,10 +20,8 @@
 namespace cheetah::run {
 namespace {
 
-std::string config_path(const std::string& name, const char* folder) {
-  if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") return name;
-  return std::string("config/") + folder + "/" + name + ".yaml";
-}
+// A name ("mini_cheetah") through the data search path; an explicit path as given (config/data_files.h).
+std::string config_path(const std::string& name, const char* folder) { return config::find_data_file(folder, name); }
 
 Eigen::Vector3d rpy_of(const Eigen::Vector4d& q_wxyz) {
   const Eigen::Quaterniond q(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]);
@@ -97,11 +96,11 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
   try {
     const RobotModel robot = load_robot_model(config_path(o.robot, "robots"));
     const std::string ctrl_file =
-        o.controller_config.empty() ? config_path(robot.name, "controller") : o.controller_config;
+        config_path(o.controller_config.empty() ? robot.name : o.controller_config, "controller");
     const control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
     const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
     const HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
-    sim::Scenario scenario = sim::load_scenario(o.scenario.empty() ? config_path(o.terrain, "scenarios") : o.scenario);
+    sim::Scenario scenario = sim::load_scenario(config_path(o.scenario.empty() ? o.terrain : o.scenario, "scenarios"));
     if (o.drop_m > 0.0) scenario.initial.drop_height_m = o.drop_m;
 
     sim::Simulator sim(robot, scenario, static_cast<uint64_t>(o.seed));

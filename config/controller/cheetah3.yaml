@@ -34,5 +34,5 @@ safety:
   leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
   max_tilt: 1.0      # [rad] beyond: damping (fallen)
 files:
-  rpc: config/rpc/cheetah3.yaml
-  heuristics: config/heuristics/cheetah3.yaml
+  rpc: ../rpc/cheetah3.yaml               # relative to this file
+  heuristics: ../heuristics/cheetah3.yaml

@@ -33,5 +33,5 @@ safety:
   leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
   max_tilt: 1.0      # [rad] beyond: damping (fallen)
 files:
-  rpc: config/rpc/rpc.yaml
-  heuristics: config/heuristics/mini_cheetah.yaml
+  rpc: ../rpc/rpc.yaml                    # relative to this file
+  heuristics: ../heuristics/mini_cheetah.yaml

@@ -1,8 +1,8 @@
 # apps/common and the operator's logic.
 TEST_BINS += $(BUILD)/test/test_apps
 TEST_APPS_OBJS := $(BUILD)/obj/test/apps/test_common.o $(BUILD)/obj/test/apps/test_operator.o
-$(BUILD)/test/test_apps: $(TEST_APPS_OBJS) $(OPERATOR_OBJS) $(APP_COMMON_OBJS)
-	$(link_cxx) $(LINK_LCM) $(call PKG_LIBS,yaml-cpp) $(GTEST_LIBS)
+$(BUILD)/test/test_apps: $(TEST_APPS_OBJS) $(OPERATOR_OBJS) $(APP_COMMON_OBJS) $(LIB_A)
+	$(link_cxx) $(LINK_INTERNAL) $(LINK_LCM) $(GTEST_LIBS)
 
 # Loop timing on this machine (make bench): 1 kHz at normal priority and, when permitted, SCHED_FIFO.
 $(BUILD)/test/bench_periodic_loop: $(BUILD)/obj/test/apps/bench_periodic_loop.o $(APP_COMMON_OBJS)

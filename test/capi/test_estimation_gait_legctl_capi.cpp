@@ -201,7 +201,9 @@ TEST(CApiGait, RefusalsCarryAMessage) {
 TEST(CApiEstimator, StandingStillStaysPutAndLearnsTheGyroBias) {
   cheetah_estimator_params p;
   ASSERT_EQ(cheetah_estimator_params_default(&p), CHEETAH_OK);
-  EXPECT_STREQ(p.robot_file, kMini);
+  // The default is the shipped robot found through the data search path (not the current folder).
+  EXPECT_NE(std::string(p.robot_file).find("config/robots/mini_cheetah.yaml"), std::string::npos) << p.robot_file;
+  EXPECT_EQ(p.robot_file[0], '/') << p.robot_file;
   EXPECT_EQ(p.use_force_observer, 1);
   char err[256] = "x";
   cheetah_estimator* e = nullptr;

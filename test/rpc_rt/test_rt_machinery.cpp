@@ -247,6 +247,7 @@ RpcConfig switch_config() {
   c.settle_tilt_rad = 0.08;
   c.settle_time_s = 0.5;
   c.recovery_gait = "trot";
+  c.recovery_period_s = 0.0;  // the gait's own period
   return c;
 }
 }  // namespace

@@ -22,7 +22,7 @@ extern "C" {
 #define CHEETAH_ESTIMATOR_LEGS 4
 
 typedef struct cheetah_estimator_params {
-  const char* robot_file;           /* default "config/robots/mini_cheetah.yaml" (a four-legged robot) */
+  const char* robot_file;           /* default config/robots/mini_cheetah.yaml on the data search path (docs/api.md) */
   /* Orientation filter (2.11-2.13). */
   int use_imu_quaternion;           /* 1: take the IMU's quaternion instead, default 0 */
   double kappa_ref;                 /* correction gain at rest [1/s], > 0, default 2 (thesis 0.1) */

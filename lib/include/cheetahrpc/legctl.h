@@ -29,7 +29,7 @@ CHEETAH_API cheetah_status cheetah_swing_sample(const double p0[3], const double
 
 /* ---- leg controller ---- */
 typedef struct cheetah_legctl_params {
-  const char* robot_file;        /* default "config/robots/mini_cheetah.yaml" */
+  const char* robot_file;        /* default config/robots/mini_cheetah.yaml, search path */
   double omega_swing;            /* swing natural frequency [rad/s], default 60 */
   double zeta_swing;             /* swing damping ratio, default 0.8 */
   double kp_joint_swing;         /* joint gains sent to the board in swing [N m/rad], default 0 */

@@ -29,9 +29,9 @@ extern "C" {
 typedef struct cheetah_rpc cheetah_rpc;
 
 typedef struct cheetah_rpc_options {
-  const char* robot_file;       /* default "config/robots/mini_cheetah.yaml" */
-  const char* rpc_file;         /* default "config/rpc/rpc.yaml" */
-  const char* heuristics_file;  /* default "config/heuristics/mini_cheetah.yaml" */
+  const char* robot_file;       /* default config/robots/mini_cheetah.yaml, search path */
+  const char* rpc_file;         /* default config/rpc/rpc.yaml, search path */
+  const char* heuristics_file;  /* default config/heuristics/mini_cheetah.yaml, search path */
   int async;                    /* 1 (default): start the solver thread for request/poll */
   int delay_compensation;       /* 1 (default): predict state and phases by the filtered solve time */
   int print_level;              /* IPOPT print level, default 0 */

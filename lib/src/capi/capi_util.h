@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/data_files.h"
 #include "cheetahrpc/common.h"
 #include "model/robot_model.h"
 
@@ -75,8 +76,20 @@ inline void copy_message(const std::string& msg, char* err, std::size_t errlen) 
 
 // A robot file for a new handle: CHEETAH_ERR_FILE when it cannot be opened, ModelError (CHEETAH_ERR_PARSE) when
 // it is malformed.
-// The robot file a params struct's _default() names (relative to the repository or install share folder).
-inline constexpr const char* kDefaultRobotFile = "config/robots/mini_cheetah.yaml";
+// The shipped files a params struct's _default() names: found once through the data search path
+// (config/data_files.h: next to the program or library, then the install folder), kept for the process's life.
+inline const char* default_robot_file() {
+  static const std::string path = config::find_data_file("robots", "mini_cheetah");
+  return path.c_str();
+}
+inline const char* default_rpc_file() {
+  static const std::string path = config::find_data_file("rpc", "rpc");
+  return path.c_str();
+}
+inline const char* default_heuristics_file() {
+  static const std::string path = config::find_data_file("heuristics", "mini_cheetah");
+  return path.c_str();
+}
 
 inline RobotModel load_robot_file(const char* path) {
   if (!std::ifstream(path).good()) throw StatusError(CHEETAH_ERR_FILE, std::string(path) + ": cannot open robot file");

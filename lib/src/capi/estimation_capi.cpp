@@ -125,7 +125,7 @@ extern "C" {
 CHEETAH_API cheetah_status cheetah_estimator_params_default(cheetah_estimator_params* c) {
   if (!c) return CHEETAH_ERR_NULL_ARGUMENT;
   const cheetah::StateEstimatorParams p;
-  c->robot_file = cheetah::capi::kDefaultRobotFile;
+  c->robot_file = cheetah::capi::default_robot_file();
   c->use_imu_quaternion = p.orientation.use_imu_quaternion ? 1 : 0;
   c->kappa_ref = p.orientation.kappa_ref;
   c->bias_gain = p.orientation.bias_gain;
@@ -185,7 +185,7 @@ CHEETAH_API cheetah_status cheetah_estimator_create(const cheetah_estimator_para
     cheetah_estimator_params c;
     cheetah_estimator_params_default(&c);
     if (params) c = *params;
-    const char* robot = c.robot_file ? c.robot_file : cheetah::capi::kDefaultRobotFile;
+    const char* robot = c.robot_file ? c.robot_file : cheetah::capi::default_robot_file();
     const cheetah::StateEstimatorParams p = convert(c);
     auto h = std::make_unique<cheetah_estimator>();
     h->model = cheetah::capi::load_robot_file(robot);

@@ -68,7 +68,7 @@ CHEETAH_API cheetah_status cheetah_swing_sample(const double p0[3], const double
 CHEETAH_API cheetah_status cheetah_legctl_params_default(cheetah_legctl_params* c) {
   if (!c) return CHEETAH_ERR_NULL_ARGUMENT;
   const cheetah::LegControllerParams p;
-  c->robot_file = cheetah::capi::kDefaultRobotFile;
+  c->robot_file = cheetah::capi::default_robot_file();
   c->omega_swing = p.omega_swing;
   c->zeta_swing = p.zeta_swing;
   c->kp_joint_swing = p.kp_joint_swing;
@@ -109,7 +109,7 @@ CHEETAH_API cheetah_status cheetah_legctl_create(const cheetah_legctl_params* pa
     p.friction_speed_rad_s = c.friction_speed_rad_s;
     p.feedforward = c.feedforward != 0;
     p.gravity_W = Eigen::Vector3d(c.gravity_W[0], c.gravity_W[1], c.gravity_W[2]);
-    const char* robot = c.robot_file ? c.robot_file : cheetah::capi::kDefaultRobotFile;
+    const char* robot = c.robot_file ? c.robot_file : cheetah::capi::default_robot_file();
     auto h = std::make_unique<cheetah_legctl>();
     h->model = cheetah::capi::load_robot_file(robot);
     h->controller = std::make_unique<cheetah::LegController>(h->model, p);

@@ -121,9 +121,9 @@ extern "C" {
 
 cheetah_status cheetah_rpc_options_default(cheetah_rpc_options* out) {
   if (!out) return CHEETAH_ERR_NULL_ARGUMENT;
-  out->robot_file = cheetah::capi::kDefaultRobotFile;
-  out->rpc_file = "config/rpc/rpc.yaml";
-  out->heuristics_file = "config/heuristics/mini_cheetah.yaml";
+  out->robot_file = cheetah::capi::default_robot_file();
+  out->rpc_file = cheetah::capi::default_rpc_file();
+  out->heuristics_file = cheetah::capi::default_heuristics_file();
   out->async = 1;
   out->delay_compensation = 1;
   out->print_level = 0;

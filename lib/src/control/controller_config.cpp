@@ -1,66 +1,70 @@
+// Controller files (config/controller/*.yaml) over the one config reader.  Every gain is required (the file is
+// where the values live; the struct's initializers equal config/controller/mini_cheetah.yaml, test/config
+// checks it); the `estimator:` section is optional (absent: the estimator's compiled-in defaults).  The RPC and
+// heuristics files it names are resolved relative to the controller file's folder.
 #include "control/controller_config.h"
 
-#include <fstream>
-#include <sstream>
-
-#include "heuristics/config_reader.h"
+#include "config/config_reader.h"
+#include "estimation/estimator_config.h"
+#include "model/robot_model.h"
 
 namespace cheetah::control {
+namespace {
 
-ControllerConfig parse_controller_config(const std::string& text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ModelError(origin + ": not valid YAML: " + e.what());
-  }
-  if (!root || !root.IsMap()) throw ModelError(origin + ": expected a YAML mapping at the top level");
-  const config::Reader r(origin);
-  auto section = [&](const char* name) { return r.child(root, "", name); };
+constexpr config::Raise kRaise = &config::raise_as<ModelError>;
+
+ControllerConfig parse_document(const config::Document& doc) {
+  const config::Map root = doc.root(
+      {"stand_up", "damping", "stance", "swing", "tracking", "command", "safety", "files", "estimator"});
   ControllerConfig c;
-  const YAML::Node su = section("stand_up"), dm = section("damping"), st = section("stance"),
-                   sw = section("swing"), cmd = section("command"), sf = section("safety"), fl = section("files"),
-                   tr = section("tracking");
-  c.stand_up_time_s = r.number(su, "stand_up", "time", 0.05, 10);
-  c.stand_up_kp = r.number(su, "stand_up", "kp", 0, 5000);
-  c.stand_up_kd = r.number(su, "stand_up", "kd", 0, 500);
-  c.damping_kd = r.number(dm, "damping", "kd", 0, 500);
-  c.stance_kd = r.number(st, "stance", "kd", 0, 500);
-  c.swing_kp = r.number(sw, "swing", "kp", 0, 5000);
-  c.swing_kd = r.number(sw, "swing", "kd", 0, 500);
-  c.swing_height_m = r.number(sw, "swing", "height", 0.0, 1.0);
-  c.swing_omega = r.number(sw, "swing", "omega", 0.0, 500.0);
-  c.swing_zeta = r.number(sw, "swing", "zeta", 0.0, 10.0);
-  c.seek_speed_mps = r.number(sw, "swing", "seek_speed", 0.0, 10.0);
-  c.seek_depth_m = r.number(sw, "swing", "seek_depth", 0.0, 1.0);
-  c.tracking.kp_p = r.vec<3>(tr, "tracking", "kp_position", 0.0, 1e4);
-  c.tracking.kd_v = r.vec<3>(tr, "tracking", "kd_velocity", 0.0, 1e3);
-  c.tracking.kp_theta = r.vec<3>(tr, "tracking", "kp_orientation", 0.0, 1e4);
-  c.tracking.kd_rate = r.vec<3>(tr, "tracking", "kd_rate", 0.0, 1e3);
-  c.tracking.max_correction_N = r.number(tr, "tracking", "max_correction", 0.0, 1e4);
-  c.max_accel_mps2 = r.number(cmd, "command", "max_accel", 0.01, 100);
-  c.max_yaw_accel_rps2 = r.number(cmd, "command", "max_yaw_accel", 0.01, 100);
-  c.max_speed_mps = r.number(cmd, "command", "max_speed", 0.0, 20);
-  c.max_yaw_rate_rps = r.number(cmd, "command", "max_yaw_rate", 0.0, 20);
-  c.hold_radius_m = r.number(cmd, "command", "hold_radius", 0.0, 10.0);
-  c.hold_leak_s = r.number(cmd, "command", "hold_leak", 0.0, 1000.0);
-  c.hold_max_speed_mps = r.number(cmd, "command", "hold_max_speed", 0.0, 100.0);
-  c.leg_timeout_s = r.number(sf, "safety", "leg_timeout", 0.001, 1.0);
-  c.max_tilt_rad = r.number(sf, "safety", "max_tilt", 0.1, 3.2);
-  for (auto [key, dst] : {std::pair<const char*, std::string*>{"rpc", &c.rpc_config}, {"heuristics", &c.heuristics}}) {
-    const YAML::Node n = r.child(fl, "files", key);
-    if (!n.IsScalar() || n.Scalar().empty()) r.fail(std::string("files.") + key, "a file path");
-    *dst = n.Scalar();
-  }
+  const config::Map su = root.map("stand_up", {"time", "kp", "kd"});
+  c.stand_up_time_s = su.number("time", 0.05, 10);
+  c.stand_up_kp = su.number("kp", 0, 5000);
+  c.stand_up_kd = su.number("kd", 0, 500);
+  c.damping_kd = root.map("damping", {"kd"}).number("kd", 0, 500);
+  c.stance_kd = root.map("stance", {"kd"}).number("kd", 0, 500);
+  const config::Map sw = root.map("swing", {"kp", "kd", "height", "omega", "zeta", "seek_speed", "seek_depth"});
+  c.swing_kp = sw.number("kp", 0, 5000);
+  c.swing_kd = sw.number("kd", 0, 500);
+  c.swing_height_m = sw.number("height", 0.0, 1.0);
+  c.swing_omega = sw.number("omega", 0.0, 500.0);
+  c.swing_zeta = sw.number("zeta", 0.0, 10.0);
+  c.seek_speed_mps = sw.number("seek_speed", 0.0, 10.0);
+  c.seek_depth_m = sw.number("seek_depth", 0.0, 1.0);
+  const config::Map tr =
+      root.map("tracking", {"kp_position", "kd_velocity", "kp_orientation", "kd_rate", "max_correction"});
+  c.tracking.kp_p = tr.vec<3>("kp_position", 0.0, 1e4);
+  c.tracking.kd_v = tr.vec<3>("kd_velocity", 0.0, 1e3);
+  c.tracking.kp_theta = tr.vec<3>("kp_orientation", 0.0, 1e4);
+  c.tracking.kd_rate = tr.vec<3>("kd_rate", 0.0, 1e3);
+  c.tracking.max_correction_N = tr.number("max_correction", 0.0, 1e4);
+  const config::Map cmd = root.map("command", {"max_accel", "max_yaw_accel", "max_speed", "max_yaw_rate",
+                                               "hold_radius", "hold_leak", "hold_max_speed"});
+  c.max_accel_mps2 = cmd.number("max_accel", 0.01, 100);
+  c.max_yaw_accel_rps2 = cmd.number("max_yaw_accel", 0.01, 100);
+  c.max_speed_mps = cmd.number("max_speed", 0.0, 20);
+  c.max_yaw_rate_rps = cmd.number("max_yaw_rate", 0.0, 20);
+  c.hold_radius_m = cmd.number("hold_radius", 0.0, 10.0);
+  c.hold_leak_s = cmd.number("hold_leak", 0.0, 1000.0);
+  c.hold_max_speed_mps = cmd.number("hold_max_speed", 0.0, 100.0);
+  const config::Map sf = root.map("safety", {"leg_timeout", "max_tilt"});
+  c.leg_timeout_s = sf.number("leg_timeout", 0.001, 1.0);
+  c.max_tilt_rad = sf.number("max_tilt", 0.1, 3.2);
+  const config::Map fl = root.map("files", {"rpc", "heuristics"});
+  c.rpc_config = fl.file_path("rpc");
+  c.heuristics = fl.file_path("heuristics");
+  c.estimator = read_estimator_params(root, "estimator");
   return c;
 }
 
+}  // namespace
+
+ControllerConfig parse_controller_config(const std::string& text, const std::string& origin) {
+  return parse_document(config::Document::parse(text, origin, kRaise));
+}
+
 ControllerConfig load_controller_config(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw ModelError(path + ": cannot open controller file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_controller_config(ss.str(), path);
+  return parse_document(config::Document::load(path, kRaise));
 }
 
 }  // namespace cheetah::control

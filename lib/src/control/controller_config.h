@@ -5,6 +5,7 @@
 #include <string>
 
 #include "control/plan_tracking.h"
+#include "estimation/state_estimator.h"
 
 namespace cheetah::control {
 
@@ -44,12 +45,15 @@ struct ControllerConfig {
   // The RPC's idea of the body: hip positions scaled by this in x and y (model-inaccuracy experiments,
   // thesis 6.3.2); 1 = the true robot.  Not read from the file.
   double rpc_body_scale = 1.0;
-  // Files the controller loads at create time (relative to the repository root or absolute).
-  std::string rpc_config = "config/rpc/rpc.yaml";
-  std::string heuristics = "config/heuristics/mini_cheetah.yaml";
+  // The state estimator (optional `estimator:` section; absent: the compiled-in defaults).
+  StateEstimatorParams estimator;
+  // Files the controller loads at create time: in the file relative to the controller file's folder; here
+  // resolved (relative to the current folder, or absolute).  Empty when the config was not read from a file.
+  std::string rpc_config;
+  std::string heuristics;
 };
 
-// Loads a controller file; ModelError naming the file and the key on a missing or bad value.
+// Loads a controller file; ModelError naming the file, the line and the key on a missing, unknown or bad value.
 ControllerConfig load_controller_config(const std::string& path);
 ControllerConfig parse_controller_config(const std::string& yaml_text, const std::string& origin);
 

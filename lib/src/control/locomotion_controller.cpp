@@ -82,7 +82,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
       cfg_(config),
       ctx_(rpc::make_builder_context(model, rpc_config, heuristics)),
       rpc_(std::move(scheduler)),
-      estimator_(model),
+      estimator_(model, config.estimator),
       gait_(kLegs),
       switch_policy_(rpc_config),
       filter_(rpc_config.force_smoothing_tau_s, rpc_config.footstep_smoothing_tau_s),

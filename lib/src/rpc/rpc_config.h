@@ -1,5 +1,6 @@
 // Parameters of the RPC real-time machinery and of the NLP's regularization weights and constraints
-// (config/rpc/rpc.yaml).  Immutable after load.
+// (config/rpc/rpc.yaml).  Immutable after load.  Every key is required in the file; the initializers below are
+// the values of config/rpc/rpc.yaml (for code that builds a config without a file; test/config checks them).
 #pragma once
 
 #include <string>
@@ -8,19 +9,22 @@
 
 namespace cheetah::rpc {
 
+// The weights of config/rpc/rpc.yaml.
+RpcWeights shipped_rpc_weights();
+
 struct RpcConfig {
   // Horizon (Algorithm 1).
   double dt_nominal_s = 0.05;
   int num_segments = 10;
   // The state reference's horizontal velocity goes from the current velocity to the command with this time
   // constant (0: the command from the first segment on).  See velocity_blended_reference().
-  double velocity_tau_s = 0.0;
-  double velocity_deadband_mps = 0.0;  // ... for the part of the velocity error beyond this (normal tracking
+  double velocity_tau_s = 0.2;
+  double velocity_deadband_mps = 0.2;  // ... for the part of the velocity error beyond this (normal tracking
                                        // errors keep the command as the reference)
   // Weights W_k = diag(Q, R) (3.15).
-  RpcWeights weights;
+  RpcWeights weights = shipped_rpc_weights();
   // Constraint parameters (the robot's mass, inertia and hips come from its model file).
-  double mu = 0.5, f_z_min = 1.0, f_z_max = 150.0, tan_beta = 1.0, p_z_min = 0.12, p_z_max = 0.45;
+  double mu = 0.5, f_z_min = 1.0, f_z_max = 200.0, tan_beta = 1.0, p_z_min = 0.12, p_z_max = 0.45;
   // Solver limits.
   int max_iterations = 100;
   double max_cpu_time_s = 0.05;   // IPOPT's own limit
@@ -43,7 +47,7 @@ struct RpcConfig {
   std::string recovery_gait = "trot";
   // Period of the recovery gait [s]; 0: the gait's own (Table 6.1).  Shorter steps catch a push sooner: the
   // first pair of feet lands one swing time after the push, while the CoM runs away at the push speed.
-  double recovery_period_s = 0.0;
+  double recovery_period_s = 0.3;
 };
 
 // Loads config/rpc/rpc.yaml.  Throws ModelError naming the file and the key on any missing or bad value.
