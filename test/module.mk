@@ -1,3 +1,3 @@
 # Tests mirror the source tree; each subfolder owns a fragment that appends to TEST_BINS.
-TEST_MODULES := model estimation gait legctl heuristics rpc rpc_rt control capi sim_ode legboard apps
+TEST_MODULES := config model estimation gait legctl heuristics rpc rpc_rt control capi sim_ode legboard apps
 -include $(addprefix test/,$(addsuffix /module.mk,$(TEST_MODULES)))

@@ -59,6 +59,16 @@ ControllerConfig parse_document(const config::Document& doc) {
 
 }  // namespace
 
+PlanTrackingGains shipped_tracking_gains() {
+  PlanTrackingGains g;
+  g.kp_p = Eigen::Vector3d(0.0, 0.0, 50.0);
+  g.kd_v = Eigen::Vector3d(2.0, 2.0, 20.0);
+  g.kp_theta = Eigen::Vector3d(400.0, 400.0, 0.0);
+  g.kd_rate = Eigen::Vector3d(40.0, 40.0, 5.0);
+  g.max_correction_N = 100.0;
+  return g;
+}
+
 ControllerConfig parse_controller_config(const std::string& text, const std::string& origin) {
   return parse_document(config::Document::parse(text, origin, kRaise));
 }

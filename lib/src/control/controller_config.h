@@ -9,6 +9,11 @@
 
 namespace cheetah::control {
 
+// The plan-tracking gains of config/controller/mini_cheetah.yaml (PlanTrackingGains{} is the tracker off).
+PlanTrackingGains shipped_tracking_gains();
+
+// The initializers are the values of config/controller/mini_cheetah.yaml, where every gain is required
+// (test/config checks that they agree).
 struct ControllerConfig {
   // Stand-up: joint-space interpolation from the configuration at entry to the stance over this time.
   double stand_up_time_s = 1.0;
@@ -28,7 +33,7 @@ struct ControllerConfig {
   // for it at this speed, at most this far below where it was when the contact was declared late.
   double seek_speed_mps = 2.0, seek_depth_m = 0.12;
   // Feedback on the plan's trajectory between RPC solutions (control/plan_tracking.h).
-  PlanTrackingGains tracking;
+  PlanTrackingGains tracking = shipped_tracking_gains();
   // Position hold at a zero command (rpc::RpcCommand::hold_position): the anchor follows the body when it is
   // farther than this; 0 disables the hold.
   double hold_radius_m = 0.1;
