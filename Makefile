@@ -42,6 +42,9 @@ PKGS_SIM  := ode
 PKGS_LCM  := lcm
 # SuiteSparse (CAMD, for the KKT solver's order) has no pkg-config file in Debian 12.
 SUITESPARSE_LIBS := -lcamd
+# The installed library's private link needs (cheetahrpc.pc Libs.private); the C header needs no other package's
+# headers, so the .pc file names no Requires (their Cflags would leak Eigen's and IPOPT's include paths).
+PC_LIBS_PRIVATE := -lipopt -lyaml-cpp $(SUITESPARSE_LIBS) -lpthread
 PKG_CFLAGS = $(shell pkg-config --cflags $(1) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(1) 2>/dev/null)
 
@@ -134,7 +137,7 @@ $(APP_A): $(APP_OBJS)
 
 $(BUILD)/lib/pkgconfig/cheetahrpc.pc: lib/cheetahrpc.pc.in Makefile
 	@mkdir -p $(@D)
-	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@REQUIRES@|$(PKGS_CORE)|g' $< > $@
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@LIBS_PRIVATE@|$(PC_LIBS_PRIVATE)|g' $< > $@
 
 all: lcmtypes $(LIB_SO) $(BUILD)/lib/pkgconfig/cheetahrpc.pc $(BINS) $(TEST_BINS)
 
@@ -168,7 +171,7 @@ install: all
 	install -m 0644 lib/include/cheetahrpc.h $(DESTDIR)$(PREFIX)/include/
 	install -m 0644 lib/include/cheetahrpc/*.h $(DESTDIR)$(PREFIX)/include/cheetahrpc/
 	@# written for this PREFIX (the one in the build folder has the PREFIX of the build)
-	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@REQUIRES@|$(PKGS_CORE)|g' lib/cheetahrpc.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/cheetahrpc.pc
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@LIBS_PRIVATE@|$(PC_LIBS_PRIVATE)|g' lib/cheetahrpc.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/cheetahrpc.pc
 	cp -r config $(DESTDIR)$(PREFIX)/share/cheetahrpc/
 	$(if $(BINS),install -m 0755 $(BINS) $(DESTDIR)$(PREFIX)/bin/)
 

@@ -187,14 +187,19 @@ TEST(HeuristicParams, ErrorsNameTheKey) {
   EXPECT_EQ(load_error(good), "");
   std::string missing = good;
   missing.replace(missing.find("  gain: 0.125"), 13, "  gian: 0.125");
-  EXPECT_NE(load_error(missing).find("in_place_turning.gain"), std::string::npos) << load_error(missing);
+  // A misspelt key is named as the unknown key it is, before the real one could be reported missing.
+  EXPECT_NE(load_error(missing).find("key 'in_place_turning.gian': unknown key"), std::string::npos)
+      << load_error(missing);
+  std::string absent = good;
+  absent.replace(absent.find("  gain: 0.125"), 13, "");
+  EXPECT_NE(load_error(absent).find("key 'in_place_turning.gain': missing"), std::string::npos) << load_error(absent);
   std::string nan = good;
   nan.replace(nan.find("a2: -0.004"), 10, "a2: .nan  ");
   EXPECT_NE(load_error(nan).find("height_compensation.a2"), std::string::npos) << load_error(nan);
   std::string shortv = good;
   shortv.replace(shortv.find("b1: [0.0, 0.01]"), 15, "b1: [0.01]     ");
   EXPECT_NE(load_error(shortv).find("periodic_orientation.b1"), std::string::npos) << load_error(shortv);
-  EXPECT_NE(load_error("robot: [").find("malformed"), std::string::npos);
+  EXPECT_NE(load_error("robot: [").find("not valid YAML"), std::string::npos);
   try {
     load_heuristic_params("config/heuristics/no_such_robot.yaml");
     FAIL();

@@ -39,7 +39,9 @@ std::string error_after(const std::function<void(YAML::Node&)>& edit) {
 
 void expect_names_key(const std::string& msg, const std::string& key) {
   EXPECT_NE(msg.find("bad_robot.yaml"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("'" + key + "'"), std::string::npos) << "key " << key << " not in: " << msg;
+  // The key itself, or one of its entries ('joints.gear_ratio[1]').
+  const bool named = msg.find("'" + key + "'") != std::string::npos || msg.find("'" + key + "[") != std::string::npos;
+  EXPECT_TRUE(named) << "key " << key << " not in: " << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos) << "more than one line: " << msg;
 }
 
@@ -131,7 +133,7 @@ TEST(RobotModelLoader, ErrorFromFileNamesPathAndKey) {
     FAIL() << "no error";
   } catch (const ModelError& e) {
     const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << msg;
+    EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << msg;  // "path:line: key ..."
     EXPECT_NE(msg.find("'nominal.body_height'"), std::string::npos) << msg;
   }
   std::remove(path.c_str());

@@ -46,8 +46,8 @@ std::vector<std::string> data_search_path() {
   if (const char* env = std::getenv("CHEETAH_CONFIG_DIR"); env && *env) candidates.emplace_back(env);
   for (const std::string& base : {executable_folder(), library_folder()}) {
     if (base.empty()) continue;
-    candidates.push_back(base + "/../../config");
-    candidates.push_back(base + "/../share/cheetahrpc/config");
+    candidates.push_back(base + "/../share/cheetahrpc/config");  // installed: PREFIX/bin, PREFIX/lib
+    candidates.push_back(base + "/../../config");                // source tree: build/bin, build/lib
   }
   candidates.emplace_back(CHEETAH_DATA_DIR);
   candidates.emplace_back("config");

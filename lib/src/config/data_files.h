@@ -3,9 +3,9 @@
 //
 // The search path, first match wins:
 //   1. $CHEETAH_CONFIG_DIR (one folder), when set;
-//   2. next to the running program: <exe>/../../config (build/bin in the source tree) and
-//      <exe>/../share/cheetahrpc/config (PREFIX/bin when installed);
-//   3. next to the library: <lib>/../../config (build/lib) and <lib>/../share/cheetahrpc/config (PREFIX/lib);
+//   2. next to the running program: <exe>/../share/cheetahrpc/config (PREFIX/bin when installed) and
+//      <exe>/../../config (build/bin in the source tree);
+//   3. next to the library: <lib>/../share/cheetahrpc/config (PREFIX/lib) and <lib>/../../config (build/lib);
 //   4. the install folder baked in at build time (CHEETAH_DATA_DIR, PREFIX/share/cheetahrpc/config);
 //   5. ./config (the current folder, the old behaviour, last).
 #pragma once
