@@ -7,6 +7,7 @@
 #include <string>
 
 #include "apps/common/cli_args.h"
+#include "config/data_files.h"
 #include "sim_ode/sim_process.h"
 #include "sim_ode/stand_test.h"
 
@@ -14,8 +15,8 @@ namespace {
 
 const char* const kUsage =
     "usage: cheetah-sim [options]\n"
-    "  --robot FILE           robot parameter file (default config/robots/mini_cheetah.yaml)\n"
-    "  --scenario FILE        scenario file (default config/scenarios/flat.yaml)\n"
+    "  --robot NAME|FILE      robot parameter file (default mini_cheetah: config/robots/mini_cheetah.yaml)\n"
+    "  --scenario NAME|FILE   scenario file (default flat: config/scenarios/flat.yaml)\n"
     "  --seed N               sensor-noise seed (default 1)\n"
     "  --dt S                 physics step [s] (default 0.001)\n"
     "  --solver NAME          dantzig (dWorldStep, default) or quickstep (dWorldQuickStep)\n"
@@ -52,8 +53,8 @@ int main(int argc, char** argv) {
   ProcessOptions po;
   try {
     apps::CliArgs args(argc, argv);
-    robot_path = args.value("--robot").value_or("config/robots/mini_cheetah.yaml");
-    scenario_path = args.value("--scenario").value_or("config/scenarios/flat.yaml");
+    robot_path = args.value("--robot").value_or("mini_cheetah");
+    scenario_path = args.value("--scenario").value_or("flat");
     po.lcm_url = args.lcm_url();
     so.solver = args.choice("--solver", "dantzig", {"dantzig", "quickstep"}) == "quickstep" ? StepSolver::kQuickStep
                                                                                               : StepSolver::kDantzig;
@@ -73,8 +74,8 @@ int main(int argc, char** argv) {
   po.lockstep_timeout_s = timeout_ms * 1e-3;
 
   try {
-    const RobotModel model = load_robot_model(robot_path);
-    const Scenario scenario = load_scenario(scenario_path);
+    const RobotModel model = load_robot_model(config::find_data_file("robots", robot_path));
+    const Scenario scenario = load_scenario(config::find_data_file("scenarios", scenario_path));
     if (bench) {
       std::printf("%s", run_solver_bench(model, scenario, so.dt_s, 4.0).c_str());
       return 0;

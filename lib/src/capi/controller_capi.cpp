@@ -2,7 +2,6 @@
 // (control/safety_core.h) around the locomotion controller, built as cheetah-run and cheetah-ctrl build it.
 // The tick path (set_command, step, get_status) allocates nothing and throws nothing: inputs are checked by
 // hand and messages copied into reserved buffers.
-#include <dlfcn.h>
 
 #include <cmath>
 #include <cstdio>
@@ -15,6 +14,7 @@
 #include "capi/capi_convert.h"
 #include "capi/capi_util.h"
 #include "cheetahrpc/controller.h"
+#include "config/data_files.h"
 #include "control/controller_config.h"
 #include "control/locomotion_controller.h"
 #include "control/rpc_scheduler.h"
@@ -60,33 +60,9 @@ using cheetah::capi::require;
 using cheetah::capi::require_not_null;
 using cheetah::capi::StatusError;
 
-// ---- file lookup (creation only) ----
+// ---- file lookup (creation only): the library's one search path (config/data_files.h) ----
 
 bool readable(const std::string& p) { return std::ifstream(p).good(); }
-
-// The installed data folder: <libdir>/../share/cheetahrpc next to this library ("" when not found).
-std::string share_root() {
-  Dl_info info{};
-  if (!dladdr(reinterpret_cast<const void*>(&cheetah_controller_create_ex), &info) || !info.dli_fname) return "";
-  std::string lib = info.dli_fname;
-  const std::size_t slash = lib.rfind('/');
-  if (slash == std::string::npos) return "";
-  return lib.substr(0, slash) + "/../share/cheetahrpc";
-}
-
-// The folder a config file lives under (the part before its "config/"), "" for the working directory.
-std::string root_of(const std::string& path) {
-  const std::size_t k = path.rfind("config/");
-  return k == std::string::npos ? std::string() : path.substr(0, k);
-}
-
-// A file named relative to a config root: as given when readable, else under each root in turn.
-std::string find_file(const std::string& name, const std::vector<std::string>& roots) {
-  if (name.empty() || name[0] == '/' || readable(name)) return name;
-  for (const std::string& r : roots)
-    if (!r.empty() && readable(r + "/" + name)) return r + "/" + name;
-  return name;  // not found: the loader names it
-}
 
 void require_file(const std::string& path, const char* what) {
   require(readable(path), CHEETAH_ERR_FILE, std::string(what) + ": cannot open '" + path + "'");
@@ -251,10 +227,8 @@ CHEETAH_API cheetah_status cheetah_controller_create_ex(const cheetah_controller
     cheetah_controller_options_default(&o);
     if (options) o = *options;
     check_options(o);
-    const std::string share = share_root();
-    const std::vector<std::string> default_roots = {"", share};
     const std::string robot_file =
-        o.robot_file ? std::string(o.robot_file) : find_file(cheetah::capi::kDefaultRobotFile, default_roots);
+        o.robot_file ? std::string(o.robot_file) : cheetah::config::find_data_file("robots", "mini_cheetah");
     require_file(robot_file, "robot file");
     auto h = std::make_unique<cheetah_controller>();
     h->last_error.reserve(kErrorCapacity);
@@ -262,17 +236,13 @@ CHEETAH_API cheetah_status cheetah_controller_create_ex(const cheetah_controller
     require(h->model.num_legs() == kLegs, CHEETAH_ERR_INVALID_ARGUMENT,
             robot_file + ": the locomotion controller needs four legs, the robot has " +
                 std::to_string(h->model.num_legs()));
-    const std::vector<std::string> roots = {root_of(robot_file), share};
     const std::string ctrl_file = o.controller_file ? std::string(o.controller_file)
-                                                    : find_file("config/controller/" + h->model.name + ".yaml", roots);
+                                                    : cheetah::config::find_data_file("controller", h->model.name);
     require_file(ctrl_file, "controller file");
+    // The controller file's references are resolved by its loader, relative to the controller file.
     h->ccfg = control::load_controller_config(ctrl_file);
-    // The files the controller file names, relative to the working directory or its config root.
-    const std::vector<std::string> file_roots = {root_of(ctrl_file), root_of(robot_file), share};
-    const std::string rpc_file = find_file(h->ccfg.rpc_config, file_roots);
-    const std::string heur_file = find_file(h->ccfg.heuristics, file_roots);
-    require_file(rpc_file, (ctrl_file + ": files.rpc").c_str());
-    require_file(heur_file, (ctrl_file + ": files.heuristics").c_str());
+    const std::string& rpc_file = h->ccfg.rpc_config;
+    const std::string& heur_file = h->ccfg.heuristics;
     h->rcfg = cheetah::rpc::load_rpc_config(rpc_file);
     h->hp = cheetah::load_heuristic_params(heur_file);
 

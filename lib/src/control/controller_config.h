@@ -5,9 +5,15 @@
 #include <string>
 
 #include "control/plan_tracking.h"
+#include "estimation/state_estimator.h"
 
 namespace cheetah::control {
 
+// The plan-tracking gains of config/controller/mini_cheetah.yaml (PlanTrackingGains{} is the tracker off).
+PlanTrackingGains shipped_tracking_gains();
+
+// The initializers are the values of config/controller/mini_cheetah.yaml, where every gain is required
+// (test/config checks that they agree).
 struct ControllerConfig {
   // Stand-up: joint-space interpolation from the configuration at entry to the stance over this time.
   double stand_up_time_s = 1.0;
@@ -27,7 +33,7 @@ struct ControllerConfig {
   // for it at this speed, at most this far below where it was when the contact was declared late.
   double seek_speed_mps = 2.0, seek_depth_m = 0.12;
   // Feedback on the plan's trajectory between RPC solutions (control/plan_tracking.h).
-  PlanTrackingGains tracking;
+  PlanTrackingGains tracking = shipped_tracking_gains();
   // Position hold at a zero command (rpc::RpcCommand::hold_position): the anchor follows the body when it is
   // farther than this; 0 disables the hold.
   double hold_radius_m = 0.1;
@@ -41,12 +47,15 @@ struct ControllerConfig {
   // Safety.
   double leg_timeout_s = 0.02;        // a leg without fresh data this long -> damping
   double max_tilt_rad = 1.0;          // beyond: damping (fallen)
-  // Files the controller loads at create time (relative to the repository root or absolute).
-  std::string rpc_config = "config/rpc/rpc.yaml";
-  std::string heuristics = "config/heuristics/mini_cheetah.yaml";
+  // The state estimator (optional `estimator:` section; absent: the compiled-in defaults).
+  StateEstimatorParams estimator;
+  // Files the controller loads at create time: in the file relative to the controller file's folder; here
+  // resolved (relative to the current folder, or absolute).  Empty when the config was not read from a file.
+  std::string rpc_config;
+  std::string heuristics;
 };
 
-// Loads a controller file; ModelError naming the file and the key on a missing or bad value.
+// Loads a controller file; ModelError naming the file, the line and the key on a missing, unknown or bad value.
 ControllerConfig load_controller_config(const std::string& path);
 ControllerConfig parse_controller_config(const std::string& yaml_text, const std::string& origin);
 

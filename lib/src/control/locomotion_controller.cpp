@@ -73,7 +73,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
     : model_(model),
       cfg_(config),
       plan_(std::move(scheduler), rpc_config, config.tracking),
-      estimator_(model),
+      estimator_(model, config.estimator),
       gait_(kLegs),
       switch_policy_(rpc_config),
       references_(model_, cfg_),
