@@ -71,7 +71,7 @@ void fill_rpc_plan(const rpc::RpcPlan& plan, int64_t utime, rpc_plan_t* out) {
   }
   out->solve_time_ms = plan.solve_time_s * 1e3;
   out->iterations = plan.iterations;
-  out->status = plan.status;
+  out->status = static_cast<int32_t>(plan.status);  // cheetah_solve_status
   out->cost = plan.cost;
 }
 

@@ -41,6 +41,7 @@ bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, Bench
     times.push_back(sol.solve_time_ms);
   }
   out->status = sol.status;
+  out->ipopt_status = sol.ipopt_status;
   out->iterations = sol.iterations;
   out->cost = sol.cost;
   out->solution = sol;
@@ -75,7 +76,11 @@ std::string results_to_json(const std::vector<BenchResult>& results) {
     w.key("m"); w.integer(r.m);
     w.key("nnz_jacobian"); w.integer(r.nnz_jacobian);
     w.key("nnz_hessian"); w.integer(r.nnz_hessian);
-    w.key("status"); w.integer(r.status);
+    // status: the library's cheetah_solve_status value (0 = success, as IPOPT's code was), its name, and
+    // IPOPT's code as the detail.
+    w.key("status"); w.integer(static_cast<int>(r.status));
+    w.key("status_name"); w.string(solve_status_name(r.status));
+    w.key("ipopt_status"); w.integer(r.ipopt_status);
     w.key("iterations"); w.integer(r.iterations);
     w.key("cost"); w.number(r.cost);
     w.key("median_ms"); w.number(r.median_ms);
@@ -98,7 +103,7 @@ std::string results_to_table(const std::vector<BenchResult>& results) {
   s += buf;
   for (const auto& r : results) {
     std::snprintf(buf, sizeof buf, "%-20s %3d %5d %5d %6d %4d %12.7g %9.3f %9.3f %9.3f %6d %9.3f\n", r.name.c_str(),
-                  r.num_segments, r.n, r.m, r.status, r.iterations, r.cost, r.median_ms, r.p99_ms,
+                  r.num_segments, r.n, r.m, static_cast<int>(r.status), r.iterations, r.cost, r.median_ms, r.p99_ms,
                   r.cpu_median_ms, r.warm_iterations, r.warm_median_ms);
     s += buf;
   }

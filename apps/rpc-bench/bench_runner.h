@@ -14,7 +14,8 @@ struct BenchResult {
   std::string name;
   int num_segments = 0;
   int n = 0, m = 0, nnz_jacobian = 0, nnz_hessian = 0;
-  int status = -100;
+  SolveStatus status = SolveStatus::kNotSolved;
+  int ipopt_status = kNoIpoptStatus;  // IPOPT ApplicationReturnStatus, the detail
   int iterations = 0;
   double cost = 0.0;
   double median_ms = 0.0, p99_ms = 0.0, min_ms = 0.0;  // wall time of solve()

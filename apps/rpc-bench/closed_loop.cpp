@@ -119,7 +119,7 @@ bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, Sequ
     }
     have_plan = true;
     ++out->solves;
-    if (!(plan.status == 0 || plan.status == 1)) ++out->failures;
+    if (!solve_usable(plan.status)) ++out->failures;
     iters += plan.iterations;
     times.push_back(plan.solve_time_s * 1e3);
     r.x_hat = plan_state_at(plan, sc.step_s);

@@ -238,6 +238,6 @@ int main(int argc, char** argv) {
   }
   std::fputs(as_json ? bench::results_to_json(results).c_str() : bench::results_to_table(results).c_str(), stdout);
   for (const auto& r : results)
-    if (r.status != 0 && r.status != 1) return 3;  // a failed solve is a failed benchmark
+    if (!solve_usable(r.status)) return 3;  // a failed solve is a failed benchmark
   return 0;
 }

@@ -256,17 +256,21 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     res.summary = metrics.summary();
     res.summary.rpc_failures = static_cast<long>(ctrl.rpc().stats().failures);
     const rpc::RpcThreadStats st = sched->solver().stats();
-    for (int i = 0; i < rpc::kNumStatusSlots; ++i)
-      if (st.status_counts[i] > 0 && (i >= static_cast<int>(rpc::kIpoptStatusCodes.size()) || rpc::kIpoptStatusCodes[i] > 1))
-        res.summary.rpc_status_failures[i < static_cast<int>(rpc::kIpoptStatusCodes.size())
-                                            ? rpc::ipopt_status_name(rpc::kIpoptStatusCodes[i]) : "Other"] +=
-            static_cast<long>(st.status_counts[i]);
+    // The failures by IPOPT's name (the detail); every code whose outcome is not usable, negative ones too.
+    for (int i = 0; i < rpc::kNumStatusSlots; ++i) {
+      const bool known = i < static_cast<int>(rpc::kIpoptStatusCodes.size());
+      if (st.ipopt_status_counts[i] > 0 &&
+          (!known || !rpc::solve_usable(rpc::solve_status_from_ipopt(rpc::kIpoptStatusCodes[i]))))
+        res.summary.rpc_status_failures[known ? rpc::ipopt_status_name(rpc::kIpoptStatusCodes[i]) : "Other"] +=
+            static_cast<long>(st.ipopt_status_counts[i]);
+    }
     if (std::getenv("CHEETAH_RUN_DEBUG")) {
       std::fprintf(stderr, "solver: solves %lu successes %lu failures %lu internal %lu build %lu timeouts %lu:",
                    (unsigned long)st.solves, (unsigned long)st.successes, (unsigned long)st.failures,
                    (unsigned long)st.internal_errors, (unsigned long)st.build_errors, (unsigned long)st.timeouts);
       for (int i = 0; i < static_cast<int>(rpc::kIpoptStatusCodes.size()); ++i)
-        if (st.status_counts[i]) std::fprintf(stderr, " [%d]=%lu", rpc::kIpoptStatusCodes[i], (unsigned long)st.status_counts[i]);
+        if (st.ipopt_status_counts[i])
+          std::fprintf(stderr, " [%d]=%lu", rpc::kIpoptStatusCodes[i], (unsigned long)st.ipopt_status_counts[i]);
       std::fprintf(stderr, "\n");
     }
     if (!sched->solver().last_error().empty())

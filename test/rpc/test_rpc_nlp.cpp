@@ -260,7 +260,7 @@ TEST(RpcNlpSolver, EveryBenchInstanceSolves) {
     RpcInstance inst = bench::make_bench_instance(sc);
     RpcSolution out;
     ASSERT_TRUE(solver.solve(inst.problem, nullptr, &out)) << solver.last_error();
-    EXPECT_EQ(out.status, 0) << sc.name << " iterations " << out.iterations;
+    EXPECT_EQ(out.status, SolveStatus::kSuccess) << sc.name << " iterations " << out.iterations;
     // The solution satisfies the physics it claims: stance forces in the pyramid, swing forces zero, feet of
     // stance legs on the ground.
     const RpcProblem& p = inst.problem;
@@ -295,9 +295,9 @@ TEST(RpcNlpSolver, WarmStartFromPreviousSolutionTakesFewerIterations) {
   RpcInstance inst = bench::make_bench_instance(bench::bench_scenarios()[2]);
   RpcSolution cold, warm;
   ASSERT_TRUE(solver.solve(inst.problem, nullptr, &cold));
-  ASSERT_EQ(cold.status, 0);
+  ASSERT_EQ(cold.status, SolveStatus::kSuccess);
   ASSERT_TRUE(solver.solve(inst.problem, &cold, &warm));
-  ASSERT_EQ(warm.status, 0);
+  ASSERT_EQ(warm.status, SolveStatus::kSuccess);
   EXPECT_LT(warm.iterations, cold.iterations);
   EXPECT_NEAR(warm.cost, cold.cost, 1e-5 * std::max(1.0, cold.cost));
 }

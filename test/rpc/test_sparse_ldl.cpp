@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../../apps/rpc-bench/bench_instances.h"
+#include "rpc/ipopt_adapter.h"
 #include "rpc/kkt_ma27.h"
 #include "rpc/rpc_solver.h"
 #include "rpc/sparse_ldl.h"
@@ -275,10 +276,18 @@ TEST(SparseLdl, BothKktSolversGiveIpoptTheSameOptimum) {
   for (const auto& sc : bench::bench_scenarios()) {
     RpcInstance inst = bench::make_bench_instance(sc);
     RpcSolution a, b;
+    // The "ldl" solver factorizes with our LDL^T (through IPOPT's MA27 slot), the "mumps" one never does; no
+    // MA27 call is passed on or refused (those would be another application's).
+    const Ma27HookCounts c0 = ma27_hook_counts();
     ASSERT_TRUE(ldl.solve(inst.problem, nullptr, &a)) << ldl.last_error();
+    const Ma27HookCounts c1 = ma27_hook_counts();
     ASSERT_TRUE(mumps.solve(inst.problem, nullptr, &b)) << mumps.last_error();
-    EXPECT_EQ(a.status, 0) << sc.name;
-    EXPECT_EQ(b.status, 0) << sc.name;
+    const Ma27HookCounts c2 = ma27_hook_counts();
+    EXPECT_GE(c1.ours - c0.ours, static_cast<uint64_t>(a.iterations)) << sc.name;  // one or more per iteration
+    EXPECT_EQ(c2.ours, c1.ours) << sc.name;
+    EXPECT_EQ(c2.forwarded + c2.refused, c0.forwarded + c0.refused) << sc.name;
+    EXPECT_EQ(a.status, SolveStatus::kSuccess) << sc.name;
+    EXPECT_EQ(b.status, SolveStatus::kSuccess) << sc.name;
     EXPECT_NEAR(a.cost, b.cost, 1e-7 * std::max(1.0, std::fabs(b.cost))) << sc.name;
     EXPECT_LE(std::abs(a.iterations - b.iterations), 1) << sc.name;
     for (int k = 0; k <= inst.problem.num_segments(); ++k)

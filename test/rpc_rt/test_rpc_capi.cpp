@@ -77,7 +77,9 @@ TEST(RpcCapi, SynchronousSolvesHoldTheWeight) {
     cheetah_rpc_input in = input(g, 0.1);
     if (std::string(g) == "trot") in.v_des_B[0] = 0.5;
     ASSERT_EQ(cheetah_rpc_solve(r.h, &in, &plan), CHEETAH_OK) << g << ": " << cheetah_rpc_last_error(r.h);
-    EXPECT_TRUE(plan.status == 0 || plan.status == 1);
+    EXPECT_TRUE(plan.status == CHEETAH_SOLVE_SUCCESS || plan.status == CHEETAH_SOLVE_ACCEPTABLE);
+    EXPECT_EQ(cheetah_solve_status_usable(plan.status), 1);
+    EXPECT_TRUE(plan.ipopt_status == 0 || plan.ipopt_status == 1) << plan.ipopt_status;  // IPOPT's own code
     EXPECT_EQ(plan.num_legs, 4);
     // The vertical impulse over the horizon matches the change of vertical momentum (the dynamics hold), and
     // swing feet push nothing.
@@ -132,8 +134,11 @@ TEST(RpcCapi, AsyncRequestAndPoll) {
   cheetah_rpc_stats st;
   ASSERT_EQ(cheetah_rpc_statistics(r.h, &st), CHEETAH_OK);
   EXPECT_EQ(st.published, 1u);
-  EXPECT_EQ(st.status_code[0], 0);
-  EXPECT_GE(st.status_count[0] + st.status_count[1], 1u);
+  EXPECT_GE(st.status_count[CHEETAH_SOLVE_SUCCESS] + st.status_count[CHEETAH_SOLVE_ACCEPTABLE], 1u);
+  EXPECT_EQ(st.status_count[CHEETAH_SOLVE_SUCCESS] + st.status_count[CHEETAH_SOLVE_ACCEPTABLE], st.successes);
+  EXPECT_EQ(st.ipopt_status_code[0], 0);
+  EXPECT_EQ(st.ipopt_status_code[st.num_ipopt_status - 1], CHEETAH_NO_IPOPT_STATUS);
+  EXPECT_GE(st.ipopt_status_count[0] + st.ipopt_status_count[1], 1u);
 }
 
 TEST(RpcCapi, BadInputAndFilesAreRefusedWithAMessage) {
@@ -162,4 +167,61 @@ TEST(RpcCapi, BadInputAndFilesAreRefusedWithAMessage) {
   EXPECT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_ERR_PARSE);
   EXPECT_NE(std::string(err).find("horizon"), std::string::npos) << err;
   cheetah_rpc_destroy(nullptr);
+}
+
+TEST(RpcCapi, SolveStatusNamesAndUsability) {
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_SUCCESS), "success");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_ACCEPTABLE), "acceptable");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_MAX_ITERATIONS), "max_iterations");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_TIME_LIMIT), "time_limit");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_INFEASIBLE), "infeasible");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_NUMERICAL), "numerical");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_INVALID_INPUT), "invalid_input");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_INTERNAL_ERROR), "internal_error");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_NOT_SOLVED), "not_solved");
+  EXPECT_STREQ(cheetah_solve_status_name(-1), "unknown");
+  EXPECT_STREQ(cheetah_solve_status_name(CHEETAH_SOLVE_STATUS_COUNT), "unknown");
+  for (int s = -1; s <= CHEETAH_SOLVE_STATUS_COUNT; ++s)
+    EXPECT_EQ(cheetah_solve_status_usable(s), s == CHEETAH_SOLVE_SUCCESS || s == CHEETAH_SOLVE_ACCEPTABLE) << s;
+}
+
+// A solve that cannot succeed (one iteration allowed) reports the library's status, IPOPT's code as the detail,
+// and a message naming both; it is counted by both.
+TEST(RpcCapi, AFailedSolveNamesItsStatus) {
+  const std::string path = relaxed_config();
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const size_t k = text.find("max_iterations:");
+    ASSERT_NE(k, std::string::npos);
+    const size_t e = text.find_first_of("#\n", k);
+    text.replace(k, e - k, "max_iterations: 1 ");
+    std::ofstream(path) << text;
+  }
+  cheetah_rpc_options o;
+  cheetah_rpc_options_default(&o);
+  o.async = 0;
+  o.rpc_file = path.c_str();
+  cheetah_rpc* h = nullptr;
+  char err[256];
+  ASSERT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_OK) << err;
+  cheetah_rpc_input in = input("trot", 0.1);
+  in.v_des_B[0] = 1.0;
+  cheetah_rpc_plan plan;
+  EXPECT_EQ(cheetah_rpc_solve(h, &in, &plan), CHEETAH_ERR_SOLVER);
+  EXPECT_EQ(plan.status, CHEETAH_SOLVE_MAX_ITERATIONS);
+  EXPECT_EQ(plan.ipopt_status, -1);  // Maximum_Iterations_Exceeded
+  EXPECT_NE(std::string(cheetah_rpc_last_error(h)).find("max_iterations"), std::string::npos)
+      << cheetah_rpc_last_error(h);
+  EXPECT_NE(std::string(cheetah_rpc_last_error(h)).find("Maximum_Iterations_Exceeded"), std::string::npos);
+  cheetah_rpc_stats st;
+  ASSERT_EQ(cheetah_rpc_statistics(h, &st), CHEETAH_OK);
+  EXPECT_EQ(st.failures, 1u);
+  EXPECT_EQ(st.status_count[CHEETAH_SOLVE_MAX_ITERATIONS], 1u);
+  for (int i = 0; i < st.num_ipopt_status; ++i)
+    EXPECT_EQ(st.ipopt_status_count[i], st.ipopt_status_code[i] == -1 ? 1u : 0u) << st.ipopt_status_code[i];
+  cheetah_rpc_destroy(h);
+  std::remove(path.c_str());
 }

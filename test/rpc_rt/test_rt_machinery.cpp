@@ -116,7 +116,7 @@ namespace {
 RpcPlan small_plan(uint64_t id, double t_start, double fz) {
   RpcPlan p;
   p.id = id;
-  p.status = 0;
+  p.status = SolveStatus::kSuccess;
   p.t_start = t_start;
   p.num_segments = 2;
   p.num_legs = 2;

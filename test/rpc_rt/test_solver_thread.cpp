@@ -24,7 +24,7 @@ class ScriptedBackend : public RpcSolverBackend {
     std::condition_variable cv;
     bool gate_closed = false;
     int entered = 0;
-    int status = 0;
+    int status = 0;  // the IPOPT code the scripted backend reports
     bool internal_error = false;
     double extra_time_s = 0.0;
     RpcProblem last_problem;
@@ -48,7 +48,8 @@ class ScriptedBackend : public RpcSolverBackend {
       return false;
     }
     *out = *warm;
-    out->status = status;
+    out->status = solve_status_from_ipopt(status);  // as the IPOPT backend does
+    out->ipopt_status = status;
     out->iterations = 7;
     return true;
   }
@@ -157,7 +158,8 @@ TEST(SolverThread, PollGivesTheNewestPlanWithItsTimestamps) {
   EXPECT_DOUBLE_EQ(p->t_request, 3.0);
   EXPECT_GT(p->t_start, p->t_request);  // delay-compensated start
   EXPECT_NEAR(p->t_start - p->t_request, p->predicted_delay_s, 1e-12);
-  EXPECT_EQ(p->status, 0);
+  EXPECT_EQ(p->status, SolveStatus::kSuccess);
+  EXPECT_EQ(p->ipopt_status, 0);
   EXPECT_EQ(p->iterations, 7);
   EXPECT_EQ(p->num_segments, rig.ctx.config.num_segments);
   EXPECT_EQ(p->id, 2u);
@@ -168,7 +170,8 @@ TEST(SolverThread, PollGivesTheNewestPlanWithItsTimestamps) {
   EXPECT_EQ(st.requests_accepted, 3u);
   EXPECT_EQ(st.requests_superseded, 1u);
   EXPECT_EQ(st.solves, 2u);
-  EXPECT_EQ(st.status_counts[ipopt_status_slot(0)], 2u);
+  EXPECT_EQ(st.status_counts[static_cast<int>(SolveStatus::kSuccess)], 2u);
+  EXPECT_EQ(st.ipopt_status_counts[ipopt_status_slot(0)], 2u);
 }
 
 TEST(SolverThread, PredictsStateAndPhasesForwardByTheFilteredSolveTime) {
@@ -238,8 +241,10 @@ TEST(SolverThread, FailuresAreCountedByStatus) {
   EXPECT_EQ(st.failures, 2u);
   EXPECT_EQ(st.internal_errors, 1u);
   EXPECT_EQ(st.successes, 0u);
-  EXPECT_EQ(st.status_counts[ipopt_status_slot(-1)], 1u);
-  EXPECT_EQ(st.status_counts[ipopt_status_slot(2)], 1u);
+  EXPECT_EQ(st.status_counts[static_cast<int>(SolveStatus::kMaxIterations)], 1u);
+  EXPECT_EQ(st.status_counts[static_cast<int>(SolveStatus::kInfeasible)], 1u);
+  EXPECT_EQ(st.ipopt_status_counts[ipopt_status_slot(-1)], 1u);
+  EXPECT_EQ(st.ipopt_status_counts[ipopt_status_slot(2)], 1u);
   EXPECT_EQ(st.published, 0u);
   EXPECT_EQ(rig.thread->poll(), nullptr);
   EXPECT_STREQ(ipopt_status_name(-1), "Maximum_Iterations_Exceeded");
@@ -303,7 +308,7 @@ TEST(SolverThread, BlockingSolveInTheCallersThread) {
   Rig rig(o);
   RpcPlan plan;
   ASSERT_TRUE(rig.thread->solve_blocking(request_at(rig.ctx, 1.0), &plan)) << rig.thread->last_error();
-  EXPECT_EQ(plan.status, 0);
+  EXPECT_EQ(plan.status, SolveStatus::kSuccess);
   EXPECT_EQ(plan.num_legs, 4);
   EXPECT_EQ(rig.thread->request(request_at(rig.ctx, 1.0)), RequestResult::kStopped);
   RpcRequest bad = request_at(rig.ctx, 1.0);

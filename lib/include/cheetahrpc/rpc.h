@@ -28,6 +28,31 @@ extern "C" {
 
 typedef struct cheetah_rpc cheetah_rpc;
 
+/* The outcome of one solve, the library's own (independent of the NLP solver).  Success and acceptable are
+ * usable plans; anything else is not published (async) or makes cheetah_rpc_solve return CHEETAH_ERR_SOLVER.
+ * IPOPT's own ApplicationReturnStatus is kept beside it as the detail `ipopt_status` (docs/api.md lists the
+ * mapping).  The values are fixed; 0 is success as IPOPT's Solve_Succeeded is. */
+typedef enum cheetah_solve_status {
+  CHEETAH_SOLVE_SUCCESS = 0,        /* converged to solver.tol */
+  CHEETAH_SOLVE_ACCEPTABLE = 1,     /* converged to the acceptable tolerance only */
+  CHEETAH_SOLVE_MAX_ITERATIONS = 2, /* solver.max_iterations reached */
+  CHEETAH_SOLVE_TIME_LIMIT = 3,     /* solver.max_cpu_time (wall clock) ran out */
+  CHEETAH_SOLVE_INFEASIBLE = 4,     /* locally infeasible, or feasibility could not be restored */
+  CHEETAH_SOLVE_NUMERICAL = 5,      /* numerical trouble (step too small, diverging, step computation, NaN) */
+  CHEETAH_SOLVE_INVALID_INPUT = 6,  /* the problem given to the solver is malformed */
+  CHEETAH_SOLVE_INTERNAL_ERROR = 7, /* a refused solver option, memory, an exception inside the solver */
+  CHEETAH_SOLVE_NOT_SOLVED = 8,     /* no solve has run */
+  CHEETAH_SOLVE_STATUS_COUNT = 9
+} cheetah_solve_status;
+/* ipopt_status when no IPOPT run produced the outcome. */
+#define CHEETAH_NO_IPOPT_STATUS (-1000)
+
+/* "success", "acceptable", "max_iterations", "time_limit", "infeasible", "numerical", "invalid_input",
+ * "internal_error", "not_solved"; "unknown" for any other value.  Static, never NULL. */
+CHEETAH_API const char* cheetah_solve_status_name(int status);
+/* 1 for CHEETAH_SOLVE_SUCCESS and CHEETAH_SOLVE_ACCEPTABLE (a usable plan), else 0. */
+CHEETAH_API int cheetah_solve_status_usable(int status);
+
 typedef struct cheetah_rpc_options {
   const char* robot_file;       /* default "config/robots/mini_cheetah.yaml" */
   const char* rpc_file;         /* default "config/rpc/rpc.yaml" */
@@ -56,7 +81,8 @@ typedef struct cheetah_rpc_input {
 /* A solved plan.  Segment k runs from knot k to k+1 over dt[k]; x[k] = (p, rpy, v, rpy rates). */
 typedef struct cheetah_rpc_plan {
   uint64_t id;            /* increases per published plan (0 for a synchronous solve) */
-  int status;             /* IPOPT ApplicationReturnStatus: 0 success, 1 acceptable, others failed */
+  int status;             /* a cheetah_solve_status */
+  int ipopt_status;       /* the detail: IPOPT's ApplicationReturnStatus (CHEETAH_NO_IPOPT_STATUS: none) */
   int iterations;
   double cost;
   double solve_time_s;
@@ -73,9 +99,12 @@ typedef struct cheetah_rpc_stats {
   uint64_t requests_accepted, requests_busy, requests_invalid, requests_superseded;
   uint64_t solves, successes, failures, internal_errors, build_errors, timeouts, published;
   double last_solve_time_s, max_solve_time_s, filtered_solve_time_s;
-  int num_status;                                 /* entries used below; code -1000 = any other status */
-  int status_code[CHEETAH_RPC_MAX_STATUS];        /* IPOPT status codes ... */
-  uint64_t status_count[CHEETAH_RPC_MAX_STATUS];  /* ... and how many solves ended with each */
+  /* Solves by outcome: status_count[s] for each cheetah_solve_status s (successes = [0] + [1]). */
+  uint64_t status_count[CHEETAH_SOLVE_STATUS_COUNT];
+  /* The detail, by IPOPT's code: num_ipopt_status entries used; code -1000 = any other code. */
+  int num_ipopt_status;
+  int ipopt_status_code[CHEETAH_RPC_MAX_STATUS];        /* IPOPT ApplicationReturnStatus codes ... */
+  uint64_t ipopt_status_count[CHEETAH_RPC_MAX_STATUS];  /* ... and how many solves ended with each */
 } cheetah_rpc_stats;
 
 CHEETAH_API cheetah_status cheetah_rpc_options_default(cheetah_rpc_options* out);
@@ -95,8 +124,8 @@ CHEETAH_API const char* cheetah_rpc_last_error(const cheetah_rpc* rpc);
 /* Index of a Table 6.1 gait by name ("stand", "trot", ...). */
 CHEETAH_API cheetah_status cheetah_rpc_gait_index(const char* name, int* out_index);
 
-/* Synchronous solve.  CHEETAH_ERR_SOLVER when IPOPT did not succeed (the plan is still written, with its
- * status). */
+/* Synchronous solve.  CHEETAH_ERR_SOLVER when the plan is not usable (status neither success nor acceptable;
+ * the plan is still written, with its status, ipopt_status and a message naming both). */
 CHEETAH_API cheetah_status cheetah_rpc_solve(cheetah_rpc* rpc, const cheetah_rpc_input* input, cheetah_rpc_plan* out);
 /* Asynchronous request (CHEETAH_ERR_NOT_READY when the handle was created with async = 0). */
 CHEETAH_API cheetah_status cheetah_rpc_request(cheetah_rpc* rpc, const cheetah_rpc_input* input);

@@ -13,6 +13,18 @@
 static_assert(CHEETAH_RPC_MAX_SEGMENTS == cheetah::rpc::kPlanMaxSegments, "plan capacity");
 static_assert(CHEETAH_NUM_LEGS_MAX == cheetah::rpc::kPlanMaxLegs, "leg capacity");
 static_assert(CHEETAH_RPC_MAX_STATUS >= cheetah::rpc::kNumStatusSlots, "status slots");
+static_assert(CHEETAH_SOLVE_STATUS_COUNT == cheetah::rpc::kNumSolveStatus, "solve status count");
+static_assert(CHEETAH_SOLVE_SUCCESS == static_cast<int>(cheetah::rpc::SolveStatus::kSuccess) &&
+                  CHEETAH_SOLVE_ACCEPTABLE == static_cast<int>(cheetah::rpc::SolveStatus::kAcceptable) &&
+                  CHEETAH_SOLVE_MAX_ITERATIONS == static_cast<int>(cheetah::rpc::SolveStatus::kMaxIterations) &&
+                  CHEETAH_SOLVE_TIME_LIMIT == static_cast<int>(cheetah::rpc::SolveStatus::kTimeLimit) &&
+                  CHEETAH_SOLVE_INFEASIBLE == static_cast<int>(cheetah::rpc::SolveStatus::kInfeasible) &&
+                  CHEETAH_SOLVE_NUMERICAL == static_cast<int>(cheetah::rpc::SolveStatus::kNumerical) &&
+                  CHEETAH_SOLVE_INVALID_INPUT == static_cast<int>(cheetah::rpc::SolveStatus::kInvalidInput) &&
+                  CHEETAH_SOLVE_INTERNAL_ERROR == static_cast<int>(cheetah::rpc::SolveStatus::kInternalError) &&
+                  CHEETAH_SOLVE_NOT_SOLVED == static_cast<int>(cheetah::rpc::SolveStatus::kNotSolved),
+              "the C enum is the library's SolveStatus");
+static_assert(CHEETAH_NO_IPOPT_STATUS == cheetah::rpc::kNoIpoptStatus, "no-IPOPT marker");
 
 struct cheetah_rpc : cheetah::capi::HandleBase {
   std::unique_ptr<cheetah::rpc::RpcSolverThread> thread;
@@ -86,7 +98,8 @@ void to_request(const cheetah_rpc* h, const cheetah_rpc_input* in, rpc::RpcReque
 void from_plan(const rpc::RpcPlan& p, cheetah_rpc_plan* out) {
   std::memset(out, 0, sizeof(*out));
   out->id = p.id;
-  out->status = p.status;
+  out->status = static_cast<int>(p.status);
+  out->ipopt_status = p.ipopt_status;
   out->iterations = p.iterations;
   out->cost = p.cost;
   out->solve_time_s = p.solve_time_s;
@@ -200,6 +213,16 @@ cheetah_status cheetah_rpc_gait_index(const char* name, int* out_index) {
   return CHEETAH_ERR_INVALID_ARGUMENT;
 }
 
+const char* cheetah_solve_status_name(int status) {
+  if (status < 0 || status >= CHEETAH_SOLVE_STATUS_COUNT) return "unknown";
+  return rpc::solve_status_name(static_cast<rpc::SolveStatus>(status));
+}
+
+int cheetah_solve_status_usable(int status) {
+  return status >= 0 && status < CHEETAH_SOLVE_STATUS_COUNT && rpc::solve_usable(static_cast<rpc::SolveStatus>(status))
+             ? 1 : 0;
+}
+
 cheetah_status cheetah_rpc_solve(cheetah_rpc* h, const cheetah_rpc_input* input, cheetah_rpc_plan* out) {
   return on_handle(h, [&] {
     require_not_null(out, "out");
@@ -207,9 +230,11 @@ cheetah_status cheetah_rpc_solve(cheetah_rpc* h, const cheetah_rpc_input* input,
     to_request(h, input, &r);
     if (!h->thread->solve_blocking(r, &h->sync_plan)) throw cheetah::capi::StatusError(CHEETAH_ERR_INTERNAL, h->thread->last_error());
     from_plan(h->sync_plan, out);
-    if (!(out->status == 0 || out->status == 1))
-      throw cheetah::capi::StatusError(CHEETAH_ERR_SOLVER, std::string("IPOPT status ") + std::to_string(out->status) +
-                                                               " (" + rpc::ipopt_status_name(out->status) + ")");
+    if (!rpc::solve_usable(h->sync_plan.status))
+      throw cheetah::capi::StatusError(CHEETAH_ERR_SOLVER,
+                                       std::string("solve status ") + rpc::solve_status_name(h->sync_plan.status) +
+                                           " (IPOPT " + std::to_string(out->ipopt_status) + " " +
+                                           rpc::ipopt_status_name(out->ipopt_status) + ")");
     return CHEETAH_OK;
   });
 }
@@ -260,10 +285,12 @@ cheetah_status cheetah_rpc_statistics(cheetah_rpc* h, cheetah_rpc_stats* out) {
     out->last_solve_time_s = s.last_solve_time_s;
     out->max_solve_time_s = s.max_solve_time_seen_s;
     out->filtered_solve_time_s = s.filtered_solve_time_s;
-    out->num_status = rpc::kNumStatusSlots;
+    for (int i = 0; i < rpc::kNumSolveStatus; ++i) out->status_count[i] = s.status_counts[i];
+    out->num_ipopt_status = rpc::kNumStatusSlots;
     for (int i = 0; i < rpc::kNumStatusSlots; ++i) {
-      out->status_code[i] = i < static_cast<int>(rpc::kIpoptStatusCodes.size()) ? rpc::kIpoptStatusCodes[i] : -1000;
-      out->status_count[i] = s.status_counts[i];
+      out->ipopt_status_code[i] =
+          i < static_cast<int>(rpc::kIpoptStatusCodes.size()) ? rpc::kIpoptStatusCodes[i] : CHEETAH_NO_IPOPT_STATUS;
+      out->ipopt_status_count[i] = s.ipopt_status_counts[i];
     }
     return CHEETAH_OK;
   });

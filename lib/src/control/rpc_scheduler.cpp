@@ -46,7 +46,7 @@ void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
   // A failed or late solve still occupies the solver for its duration: the next request waits as long.
   release_t_ = r.t + std::min(latency, opt_.max_latency_s);
   has_pending_ = true;
-  if (!ok || !(pending_->status == 0 || pending_->status == 1) || latency > opt_.max_latency_s) {
+  if (!ok || !cheetah::rpc::solve_usable(pending_->status) || latency > opt_.max_latency_s) {
     ++stats_.failures;
     pending_ok_ = false;
     return;

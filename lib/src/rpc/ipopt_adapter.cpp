@@ -7,11 +7,18 @@
 #include <IpJournalist.hpp>
 #include <IpTNLP.hpp>
 #pragma GCC diagnostic pop
+#include <HSLLoader.h>
+#include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <mutex>
 
 #include "rpc/kkt_ma27.h"
 #include "rpc/rpc_nlp.h"
@@ -21,6 +28,122 @@ namespace {
 
 using Ipopt::Index;
 using Ipopt::Number;
+
+// ---- Our LDL^T as IPOPT's MA27, inside our own applications only ----
+//
+// IPOPT 3.11 as Debian ships it has no per-application way to plug in a linear solver: the algorithm builder
+// and the TSymLinearSolver / SparseSymLinearSolverInterface headers are not installed, and the only entry is
+// the HSL loader's process-wide MA27 function pointers (LSL_setMA27).  So the pointers we install are
+// dispatchers: a call made by the thread while it runs one of our IpoptApplications (Ma27Scope, set in
+// IpoptRunner::run) goes to our LDL^T; any other call, i.e. another IpoptApplication in the same process set to
+// "linear_solver ma27", goes to the HSL library IPOPT itself would have loaded (LSL_HSLLibraryName(),
+// libhsl.so), opened here on the first such call.  Without that library the foreign call fails (INFO(1) < 0,
+// a message on stderr once), as it would have failed in IPOPT without us (Invalid_Option, "MA27 not
+// available") -- it never silently gets our solver.  Applications with any other linear solver (Debian's
+// default is MUMPS) never reach these pointers.
+thread_local int t_ma27_scope = 0;
+std::atomic<uint64_t> g_ma27_ours{0}, g_ma27_forwarded{0}, g_ma27_refused{0};
+
+struct HslMa27 {
+  ma27ad_t ad = nullptr;
+  ma27bd_t bd = nullptr;
+  ma27cd_t cd = nullptr;
+  ma27id_t id = nullptr;
+  bool ok = false;
+};
+
+void* find_symbol(void* lib, const char* name) {
+  std::string n = name;
+  if (void* f = dlsym(lib, (n + "_").c_str())) return f;  // the Fortran name
+  return dlsym(lib, n.c_str());
+}
+
+const HslMa27& hsl_ma27() {
+  static const HslMa27 hsl = [] {
+    HslMa27 h;
+    const char* name = LSL_HSLLibraryName();
+    void* lib = dlopen(name ? name : "libhsl.so", RTLD_NOW | RTLD_LOCAL);
+    if (lib) {
+      h.ad = reinterpret_cast<ma27ad_t>(find_symbol(lib, "ma27ad"));
+      h.bd = reinterpret_cast<ma27bd_t>(find_symbol(lib, "ma27bd"));
+      h.cd = reinterpret_cast<ma27cd_t>(find_symbol(lib, "ma27cd"));
+      h.id = reinterpret_cast<ma27id_t>(find_symbol(lib, "ma27id"));
+      h.ok = h.ad && h.bd && h.cd && h.id;
+    }
+    if (!h.ok)
+      std::fprintf(stderr,
+                   "cheetah-rpc: an IpoptApplication outside cheetah-rpc asked for linear_solver ma27, but no HSL "
+                   "library (%s) provides MA27; its solve fails (cheetah-rpc's own LDL^T serves only "
+                   "cheetah-rpc's solver)\n",
+                   name ? name : "libhsl.so");
+    return h;
+  }();
+  return hsl;
+}
+
+void dispatch_ma27id(ipfint* icntl, double* cntl) {
+  if (t_ma27_scope > 0) return cheetah_ldl_ma27id(icntl, cntl);
+  const HslMa27& h = hsl_ma27();
+  if (h.ok) return h.id(icntl, cntl);
+  cheetah_ldl_ma27id(icntl, cntl);  // control defaults only; the analysis below refuses
+}
+
+void dispatch_ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint* iw, ipfint* liw,
+                     ipfint* ikeep, ipfint* iw1, ipfint* nsteps, ipfint* iflag, ipfint* icntl, double* cntl,
+                     ipfint* info, double* ops) {
+  if (t_ma27_scope > 0) return cheetah_ldl_ma27ad(n, nz, irn, icn, iw, liw, ikeep, iw1, nsteps, iflag, icntl, cntl, info, ops);
+  const HslMa27& h = hsl_ma27();
+  if (h.ok) {
+    ++g_ma27_forwarded;
+    return h.ad(n, nz, irn, icn, iw, liw, ikeep, iw1, nsteps, iflag, icntl, cntl, info, ops);
+  }
+  ++g_ma27_refused;
+  info[0] = -1;  // a hard error (not -3/-4, which ask for more memory and a retry)
+  info[1] = 0;
+}
+
+void dispatch_ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double* a, ipfint* la, ipfint* iw,
+                     ipfint* liw, ipfint* ikeep, ipfint* nsteps, ipfint* maxfrt, ipfint* iw1, ipfint* icntl,
+                     double* cntl, ipfint* info) {
+  if (t_ma27_scope > 0) {
+    ++g_ma27_ours;
+    return cheetah_ldl_ma27bd(n, nz, irn, icn, a, la, iw, liw, ikeep, nsteps, maxfrt, iw1, icntl, cntl, info);
+  }
+  const HslMa27& h = hsl_ma27();
+  if (h.ok) {
+    ++g_ma27_forwarded;
+    return h.bd(n, nz, irn, icn, a, la, iw, liw, ikeep, nsteps, maxfrt, iw1, icntl, cntl, info);
+  }
+  ++g_ma27_refused;
+  info[0] = -1;
+  info[1] = 0;
+}
+
+void dispatch_ma27cd(ipfint* n, double* a, ipfint* la, ipfint* iw, ipfint* liw, double* w, ipfint* maxfrt,
+                     double* rhs, ipfint* iw1, ipfint* nsteps, ipfint* icntl, double* cntl) {
+  if (t_ma27_scope > 0) return cheetah_ldl_ma27cd(n, a, la, iw, liw, w, maxfrt, rhs, iw1, nsteps, icntl, cntl);
+  const HslMa27& h = hsl_ma27();
+  if (h.ok) return h.cd(n, a, la, iw, liw, w, maxfrt, rhs, iw1, nsteps, icntl, cntl);
+  ++g_ma27_refused;
+  std::fill(rhs, rhs + std::max(0, *n), std::numeric_limits<double>::quiet_NaN());  // no factorization exists
+}
+
+static_assert(sizeof(ipfint) == sizeof(int), "MA27's integers are C ints here");
+
+void install_ma27_dispatch() {
+  static std::once_flag once;
+  std::call_once(once, [] { LSL_setMA27(&dispatch_ma27ad, &dispatch_ma27bd, &dispatch_ma27cd, &dispatch_ma27id); });
+}
+
+// While alive, this thread's MA27 calls are ours (nests).
+struct Ma27Scope {
+  explicit Ma27Scope(bool on) : on_(on) { if (on_) ++t_ma27_scope; }
+  ~Ma27Scope() { if (on_) --t_ma27_scope; }
+  Ma27Scope(const Ma27Scope&) = delete;
+  Ma27Scope& operator=(const Ma27Scope&) = delete;
+ private:
+  bool on_;
+};
 
 // Collects IPOPT's text while the derivative checker runs, to read its verdict.
 class CaptureJournal : public Ipopt::Journal {
@@ -131,6 +254,60 @@ class RpcTnlp : public Ipopt::TNLP {
 
 }  // namespace
 
+SolveStatus solve_status_from_ipopt(int ipopt_status) {
+  switch (static_cast<Ipopt::ApplicationReturnStatus>(ipopt_status)) {
+    case Ipopt::Solve_Succeeded: return SolveStatus::kSuccess;
+    case Ipopt::Solved_To_Acceptable_Level: return SolveStatus::kAcceptable;
+    case Ipopt::Maximum_Iterations_Exceeded: return SolveStatus::kMaxIterations;
+    case Ipopt::Maximum_CpuTime_Exceeded: return SolveStatus::kTimeLimit;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Restoration_Failed: return SolveStatus::kInfeasible;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::Diverging_Iterates:
+    case Ipopt::Error_In_Step_Computation:
+    case Ipopt::Invalid_Number_Detected: return SolveStatus::kNumerical;
+    // A feasible point of a square problem is not an optimum (the RPC is never square).
+    case Ipopt::Feasible_Point_Found: return SolveStatus::kNumerical;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+    case Ipopt::Invalid_Problem_Definition: return SolveStatus::kInvalidInput;
+    // A user stop other than our deadline, a refused option (e.g. a linear solver that is not available),
+    // exceptions, memory.
+    case Ipopt::User_Requested_Stop:
+    case Ipopt::Invalid_Option:
+    case Ipopt::Unrecoverable_Exception:
+    case Ipopt::NonIpopt_Exception_Thrown:
+    case Ipopt::Insufficient_Memory:
+    case Ipopt::Internal_Error: return SolveStatus::kInternalError;
+  }
+  return SolveStatus::kInternalError;  // a code this IPOPT does not define (e.g. 3.14's -5 wall time)
+}
+
+const char* ipopt_status_name(int ipopt_status) {
+  switch (ipopt_status) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case -5: return "Maximum_WallTime_Exceeded";  // IPOPT >= 3.14
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+    default: return "Other";
+  }
+}
+
 struct IpoptRunner::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<RpcTnlp> tnlp;
@@ -138,7 +315,16 @@ struct IpoptRunner::Impl {
   RpcSolverOptions options;
   bool initialized = false;
   bool has_run = false;
+  bool our_ldl = false;  // linear_solver ma27 = our LDL^T through the dispatch above
 };
+
+Ma27HookCounts ma27_hook_counts() {
+  Ma27HookCounts c;
+  c.ours = g_ma27_ours.load();
+  c.forwarded = g_ma27_forwarded.load();
+  c.refused = g_ma27_refused.load();
+  return c;
+}
 
 IpoptRunner::IpoptRunner(const RpcSolverOptions& options) : impl_(new Impl) {
   impl_->options = options;
@@ -164,7 +350,8 @@ IpoptRunner::IpoptRunner(const RpcSolverOptions& options) : impl_(new Impl) {
     opt->SetIntegerValue("mumps_scaling", 0);
   } else {
     // Our sparse LDL^T through IPOPT's MA27 interface (kkt_ma27.h); it has no use for MC19 scaling.
-    install_ldl_as_ma27();
+    install_ma27_dispatch();
+    impl_->our_ldl = true;
     opt->SetStringValue("linear_solver", "ma27");
     opt->SetStringValue("linear_system_scaling", "none");
   }
@@ -228,14 +415,18 @@ bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool same_structu
   // The same TNLP object and sparsity as the last run: IPOPT keeps its algorithm objects and MUMPS'
   // symbolic analysis.
   const bool reopt = same_structure && s.has_run;
-  const Ipopt::ApplicationReturnStatus st =
-      reopt ? s.app->ReOptimizeTNLP(Ipopt::GetRawPtr(s.tnlp)) : s.app->OptimizeTNLP(Ipopt::GetRawPtr(s.tnlp));
+  Ipopt::ApplicationReturnStatus st;
+  {
+    const Ma27Scope ours(s.our_ldl);  // IPOPT calls the KKT solver in this thread, inside these calls
+    st = reopt ? s.app->ReOptimizeTNLP(Ipopt::GetRawPtr(s.tnlp)) : s.app->OptimizeTNLP(Ipopt::GetRawPtr(s.tnlp));
+  }
   s.has_run = true;
   s.journal->enabled = false;
   // A stop at the time limit is reported as IPOPT's Maximum_CpuTime_Exceeded.
-  result->status = s.tnlp->deadline_hit && st == Ipopt::User_Requested_Stop
-                       ? static_cast<int>(Ipopt::Maximum_CpuTime_Exceeded)
-                       : static_cast<int>(st);
+  result->ipopt_status = s.tnlp->deadline_hit && st == Ipopt::User_Requested_Stop
+                             ? static_cast<int>(Ipopt::Maximum_CpuTime_Exceeded)
+                             : static_cast<int>(st);
+  result->status = solve_status_from_ipopt(result->ipopt_status);
   result->iterations = s.tnlp->iterations;
   result->cost = s.tnlp->obj;
   result->derivative_error = s.options.derivative_check &&

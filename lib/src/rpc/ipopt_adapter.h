@@ -2,6 +2,7 @@
 // created once and reused (IPOPT itself still sizes its internal vectors on each OptimizeTNLP call).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,11 +14,20 @@ namespace cheetah::rpc {
 class RpcNlp;
 
 struct IpoptRunResult {
-  int status = -100;      // Ipopt::ApplicationReturnStatus
+  SolveStatus status = SolveStatus::kNotSolved;  // solve_status_from_ipopt(ipopt_status)
+  int ipopt_status = kNoIpoptStatus;              // Ipopt::ApplicationReturnStatus
   int iterations = 0;
   double cost = 0.0;
   bool derivative_error = false;  // the derivative checker printed a mismatch
 };
+
+// Calls into IPOPT's process-wide MA27 slot, which holds our dispatcher once a runner with linear_solver "ldl"
+// exists (ipopt_adapter.cpp): numerical factorizations done by our LDL^T for our runners, MA27 calls of other
+// IpoptApplications passed on to an HSL library, and those refused because there is none.
+struct Ma27HookCounts {
+  uint64_t ours = 0, forwarded = 0, refused = 0;
+};
+Ma27HookCounts ma27_hook_counts();
 
 class IpoptRunner {
  public:

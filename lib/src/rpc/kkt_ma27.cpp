@@ -1,11 +1,9 @@
 #include "rpc/kkt_ma27.h"
 
-#include <HSLLoader.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <vector>
 
 #include "rpc/sparse_ldl.h"
@@ -295,12 +293,5 @@ void cheetah_ldl_ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, d
 }
 
 }  // extern "C"
-
-void install_ldl_as_ma27() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    LSL_setMA27(&cheetah_ldl_ma27ad, &cheetah_ldl_ma27bd, &cheetah_ldl_ma27cd, &cheetah_ldl_ma27id);
-  });
-}
 
 }  // namespace cheetah::rpc

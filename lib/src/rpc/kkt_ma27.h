@@ -4,7 +4,8 @@
 // Why: on the RPC problem (about 670 KKT rows) the work in MUMPS is mostly per-call overhead (option
 // parsing, memory set-up, the analysis redone on every solve), not arithmetic.  IPOPT 3.11 as packaged by
 // Debian can take MA27's four routines as function pointers (LSL_setMA27 in HSLLoader.h), with no HSL library
-// present; these are our own routines with MA27's argument lists, not MA27.
+// present; these are our own routines with MA27's argument lists, not MA27.  This file does not include
+// IPOPT; ipopt_adapter.cpp installs them.
 //
 // What follows MA27: the argument lists; 1-based triplets in either triangle, duplicates summed; INFO(1) = 0,
 // 3 (singular: a zero pivot), -3 (LIW too small) or -4 (LA too small) with the size needed in INFO(2);
@@ -19,12 +20,9 @@
 
 namespace cheetah::rpc {
 
-// Installs the routines into IPOPT's loader (once per process; later calls do nothing).  After this, every
-// IpoptApplication in the process that is set to "linear_solver ma27" uses them; an HSL library loaded
-// before is replaced for MA27.
-void install_ldl_as_ma27();
+// How IPOPT gets them (only inside our own IpoptApplications, not process-wide in effect): ipopt_adapter.h.
 
-// The routines themselves, for the tests (same arguments as MA27ID/AD/BD/CD).
+// The routines (same arguments as MA27ID/AD/BD/CD).
 extern "C" {
 void cheetah_ldl_ma27id(int* icntl, double* cntl);
 void cheetah_ldl_ma27ad(int* n, int* nz, const int* irn, const int* icn, int* iw, int* liw, int* ikeep, int* iw1,

@@ -1,5 +1,6 @@
 # The RPC nonlinear program (thesis §3.2-3.4, Appendix B) on IPOPT, and its JSON instance format.
 LIB_SRCS += lib/src/rpc/rpc_nlp.cpp lib/src/rpc/ipopt_adapter.cpp lib/src/rpc/rpc_solver.cpp \
+            lib/src/rpc/solve_status.cpp \
             lib/src/rpc/mini_json.cpp lib/src/rpc/rpc_instance_json.cpp
 # IPOPT's KKT solver: a sparse LDL^T (CAMD order) behind the MA27 calling convention.
 LIB_SRCS += lib/src/rpc/sparse_ldl.cpp lib/src/rpc/kkt_ma27.cpp

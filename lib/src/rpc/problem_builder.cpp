@@ -223,7 +223,8 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
 
 void heuristic_guess(const RpcProblem& problem, RpcSolution* g) {
   const int N = problem.num_segments(), F = problem.num_legs;
-  g->status = -100;
+  g->status = SolveStatus::kNotSolved;
+  g->ipopt_status = kNoIpoptStatus;
   g->iterations = 0;
   g->cost = 0.0;
   g->solve_time_ms = 0.0;

@@ -256,7 +256,11 @@ bool instance_from_json(const std::string& text, RpcInstance* out, std::string* 
 std::string solution_to_json(const RpcSolution& s) {
   Writer w;
   w.begin_object();
-  w.key("status"); w.integer(s.status);
+  // status: the SolveStatus value (0 = success, as before when it was IPOPT's code); its name and IPOPT's
+  // code beside it.
+  w.key("status"); w.integer(static_cast<int>(s.status));
+  w.key("status_name"); w.string(solve_status_name(s.status));
+  w.key("ipopt_status"); w.integer(s.ipopt_status);
   w.key("iterations"); w.integer(s.iterations);
   w.key("cost"); w.number(s.cost);
   w.key("solve_time_ms"); w.number(s.solve_time_ms);
@@ -279,7 +283,12 @@ bool solution_from_json(const std::string& text, int num_legs, RpcSolution* out,
   }
   Reader rd{error};
   RpcSolution s;
-  if (!rd.integer(rd.get(root, "status", ""), "status", &s.status)) return false;
+  int status = 0;
+  if (!rd.integer(rd.get(root, "status", ""), "status", &status)) return false;
+  if (status < 0 || status >= kNumSolveStatus) return rd.fail("status", "a solve status 0.." + std::to_string(kNumSolveStatus - 1));
+  s.status = static_cast<SolveStatus>(status);
+  if (const Value* v = root.find("ipopt_status"))
+    if (!rd.integer(v, "ipopt_status", &s.ipopt_status)) return false;
   if (!rd.integer(rd.get(root, "iterations", ""), "iterations", &s.iterations)) return false;
   if (!rd.num(rd.get(root, "cost", ""), "cost", &s.cost)) return false;
   if (const Value* t = root.find("solve_time_ms"))

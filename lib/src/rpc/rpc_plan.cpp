@@ -37,6 +37,7 @@ bool make_plan(const RpcProblem& p, const RpcSolution& s, RpcPlan* out) {
   if (static_cast<int>(s.x.size()) != N + 1 || static_cast<int>(s.r_W.size()) != N || static_cast<int>(s.f_W.size()) != N)
     return false;
   out->status = s.status;
+  out->ipopt_status = s.ipopt_status;
   out->iterations = s.iterations;
   out->cost = s.cost;
   out->num_segments = N;

@@ -15,7 +15,8 @@ constexpr int kPlanMaxLegs = 8;
 
 struct RpcPlan {
   uint64_t id = 0;              // increases with every published plan; 0 = none
-  int status = -100;            // IPOPT ApplicationReturnStatus
+  SolveStatus status = SolveStatus::kNotSolved;
+  int ipopt_status = kNoIpoptStatus;  // IPOPT ApplicationReturnStatus, the detail
   int iterations = 0;
   double cost = 0.0;
   double solve_time_s = 0.0;    // measured wall time of the solve

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "rpc/solve_status.h"
+
 namespace cheetah::rpc {
 
 constexpr int kStateDim = 12;
@@ -57,16 +59,17 @@ struct RpcProblem {
   int num_segments() const { return static_cast<int>(dt.size()); }
 };
 
-// IPOPT's application status (Ipopt::ApplicationReturnStatus values), kept as an int here.
+// The solver's outcome (solve_status.h) with IPOPT's ApplicationReturnStatus as the detail.
 struct RpcSolution {
-  int status = -100;                            // 0 = Solve_Succeeded, 1 = Solved_To_Acceptable_Level, ...
+  SolveStatus status = SolveStatus::kNotSolved;
+  int ipopt_status = kNoIpoptStatus;
   int iterations = 0;
   double cost = 0.0;
   double solve_time_ms = 0.0;
   std::vector<StateVec> x;                      // [k = 0..N] knots (x[0] = x0)
   std::vector<std::vector<Eigen::Vector3d>> r_W;   // [k][leg]
   std::vector<std::vector<Eigen::Vector3d>> f_W;   // [k][leg]
-  bool ok() const { return status == 0 || status == 1; }
+  bool ok() const { return solve_usable(status); }
 };
 
 }  // namespace cheetah::rpc

@@ -64,6 +64,7 @@ bool RpcNlpSolver::solve(const RpcProblem& problem, const RpcSolution* warm_star
   derivative_check_passed_ = options_.derivative_check && !res.derivative_error;
   nlp_->unpack(runner_->x().data(), out);
   out->status = res.status;
+  out->ipopt_status = res.ipopt_status;
   out->iterations = res.iterations;
   out->cost = nlp_->objective(runner_->x().data());
   out->solve_time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

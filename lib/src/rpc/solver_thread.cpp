@@ -20,36 +20,10 @@ double now_s(bool thread_cpu) {
 
 }  // namespace
 
-int ipopt_status_slot(int status) {
+int ipopt_status_slot(int ipopt_status) {
   for (int i = 0; i < static_cast<int>(kIpoptStatusCodes.size()); ++i)
-    if (kIpoptStatusCodes[i] == status) return i;
+    if (kIpoptStatusCodes[i] == ipopt_status) return i;
   return kNumStatusSlots - 1;
-}
-
-const char* ipopt_status_name(int status) {
-  switch (status) {
-    case 0: return "Solve_Succeeded";
-    case 1: return "Solved_To_Acceptable_Level";
-    case 2: return "Infeasible_Problem_Detected";
-    case 3: return "Search_Direction_Becomes_Too_Small";
-    case 4: return "Diverging_Iterates";
-    case 5: return "User_Requested_Stop";
-    case 6: return "Feasible_Point_Found";
-    case -1: return "Maximum_Iterations_Exceeded";
-    case -2: return "Restoration_Failed";
-    case -3: return "Error_In_Step_Computation";
-    case -4: return "Maximum_CpuTime_Exceeded";
-    case -5: return "Maximum_WallTime_Exceeded";
-    case -10: return "Not_Enough_Degrees_Of_Freedom";
-    case -11: return "Invalid_Problem_Definition";
-    case -12: return "Invalid_Option";
-    case -13: return "Invalid_Number_Detected";
-    case -100: return "Unrecoverable_Exception";
-    case -101: return "NonIpopt_Exception_Thrown";
-    case -102: return "Insufficient_Memory";
-    case -199: return "Internal_Error";
-    default: return "Other";
-  }
 }
 
 RpcThreadOptions thread_options_from_config(const RpcConfig& c) {
@@ -194,7 +168,9 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
     if (!ok) {
       ++stats_.internal_errors;
     } else {
-      ++stats_.status_counts[ipopt_status_slot(solution_.status)];
+      const int st = static_cast<int>(solution_.status);
+      if (st >= 0 && st < kNumSolveStatus) ++stats_.status_counts[st];
+      ++stats_.ipopt_status_counts[ipopt_status_slot(solution_.ipopt_status)];
       if (solution_.ok()) ++stats_.successes; else ++stats_.failures;
     }
   }
@@ -252,7 +228,7 @@ void RpcSolverThread::run() {
     RpcPlan& slot = (*slots_)[back_];
     double t = 0.0;
     if (solve_one(req, &slot, &t, &err) != 0) continue;
-    if (!(slot.status == 0 || slot.status == 1)) continue;  // counted; nothing usable to publish
+    if (!solve_usable(slot.status)) continue;  // counted; nothing usable to publish
     if (t > options_.max_solve_time_s) {
       std::lock_guard<std::mutex> lk(stats_mu_);
       ++stats_.timeouts;

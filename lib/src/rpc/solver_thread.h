@@ -43,12 +43,12 @@ struct RpcRequest {
 
 enum class RequestResult { kAccepted, kBusy, kInvalid, kStopped };
 
-// IPOPT ApplicationReturnStatus values the statistics count separately (others go to the last slot).
+// IPOPT ApplicationReturnStatus values the statistics count separately, as the detail beside the library's
+// SolveStatus (others go to the last slot).
 constexpr std::array<int, 20> kIpoptStatusCodes = {0,  1,  2,  3,   4,   5,    6,   -1,  -2,  -3,
                                                    -4, -5, -10, -11, -12, -13, -100, -101, -102, -199};
 constexpr int kNumStatusSlots = static_cast<int>(kIpoptStatusCodes.size()) + 1;
-int ipopt_status_slot(int status);
-const char* ipopt_status_name(int status);
+int ipopt_status_slot(int ipopt_status);
 
 struct RpcThreadStats {
   uint64_t requests_accepted = 0;
@@ -56,7 +56,7 @@ struct RpcThreadStats {
   uint64_t requests_invalid = 0;     // refused: non-finite or inconsistent
   uint64_t requests_superseded = 0;  // overwritten by a newer request before the worker took them
   uint64_t solves = 0;               // solver calls
-  uint64_t successes = 0;            // status 0 or 1
+  uint64_t successes = 0;            // solve_usable(status): success or acceptable
   uint64_t failures = 0;             // any other status
   uint64_t internal_errors = 0;      // the backend returned false
   uint64_t build_errors = 0;         // the problem could not be built from the request
@@ -65,7 +65,8 @@ struct RpcThreadStats {
   double last_solve_time_s = 0.0;
   double max_solve_time_seen_s = 0.0;
   double filtered_solve_time_s = 0.0;  // the delay compensation's dt_bar
-  std::array<uint64_t, kNumStatusSlots> status_counts{};
+  std::array<uint64_t, kNumSolveStatus> status_counts{};         // by SolveStatus value
+  std::array<uint64_t, kNumStatusSlots> ipopt_status_counts{};   // by ipopt_status_slot(ipopt_status)
 };
 
 struct RpcThreadOptions {
