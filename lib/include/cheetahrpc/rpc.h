@@ -12,6 +12,12 @@
  *    maximum solve time (rpc.yaml solver.max_solve_time) is dropped and counted; keep executing the
  *    heuristics then (thesis 5.3).
  *
+ * KKT solver: with solver.linear_solver ldl (the default) the library's sparse LDL^T is put into IPOPT 3.11's
+ * process-wide MA27 slot (the HSL loader), as a dispatcher that serves only this library's own solves; any
+ * other IpoptApplication in the program keeps its solver (MUMPS by default; linear_solver ma27: the HSL
+ * library, or a failure without one, as without this library).  solver.linear_solver mumps installs nothing.
+ * docs/rpc.md, "Only our applications get it".
+ *
  * One thread uses a handle (the solver thread is internal).  Units SI; world frame W z up; legs FR, FL, BR,
  * BL.  Every double input must be finite (CHEETAH_ERR_NOT_FINITE otherwise). */
 #ifndef CHEETAHRPC_RPC_H
