@@ -1,5 +1,5 @@
 // rpc-bench: solves the deterministic RPC instances (or instance files) and reports iterations, median / p99
-// solve time, IPOPT status and cost.
+// solve time, solve status (with IPOPT's code) and cost.
 //   rpc-bench [--repeats R] [--json] [--instance FILE]... [--write-instances DIR] [--write-solutions DIR]
 //   rpc-bench --closed-loop [--steps S] [--json]   solve sequences through the solver thread's pipeline (closed_loop.h)
 // --linear-solver ldl|mumps picks IPOPT's KKT solver (default: ldl, as config/rpc/rpc.yaml);

@@ -352,3 +352,33 @@ TEST(SolverThread, ControlLoopAndWorkerTogether) {
   EXPECT_EQ(st.requests_accepted + st.requests_busy, 300u);
   EXPECT_EQ(st.internal_errors + st.build_errors, 0u);
 }
+
+// The one mapping from IPOPT's codes: only Solve_Succeeded and Solved_To_Acceptable_Level are usable, every
+// code IPOPT 3.11 defines has its class, and a code it does not define is an internal error.
+TEST(SolveStatus, MappingFromIpoptAndUsability) {
+  for (int code : kIpoptStatusCodes) {
+    const SolveStatus s = solve_status_from_ipopt(code);
+    EXPECT_EQ(solve_usable(s), code == 0 || code == 1) << code;
+    EXPECT_NE(s, SolveStatus::kNotSolved) << code;
+    EXPECT_STRNE(ipopt_status_name(code), "Other") << code;
+  }
+  EXPECT_EQ(solve_status_from_ipopt(0), SolveStatus::kSuccess);
+  EXPECT_EQ(solve_status_from_ipopt(1), SolveStatus::kAcceptable);
+  EXPECT_EQ(solve_status_from_ipopt(-1), SolveStatus::kMaxIterations);
+  EXPECT_EQ(solve_status_from_ipopt(-4), SolveStatus::kTimeLimit);
+  EXPECT_EQ(solve_status_from_ipopt(2), SolveStatus::kInfeasible);
+  EXPECT_EQ(solve_status_from_ipopt(-2), SolveStatus::kInfeasible);
+  EXPECT_EQ(solve_status_from_ipopt(3), SolveStatus::kNumerical);
+  EXPECT_EQ(solve_status_from_ipopt(-13), SolveStatus::kNumerical);
+  EXPECT_EQ(solve_status_from_ipopt(-11), SolveStatus::kInvalidInput);
+  EXPECT_EQ(solve_status_from_ipopt(-12), SolveStatus::kInternalError);
+  EXPECT_EQ(solve_status_from_ipopt(-199), SolveStatus::kInternalError);
+  EXPECT_EQ(solve_status_from_ipopt(-5), SolveStatus::kTimeLimit);  // IPOPT 3.14's wall-time limit
+  EXPECT_EQ(solve_status_from_ipopt(42), SolveStatus::kInternalError);
+  EXPECT_STREQ(ipopt_status_name(42), "Other");
+  EXPECT_STREQ(solve_status_name(SolveStatus::kTimeLimit), "time_limit");
+  EXPECT_FALSE(solve_usable(SolveStatus::kNotSolved));
+  RpcPlan fresh;
+  EXPECT_EQ(fresh.status, SolveStatus::kNotSolved);
+  EXPECT_EQ(fresh.ipopt_status, kNoIpoptStatus);
+}

@@ -23,7 +23,7 @@ SRCS="lib/src/rpc/solver_thread.cpp lib/src/rpc/problem_builder.cpp lib/src/rpc/
       lib/src/rpc/rpc_config.cpp lib/src/rpc/delay_compensation.cpp lib/src/rpc/warm_start.cpp
       lib/src/rpc/rpc_plan.cpp lib/src/rpc/solution_filter.cpp lib/src/rpc/gait_switch_policy.cpp
       lib/src/rpc/ipopt_backend.cpp lib/src/rpc/rpc_solver.cpp lib/src/rpc/rpc_nlp.cpp
-      lib/src/rpc/ipopt_adapter.cpp lib/src/rpc/kkt_ma27.cpp lib/src/rpc/sparse_ldl.cpp
+      lib/src/rpc/ipopt_adapter.cpp lib/src/rpc/solve_status.cpp lib/src/rpc/kkt_ma27.cpp lib/src/rpc/sparse_ldl.cpp
       lib/src/heuristics/heuristics.cpp lib/src/heuristics/heuristic_params.cpp
       lib/src/gait/gait_table.cpp lib/src/model/robot_model.cpp lib/src/model/kinematics.cpp
       lib/src/capi/common_capi.cpp lib/src/capi/rpc_capi.cpp"

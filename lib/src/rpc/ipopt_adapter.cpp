@@ -255,6 +255,7 @@ class RpcTnlp : public Ipopt::TNLP {
 }  // namespace
 
 SolveStatus solve_status_from_ipopt(int ipopt_status) {
+  if (ipopt_status == -5) return SolveStatus::kTimeLimit;  // IPOPT >= 3.14's Maximum_WallTime_Exceeded
   switch (static_cast<Ipopt::ApplicationReturnStatus>(ipopt_status)) {
     case Ipopt::Solve_Succeeded: return SolveStatus::kSuccess;
     case Ipopt::Solved_To_Acceptable_Level: return SolveStatus::kAcceptable;
@@ -279,7 +280,7 @@ SolveStatus solve_status_from_ipopt(int ipopt_status) {
     case Ipopt::Insufficient_Memory:
     case Ipopt::Internal_Error: return SolveStatus::kInternalError;
   }
-  return SolveStatus::kInternalError;  // a code this IPOPT does not define (e.g. 3.14's -5 wall time)
+  return SolveStatus::kInternalError;  // a code this IPOPT does not define
 }
 
 const char* ipopt_status_name(int ipopt_status) {

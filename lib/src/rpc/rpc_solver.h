@@ -32,7 +32,8 @@ class RpcNlpSolver {
   RpcNlpSolver& operator=(const RpcNlpSolver&) = delete;
 
   // warm_start may be nullptr (then the problem's references are the initial guess).  Returns false only on
-  // an internal error (message in last_error()); IPOPT's outcome is out->status (ApplicationReturnStatus).
+  // an internal error (message in last_error()); the outcome is out->status (SolveStatus;
+  // IPOPT's own code in out->ipopt_status).
   // With options.warm_start, a warm_start with the same number of segments gives the primal initial point;
   // IPOPT's multipliers are reused as well when the previous solve had the same contact schedule.
   bool solve(const RpcProblem& problem, const RpcSolution* warm_start, RpcSolution* out);

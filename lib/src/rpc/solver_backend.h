@@ -12,7 +12,7 @@ class RpcSolverBackend {
  public:
   virtual ~RpcSolverBackend() = default;
   // Returns false only on an internal error (message in last_error()); the optimizer's outcome is
-  // out->status (IPOPT ApplicationReturnStatus values).
+  // out->status (SolveStatus; the IPOPT backend's code in out->ipopt_status).
   virtual bool solve(const RpcProblem& problem, const RpcSolution* warm_start, RpcSolution* out) = 0;
   virtual const std::string& last_error() const = 0;
 };

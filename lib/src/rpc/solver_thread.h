@@ -5,7 +5,7 @@
 // heuristic guess, solves, and publishes the plan through a triple buffer; poll() returns the newest plan
 // with its timestamps (again only a try_lock and an index swap).  A solve that takes longer than the
 // maximum solve time is dropped and counted: the control loop's solution filter keeps executing the
-// heuristics.  Every solve is counted by its IPOPT status.  Destruction stops the worker and joins it (after
+// heuristics.  Every solve is counted by its solve status (and IPOPT's code).  Destruction stops the worker and joins it (after
 // the solve in progress, which IPOPT's own time limit bounds).
 #pragma once
 
