@@ -41,6 +41,7 @@ bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, Bench
     times.push_back(sol.solve_time_ms);
   }
   out->status = sol.status;
+  out->ipopt_status = sol.ipopt_status;
   out->iterations = sol.iterations;
   out->cost = sol.cost;
   out->solution = sol;
@@ -74,7 +75,11 @@ std::string results_to_json(const std::vector<BenchResult>& results) {
     o["m"] = r.m;
     o["nnz_jacobian"] = r.nnz_jacobian;
     o["nnz_hessian"] = r.nnz_hessian;
-    o["status"] = r.status;
+    // status: the library's cheetah_solve_status value (0 = success, as IPOPT's code was), its name, and
+    // IPOPT's code as the detail.
+    o["status"] = static_cast<int>(r.status);
+    o["status_name"] = solve_status_name(r.status);
+    o["ipopt_status"] = r.ipopt_status;
     o["iterations"] = r.iterations;
     o["cost"] = r.cost;  // non-finite numbers are written as null
     o["median_ms"] = r.median_ms;
@@ -96,7 +101,7 @@ std::string results_to_table(const std::vector<BenchResult>& results) {
   s += buf;
   for (const auto& r : results) {
     std::snprintf(buf, sizeof buf, "%-20s %3d %5d %5d %6d %4d %12.7g %9.3f %9.3f %9.3f %6d %9.3f\n", r.name.c_str(),
-                  r.num_segments, r.n, r.m, r.status, r.iterations, r.cost, r.median_ms, r.p99_ms,
+                  r.num_segments, r.n, r.m, static_cast<int>(r.status), r.iterations, r.cost, r.median_ms, r.p99_ms,
                   r.cpu_median_ms, r.warm_iterations, r.warm_median_ms);
     s += buf;
   }

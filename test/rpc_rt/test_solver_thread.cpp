@@ -25,7 +25,7 @@ class ScriptedBackend : public RpcSolverBackend {
     std::condition_variable cv;
     bool gate_closed = false;
     int entered = 0;
-    int status = 0;
+    int status = 0;  // the IPOPT code the scripted backend reports
     bool internal_error = false;
     double extra_time_s = 0.0;
     RpcProblem last_problem;
@@ -49,7 +49,8 @@ class ScriptedBackend : public RpcSolverBackend {
       return false;
     }
     *out = *warm;
-    out->status = status;
+    out->status = solve_status_from_ipopt(status);  // as the IPOPT backend does
+    out->ipopt_status = status;
     out->iterations = 7;
     return true;
   }
@@ -158,7 +159,8 @@ TEST(SolverThread, PollGivesTheNewestPlanWithItsTimestamps) {
   EXPECT_DOUBLE_EQ(p->t_request, 3.0);
   EXPECT_GT(p->t_start, p->t_request);  // delay-compensated start
   EXPECT_NEAR(p->t_start - p->t_request, p->predicted_delay_s, 1e-12);
-  EXPECT_EQ(p->status, 0);
+  EXPECT_EQ(p->status, SolveStatus::kSuccess);
+  EXPECT_EQ(p->ipopt_status, 0);
   EXPECT_EQ(p->iterations, 7);
   EXPECT_EQ(p->num_segments, rig.ctx.config.num_segments);
   EXPECT_EQ(p->id, 2u);
@@ -169,7 +171,8 @@ TEST(SolverThread, PollGivesTheNewestPlanWithItsTimestamps) {
   EXPECT_EQ(st.requests_accepted, 3u);
   EXPECT_EQ(st.requests_superseded, 1u);
   EXPECT_EQ(st.solves, 2u);
-  EXPECT_EQ(st.status_counts[ipopt_status_slot(0)], 2u);
+  EXPECT_EQ(st.status_counts[static_cast<int>(SolveStatus::kSuccess)], 2u);
+  EXPECT_EQ(st.ipopt_status_counts[ipopt_status_slot(0)], 2u);
 }
 
 TEST(SolverThread, PredictsStateAndPhasesForwardByTheFilteredSolveTime) {
@@ -239,8 +242,10 @@ TEST(SolverThread, FailuresAreCountedByStatus) {
   EXPECT_EQ(st.failures, 2u);
   EXPECT_EQ(st.internal_errors, 1u);
   EXPECT_EQ(st.successes, 0u);
-  EXPECT_EQ(st.status_counts[ipopt_status_slot(-1)], 1u);
-  EXPECT_EQ(st.status_counts[ipopt_status_slot(2)], 1u);
+  EXPECT_EQ(st.status_counts[static_cast<int>(SolveStatus::kMaxIterations)], 1u);
+  EXPECT_EQ(st.status_counts[static_cast<int>(SolveStatus::kInfeasible)], 1u);
+  EXPECT_EQ(st.ipopt_status_counts[ipopt_status_slot(-1)], 1u);
+  EXPECT_EQ(st.ipopt_status_counts[ipopt_status_slot(2)], 1u);
   EXPECT_EQ(st.published, 0u);
   EXPECT_EQ(rig.thread->poll(), nullptr);
   EXPECT_STREQ(ipopt_status_name(-1), "Maximum_Iterations_Exceeded");
@@ -310,7 +315,7 @@ TEST(SolverThread, BlockingSolveInTheCallersThread) {
   Rig rig(o);
   RpcPlan plan;
   ASSERT_TRUE(rig.thread->solve_blocking(request_at(rig.ctx, 1.0), &plan)) << rig.thread->last_error();
-  EXPECT_EQ(plan.status, 0);
+  EXPECT_EQ(plan.status, SolveStatus::kSuccess);
   EXPECT_EQ(plan.num_legs, 4);
   EXPECT_EQ(rig.thread->request(request_at(rig.ctx, 1.0)), RequestResult::kStopped);
   RpcRequest bad = request_at(rig.ctx, 1.0);
@@ -353,4 +358,34 @@ TEST(SolverThread, ControlLoopAndWorkerTogether) {
   const RpcThreadStats st = rig.thread->stats();
   EXPECT_EQ(st.requests_accepted + st.requests_busy, 300u);
   EXPECT_EQ(st.internal_errors + st.build_errors, 0u);
+}
+
+// The one mapping from IPOPT's codes: only Solve_Succeeded and Solved_To_Acceptable_Level are usable, every
+// code IPOPT 3.11 defines has its class, and a code it does not define is an internal error.
+TEST(SolveStatus, MappingFromIpoptAndUsability) {
+  for (int code : kIpoptStatusCodes) {
+    const SolveStatus s = solve_status_from_ipopt(code);
+    EXPECT_EQ(solve_usable(s), code == 0 || code == 1) << code;
+    EXPECT_NE(s, SolveStatus::kNotSolved) << code;
+    EXPECT_STRNE(ipopt_status_name(code), "Other") << code;
+  }
+  EXPECT_EQ(solve_status_from_ipopt(0), SolveStatus::kSuccess);
+  EXPECT_EQ(solve_status_from_ipopt(1), SolveStatus::kAcceptable);
+  EXPECT_EQ(solve_status_from_ipopt(-1), SolveStatus::kMaxIterations);
+  EXPECT_EQ(solve_status_from_ipopt(-4), SolveStatus::kTimeLimit);
+  EXPECT_EQ(solve_status_from_ipopt(2), SolveStatus::kInfeasible);
+  EXPECT_EQ(solve_status_from_ipopt(-2), SolveStatus::kInfeasible);
+  EXPECT_EQ(solve_status_from_ipopt(3), SolveStatus::kNumerical);
+  EXPECT_EQ(solve_status_from_ipopt(-13), SolveStatus::kNumerical);
+  EXPECT_EQ(solve_status_from_ipopt(-11), SolveStatus::kInvalidInput);
+  EXPECT_EQ(solve_status_from_ipopt(-12), SolveStatus::kInternalError);
+  EXPECT_EQ(solve_status_from_ipopt(-199), SolveStatus::kInternalError);
+  EXPECT_EQ(solve_status_from_ipopt(-5), SolveStatus::kTimeLimit);  // IPOPT 3.14's wall-time limit
+  EXPECT_EQ(solve_status_from_ipopt(42), SolveStatus::kInternalError);
+  EXPECT_STREQ(ipopt_status_name(42), "Other");
+  EXPECT_STREQ(solve_status_name(SolveStatus::kTimeLimit), "time_limit");
+  EXPECT_FALSE(solve_usable(SolveStatus::kNotSolved));
+  RpcPlan fresh;
+  EXPECT_EQ(fresh.status, SolveStatus::kNotSolved);
+  EXPECT_EQ(fresh.ipopt_status, kNoIpoptStatus);
 }

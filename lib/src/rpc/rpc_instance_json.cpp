@@ -256,7 +256,11 @@ bool instance_from_json(const std::string& text, RpcInstance* out, std::string* 
 
 std::string solution_to_json(const RpcSolution& s) {
   Json root = Json::object();
-  root["status"] = s.status;
+  // status: the SolveStatus value (0 = success, as before when it was IPOPT's code); its name and IPOPT's
+  // code beside it.
+  root["status"] = static_cast<int>(s.status);
+  root["status_name"] = solve_status_name(s.status);
+  root["ipopt_status"] = s.ipopt_status;
   root["iterations"] = s.iterations;
   root["cost"] = s.cost;
   root["solve_time_ms"] = s.solve_time_ms;
@@ -274,7 +278,12 @@ bool solution_from_json(const std::string& text, int num_legs, RpcSolution* out,
   Reader rd{error};
   if (!root.is_object()) return rd.fail("", "the solution must be a JSON object");
   RpcSolution s;
-  if (!rd.integer(rd.get(root, "status", ""), "status", &s.status)) return false;
+  int status = 0;
+  if (!rd.integer(rd.get(root, "status", ""), "status", &status)) return false;
+  if (status < 0 || status >= kNumSolveStatus) return rd.fail("status", "a solve status 0.." + std::to_string(kNumSolveStatus - 1));
+  s.status = static_cast<SolveStatus>(status);
+  if (const auto v = root.find("ipopt_status"); v != root.end())
+    if (!rd.integer(&*v, "ipopt_status", &s.ipopt_status)) return false;
   if (!rd.integer(rd.get(root, "iterations", ""), "iterations", &s.iterations)) return false;
   if (!rd.num(rd.get(root, "cost", ""), "cost", &s.cost)) return false;
   if (const auto t = root.find("solve_time_ms"); t != root.end())
