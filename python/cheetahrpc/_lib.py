@@ -127,8 +127,7 @@ PROTOTYPES = {
 }
 
 # Names a plan-status naming function may have (being added in parallel); looked up at call time.
-PLAN_STATUS_NAME_FUNCTIONS = ("cheetah_rpc_plan_status_string", "cheetah_rpc_plan_status_name",
-                              "cheetah_rpc_status_string", "cheetah_rpc_status_name")
+PLAN_STATUS_NAME_FUNCTIONS = ("cheetah_solve_status_name",)
 
 
 def _repo_build_lib_dirs():

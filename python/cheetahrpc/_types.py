@@ -9,6 +9,7 @@ NUM_LEGS_MAX = 8                 # CHEETAH_NUM_LEGS_MAX
 NUM_JOINTS_MAX = 3 * NUM_LEGS_MAX  # CHEETAH_NUM_JOINTS_MAX
 RPC_MAX_SEGMENTS = 32            # CHEETAH_RPC_MAX_SEGMENTS
 RPC_MAX_STATUS = 24              # CHEETAH_RPC_MAX_STATUS
+SOLVE_STATUS_COUNT = 9  # CHEETAH_SOLVE_STATUS_COUNT
 ESTIMATOR_LEGS = 4               # CHEETAH_ESTIMATOR_LEGS
 MESSAGE_MAX = 160                # CHEETAH_MESSAGE_MAX
 
@@ -110,7 +111,8 @@ _N = RPC_MAX_SEGMENTS
 
 
 class RpcPlan(C.Structure):
-    _fields_ = [("id", C.c_uint64), ("status", C.c_int), ("iterations", C.c_int), ("cost", C.c_double),
+    _fields_ = [("id", C.c_uint64), ("status", C.c_int), ("ipopt_status", C.c_int), ("iterations", C.c_int),
+                ("cost", C.c_double),
                 ("solve_time_s", C.c_double), ("t_request", C.c_double), ("t_start", C.c_double),
                 ("predicted_delay_s", C.c_double), ("num_segments", C.c_int), ("num_legs", C.c_int),
                 ("dt", C.c_double * _N), ("contact", (C.c_uint8 * NUM_LEGS_MAX) * _N),
@@ -123,8 +125,9 @@ class RpcStats(C.Structure):
                 ("requests_superseded", C.c_uint64), ("solves", C.c_uint64), ("successes", C.c_uint64),
                 ("failures", C.c_uint64), ("internal_errors", C.c_uint64), ("build_errors", C.c_uint64),
                 ("timeouts", C.c_uint64), ("published", C.c_uint64), ("last_solve_time_s", C.c_double),
-                ("max_solve_time_s", C.c_double), ("filtered_solve_time_s", C.c_double), ("num_status", C.c_int),
-                ("status_code", C.c_int * RPC_MAX_STATUS), ("status_count", C.c_uint64 * RPC_MAX_STATUS)]
+                ("max_solve_time_s", C.c_double), ("filtered_solve_time_s", C.c_double),
+                ("status_count", C.c_uint64 * SOLVE_STATUS_COUNT), ("num_ipopt_status", C.c_int),
+                ("ipopt_status_code", C.c_int * RPC_MAX_STATUS), ("ipopt_status_count", C.c_uint64 * RPC_MAX_STATUS)]
 
 
 # ---- controller.h ----

@@ -165,13 +165,16 @@ class Rpc(Handle):
         return Plan(p), bool(new.value)
 
     def statistics(self):
-        """Solver-thread counters as a dict; status_counts maps each IPOPT status code to its solve count."""
+        """Solver-thread counters as a dict; status_counts maps each solve status name to its solve count,
+        ipopt_status_counts each IPOPT code (the detail) to its count."""
         st = T.RpcStats()
         self._call("cheetah_rpc_statistics", C.byref(st))
         d = struct_to_dict(st)
-        n = d.pop("num_status")
-        codes, counts = d.pop("status_code"), d.pop("status_count")
-        d["status_counts"] = {int(codes[i]): int(counts[i]) for i in range(n)}
+        counts = d.pop("status_count")
+        d["status_counts"] = {plan_status_name(s) or str(s): int(counts[s]) for s in range(T.SOLVE_STATUS_COUNT)}
+        n = d.pop("num_ipopt_status")
+        codes, icounts = d.pop("ipopt_status_code"), d.pop("ipopt_status_count")
+        d["ipopt_status_counts"] = {int(codes[i]): int(icounts[i]) for i in range(n)}
         return d
 
 
