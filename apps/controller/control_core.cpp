@@ -30,13 +30,7 @@ void ControlCore::tick(double t, double wall_s, const ImuSample& imu, double imu
   in.qd = legs.joints.qd;
   in.tau = legs.joints.tau;
   in.leg_valid = legs.joints.valid;
-  control::JointCommands jc;
-  safe_.step(in, fresh, cmd, &jc);
-  out->q_des = jc.q_des;
-  out->qd_des = jc.qd_des;
-  out->kp = jc.kp;
-  out->kd = jc.kd;
-  out->tau_ff = jc.tau_ff;
+  safe_.step(in, fresh, cmd, out);
 }
 
 }  // namespace cheetah::ctrl_app

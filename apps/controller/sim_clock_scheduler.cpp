@@ -89,7 +89,7 @@ control::RpcSchedulerStats SimClockRpcScheduler::stats() const {
   o.requests = requests_;
   o.solves = released_;
   o.failures = s.failures + s.internal_errors + s.build_errors + s.timeouts;
-  o.last_solve_ms = s.last_solve_time_s * 1e3;
+  o.last_solve_time_s = s.last_solve_time_s;
   return o;
 }
 

@@ -15,15 +15,15 @@
 
 #include "apps/hw_bridge/actuator_config.h"
 #include "apps/hw_bridge/leg_can_driver.h"
+#include "control/joint_commands.h"
 #include "model/robot_model.h"
 
 namespace cheetah::hw {
 
 constexpr int kMaxJoints = 12;
 
-struct JointCommands12 {  // index 3*leg + joint, legs FR FL BR BL, joints abad hip knee
-  std::array<double, kMaxJoints> q_des{}, qd_des{}, kp{}, kd{}, tau_ff{};
-};
+// The controller's joint commands (one struct on both sides of the CAN path).
+using JointCommands12 = control::JointCommands;
 
 struct JointData12 {
   std::array<double, kMaxJoints> q{}, qd{}, tau{};

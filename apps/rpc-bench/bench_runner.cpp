@@ -38,7 +38,7 @@ bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, Bench
       *error = inst.name + ": " + solver->last_error();
       return false;
     }
-    times.push_back(sol.solve_time_ms);
+    times.push_back(sol.solve_time_s * 1e3);
   }
   out->status = sol.status;
   out->ipopt_status = sol.ipopt_status;
@@ -58,7 +58,7 @@ bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, Bench
       *error = inst.name + ": " + solver->last_error();
       return false;
     }
-    warm_times.push_back(warm.solve_time_ms);
+    warm_times.push_back(warm.solve_time_s * 1e3);
   }
   out->warm_iterations = warm.iterations;
   out->warm_median_ms = percentile(warm_times, 0.5);

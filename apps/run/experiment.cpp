@@ -156,7 +156,6 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     const double dt = sim.dt_s();
     const long n_steps = static_cast<long>(std::llround(o.duration_s / dt));
     control::JointCommands jc;
-    hw::JointCommands12 hc;
     std::array<double, 12> tau{};
     path.start(0.0);
     uint64_t last_plan = 0;
@@ -211,12 +210,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       const std::array<bool, 4> leg_fresh = in.leg_valid;
       safe.step(in, freshness.update(t, /*imu_fresh=*/true, leg_fresh), op, &jc);
       if (rec) rec->write(in, op, jc);
-      hc.q_des = jc.q_des;
-      hc.qd_des = jc.qd_des;
-      hc.kp = jc.kp;
-      hc.kd = jc.kd;
-      hc.tau_ff = jc.tau_ff;
-      path.command(hc, t);
+      path.command(jc, t);
       path.actuate(s.q, s.qd, dt, &tau);
       if (sim.step(tau.data()) != sim::StepStatus::kOk) {
         res.error = "simulation stopped at t = " + std::to_string(t) + " s: " + sim.last_error();

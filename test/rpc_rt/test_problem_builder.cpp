@@ -187,8 +187,11 @@ TEST(ProblemBuilder, LateFootCarriesNoForceInTheFirstSegment) {
     EXPECT_EQ(p.contact[0][late], 0) << gait;
     EXPECT_EQ(p.f_ref_W[0][late].norm(), 0.0) << gait;
     EXPECT_EQ(p.foot_planted[late], 0) << gait;
-    for (int i = 0; i < 4; ++i)
-      if (i != late) EXPECT_EQ(p.contact[0][i], plain.contact[0][i]) << gait;
+    for (int i = 0; i < 4; ++i) {
+      if (i != late) {
+        EXPECT_EQ(p.contact[0][i], plain.contact[0][i]) << gait;
+      }
+    }
     for (int k = 1; k < p.num_segments(); ++k) EXPECT_EQ(p.contact[k], plain.contact[k]) << gait << " k " << k;
     EXPECT_EQ(seg.mode_switch[1], seg.contact[1] != seg.contact[0] ? 1 : 0) << gait;
     // The weight is shared by the feet left in segment 0.

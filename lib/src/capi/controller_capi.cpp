@@ -154,7 +154,7 @@ void fill_status(control::SafeController& safe, cheetah_controller_status* out) 
   const control::RpcSchedulerStats st = c.rpc().stats();
   out->plans = st.solves;
   out->solve_failures = st.failures;
-  out->last_solve_time_s = st.last_solve_ms * 1e-3;
+  out->last_solve_time_s = st.last_solve_time_s;
   copy_bounded(out->message, sizeof out->message, safe.event()[0] ? safe.event() : tel.message);
 }
 

@@ -326,7 +326,7 @@ cheetah_status cheetah_rpc_solve_instance_file(const char* path, cheetah_rpc_pla
       throw cheetah::capi::StatusError(CHEETAH_ERR_INTERNAL, std::string(path) + ": " + solver.last_error());
     auto plan = std::make_unique<rpc::RpcPlan>();
     require(rpc::make_plan(inst.problem, sol, plan.get()), CHEETAH_ERR_INTERNAL, "solution does not match the instance");
-    plan->solve_time_s = sol.solve_time_ms * 1e-3;
+    plan->solve_time_s = sol.solve_time_s;
     from_plan(*plan, out);
     require(sol.ok(), CHEETAH_ERR_SOLVER,
             std::string(path) + ": solve status " + rpc::solve_status_name(sol.status) + " (IPOPT " +

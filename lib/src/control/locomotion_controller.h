@@ -20,6 +20,7 @@
 #include "control/contact_stage.h"
 #include "control/controller_config.h"
 #include "control/gait_switch_policy.h"
+#include "control/joint_commands.h"
 #include "control/leg_references.h"
 #include "control/plan_executor.h"
 #include "control/rpc_scheduler.h"
@@ -49,10 +50,6 @@ struct SensorInput {
   Eigen::Quaterniond quat_WB = Eigen::Quaterniond::Identity();  // the IMU's own orientation
   std::array<double, 12> q{}, qd{}, tau{};                 // joint data 3*leg + joint
   std::array<bool, 4> leg_valid{{true, true, true, true}}; // fresh data from each leg's motors
-};
-
-struct JointCommands {
-  std::array<double, 12> q_des{}, qd_des{}, kp{}, kd{}, tau_ff{};
 };
 
 // What the controller did this tick; written by step(), read by nobody inside the controller.

@@ -37,7 +37,7 @@ RpcSchedulerStats ThreadedRpcScheduler::stats() const {
   o.requests = requests_;
   o.solves = s.published;
   o.failures = s.failures + s.internal_errors + s.build_errors + s.timeouts;
-  o.last_solve_ms = s.last_solve_time_s * 1e3;
+  o.last_solve_time_s = s.last_solve_time_s;
   return o;
 }
 
@@ -60,7 +60,7 @@ void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
   // The solve's own measured time (the solver's clock: CPU time when built for simulated time).
   const double solve_s = ok ? pending_->solve_time_s
                             : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  stats_.last_solve_ms = solve_s * 1e3;
+  stats_.last_solve_time_s = solve_s;
   const double latency =
       std::max(opt_.min_latency_s, opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s : solve_s);
   // A failed or late solve still occupies the solver for its duration: the next request waits as long.

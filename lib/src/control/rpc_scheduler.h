@@ -20,7 +20,7 @@ struct RpcSchedulerStats {
   uint64_t requests = 0;       // requests handed to the solver
   uint64_t solves = 0;         // plans that reached the controller
   uint64_t failures = 0;       // solves that did not reach IPOPT success
-  double last_solve_ms = 0.0;
+  double last_solve_time_s = 0.0;
 };
 
 class RpcScheduler {

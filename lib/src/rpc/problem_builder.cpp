@@ -227,7 +227,7 @@ void heuristic_guess(const RpcProblem& problem, RpcSolution* g) {
   g->ipopt_status = kNoIpoptStatus;
   g->iterations = 0;
   g->cost = 0.0;
-  g->solve_time_ms = 0.0;
+  g->solve_time_s = 0.0;
   g->x.resize(N + 1);
   g->x[0] = problem.x0;
   for (int k = 0; k < N; ++k) g->x[k + 1] = problem.x_ref[k];

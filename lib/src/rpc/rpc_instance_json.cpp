@@ -263,7 +263,7 @@ std::string solution_to_json(const RpcSolution& s) {
   root["ipopt_status"] = s.ipopt_status;
   root["iterations"] = s.iterations;
   root["cost"] = s.cost;
-  root["solve_time_ms"] = s.solve_time_ms;
+  root["solve_time_ms"] = s.solve_time_s * 1e3;  // the file keeps milliseconds
   Json x = Json::array();
   for (const auto& xk : s.x) x.push_back(vec_json(xk));
   root["x"] = std::move(x);
@@ -286,8 +286,10 @@ bool solution_from_json(const std::string& text, int num_legs, RpcSolution* out,
     if (!rd.integer(&*v, "ipopt_status", &s.ipopt_status)) return false;
   if (!rd.integer(rd.get(root, "iterations", ""), "iterations", &s.iterations)) return false;
   if (!rd.num(rd.get(root, "cost", ""), "cost", &s.cost)) return false;
-  if (const auto t = root.find("solve_time_ms"); t != root.end())
-    if (!rd.num(&*t, "solve_time_ms", &s.solve_time_ms)) return false;
+  if (const auto t = root.find("solve_time_ms"); t != root.end()) {  // the file keeps milliseconds
+    if (!rd.num(&*t, "solve_time_ms", &s.solve_time_s)) return false;
+    s.solve_time_s *= 1e-3;
+  }
   const Json* x = rd.get(root, "x", "");
   if (!rd.array(x, "x", -1)) return false;
   const int N = static_cast<int>(x->size()) - 1;

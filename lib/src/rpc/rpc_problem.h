@@ -65,7 +65,7 @@ struct RpcSolution {
   int ipopt_status = kNoIpoptStatus;
   int iterations = 0;
   double cost = 0.0;
-  double solve_time_ms = 0.0;
+  double solve_time_s = 0.0;
   std::vector<StateVec> x;                      // [k = 0..N] knots (x[0] = x0)
   std::vector<std::vector<Eigen::Vector3d>> r_W;   // [k][leg]
   std::vector<std::vector<Eigen::Vector3d>> f_W;   // [k][leg]

@@ -67,7 +67,7 @@ bool RpcNlpSolver::solve(const RpcProblem& problem, const RpcSolution* warm_star
   out->ipopt_status = res.ipopt_status;
   out->iterations = res.iterations;
   out->cost = nlp_->objective(runner_->x().data());
-  out->solve_time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out->solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return true;
 }
 
