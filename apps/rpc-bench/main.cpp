@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -163,6 +164,15 @@ int main(int argc, char** argv) {
     return cheetah::apps::usage_error("rpc-bench", e.what(), kUsage);
   }
   if (closed_loop) return run_closed_loop(as_json, steps, linear_solver, compare);
+  // The output folders are made when missing.
+  for (const std::string& dir : {write_instances, write_solutions}) {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "rpc-bench: cannot create '%s': %s\n", dir.c_str(), ec.message().c_str());
+      return 1;
+    }
+  }
 
   std::vector<RpcInstance> instances;
   std::string err;

@@ -139,7 +139,7 @@ CHEETAH_API cheetah_status cheetah_rpc_request(cheetah_rpc* rpc, const cheetah_r
 CHEETAH_API cheetah_status cheetah_rpc_poll(cheetah_rpc* rpc, cheetah_rpc_plan* out, int* out_is_new);
 CHEETAH_API cheetah_status cheetah_rpc_statistics(cheetah_rpc* rpc, cheetah_rpc_stats* out);
 
-/* Solves an RPC instance file (`rpc-bench --write-instances DIR`, format in docs/rpc_nlp.md) exactly as
+/* Solves an RPC instance file (`rpc-bench --write-instances DIR`, format in docs/rpc.md, "Instance files") exactly as
  * rpc-bench does, without a handle: a solver of its own with the default NLP options (max 100 iterations,
  * tol 1e-6, the ldl KKT solver) and no time limit, a cold start from the instance's references.  The plan has
  * knot 0 at t = 0 (id 0).  Errors: CHEETAH_ERR_FILE, CHEETAH_ERR_PARSE (the offending key in the message),

@@ -37,14 +37,9 @@ class ContactStage {
 
  private:
   std::array<uint8_t, kControlMaxLegs> prev_scheduled_{};
-  // Estimated contact so far in the current stance [s] (1: no stance yet counts as touched down).
-  std::array<double, kControlMaxLegs> contact_time_s_ = filled(1.0);
-
-  static std::array<double, kControlMaxLegs> filled(double v) {
-    std::array<double, kControlMaxLegs> a{};
-    a.fill(v);
-    return a;
-  }
+  // Estimated contact so far in the current stance [s]; restarted on the first scheduled tick of a stance
+  // (prev_scheduled_ starts false, so the first balancing tick restarts it too).
+  std::array<double, kControlMaxLegs> contact_time_s_{};
 };
 
 }  // namespace cheetah::control

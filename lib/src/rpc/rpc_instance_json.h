@@ -1,5 +1,5 @@
 // RPC problem instances and solutions as JSON, so that other formulations (scripts/rpc_casadi.py) solve the
-// very same problem.  Keys mirror rpc_problem.h; see docs/rpc_nlp.md for the format.
+// very same problem.  Keys mirror rpc_problem.h; the format is in docs/rpc.md ("Instance files").
 #pragma once
 
 #include <string>
