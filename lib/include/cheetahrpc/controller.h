@@ -46,12 +46,15 @@ typedef struct cheetah_controller_options {
   const char* robot_file;       /* NULL: the Mini Cheetah (found in the installed or source config folder) */
   const char* controller_file;  /* NULL: the robot's own controller file; it names the RPC and heuristics files */
   int solver_mode;              /* cheetah_solver_mode, default CHEETAH_SOLVER_THREADED */
-  double forced_latency_s;      /* simulated mode: >= 0 every plan arrives this late; < 0 (default) = each
+  double forced_latency_s;      /* simulated mode: in [0, 1] every plan arrives this late; < 0 (default) = each
                                    solve's CPU time; the delay compensation predicts by the same amount */
-  double solve_rate_hz;         /* simulated mode: > 0 spaces the requests; 0 (default) = as fast as possible */
-  double model_scale;           /* the RPC's model hip positions scaled in x, y; default 1 */
-  double leg_silent_s;          /* a leg without fresh data this long -> damping; default 0.02 */
-  double imu_timeout_s;         /* no fresh IMU sample this long -> damping; default 0.05 */
+  double solve_rate_hz;         /* simulated mode: in (0, 1000] spaces the requests; 0 (default) = as fast as
+                                   possible */
+  double model_scale;           /* the RPC's model hip positions scaled in x, y, in [0.01, 10]; default 1 */
+  double leg_silent_s;          /* a leg without fresh data this long -> damping, in (0, 0.05]; default 0.02 */
+  double imu_timeout_s;         /* no fresh IMU sample this long -> damping, in (0, 1]; default 0.05 */
+  /* Out-of-range or non-finite options: CHEETAH_ERR_INVALID_ARGUMENT / _NOT_FINITE from create; the robot
+     must have four legs.  Threaded mode ignores forced_latency_s and solve_rate_hz. */
 } cheetah_controller_options;
 
 /* One tick's sensor data. */
@@ -79,10 +82,10 @@ typedef struct cheetah_joint_commands {
 typedef struct cheetah_command {
   double v_des_B[2];    /* forward, left [m/s] (clamped at the controller file's limits) */
   double yaw_rate_des;  /* [rad/s] */
-  double body_height;   /* [m]; 0 = the robot's nominal */
+  double body_height;   /* [m] in [0, 2]; 0 = the robot's nominal (clamped to the RPC's height limits) */
   int gait;             /* index from cheetah_rpc_gait_index; -1 = trot */
   int mode;             /* cheetah_mode wanted */
-  int estop;            /* 1: damping */
+  int estop;            /* 0, or 1: damping */
 } cheetah_command;
 
 typedef struct cheetah_controller_status {

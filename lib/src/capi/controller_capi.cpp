@@ -368,12 +368,14 @@ CHEETAH_API cheetah_status cheetah_controller_step(cheetah_controller* h, const 
 CHEETAH_API cheetah_status cheetah_controller_get_status(cheetah_controller* h, cheetah_controller_status* out) {
   if (!h || !out) return CHEETAH_ERR_NULL_ARGUMENT;
   fill_status(*h->safe, out);
+  h->last_error.clear();  // a successful call clears the message, as everywhere in the API
   return CHEETAH_OK;
 }
 
 CHEETAH_API cheetah_status cheetah_controller_get_estimate(cheetah_controller* h, struct cheetah_estimate* out) {
   if (!h || !out) return CHEETAH_ERR_NULL_ARGUMENT;
   cheetah::capi::estimate_to_c(h->safe->controller().estimate(), out);
+  h->last_error.clear();
   return CHEETAH_OK;
 }
 
@@ -385,6 +387,7 @@ CHEETAH_API cheetah_status cheetah_controller_get_plan(cheetah_controller* h, ch
     return CHEETAH_ERR_NOT_READY;
   }
   cheetah::capi::plan_to_c(*p, out);
+  h->last_error.clear();
   return CHEETAH_OK;
 }
 
