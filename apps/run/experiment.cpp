@@ -118,14 +118,9 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       }
     hw::ActuatorPath path(robot, apo);
 
-    control::SimulatedLatencyOptions lat;
-    lat.fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
-    lat.rate_hz = o.rpc_rate_hz;
-    lat.max_latency_s = rcfg.max_solve_time_s;
-    auto sched_owned = std::make_unique<control::SimulatedLatencyRpcScheduler>(
-        control::make_rpc_solver(robot, rcfg, hp, /*start_thread=*/false, o.model_scale, /*simulated_time=*/true,
-                                 lat.fixed_latency_s),
-        lat);
+    const double fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
+    auto sched_owned =
+        control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz, o.model_scale);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
     // The same safety layer as the robot's controller process and the C API (control/safety_core.h); here
     // the legs always answer and the IMU is fresh every tick, so it never holds.
@@ -135,7 +130,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     std::unique_ptr<IoRecorder> rec;
     if (!o.record_io.empty())
       rec = std::make_unique<IoRecorder>(o.record_io,
-                                         IoHeader{robot_file, ctrl_file, lat.fixed_latency_s, lat.rate_hz,
+                                         IoHeader{robot_file, ctrl_file, fixed_latency_s, o.rpc_rate_hz,
                                                   o.model_scale, robot.num_legs()});
 
     const GaitDef* gait = find_gait(o.gait);

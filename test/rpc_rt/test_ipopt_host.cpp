@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "cheetahrpc.h"
+#include "test/rpc_rt/relaxed_rpc_config.h"
 
 namespace {
 
@@ -149,21 +150,7 @@ HostRun host_solve(const std::string& linear_solver) {
 
 bool names_mumps(const HostRun& r) { return r.text.find("running with linear solver mumps") != std::string::npos; }
 
-// The shipped RPC config (linear_solver ldl: our LDL^T) without the solver time limits.
-std::string relaxed_config() {
-  std::ifstream f("config/rpc/rpc.yaml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string text = ss.str();
-  for (const std::string key : {"max_cpu_time: ", "max_solve_time: "}) {
-    const size_t at = text.find(key);
-    const size_t end = text.find(' ', at + key.size());
-    text.replace(at + key.size(), end - at - key.size(), "10.0");
-  }
-  const std::string path = "/tmp/cheetah_test_ipopt_host_" + std::to_string(::getpid()) + ".yaml";
-  std::ofstream(path) << text;
-  return path;
-}
+std::string relaxed_config() { return relaxed_rpc_config("ipopt_host"); }
 
 // A cheetah_rpc handle (our LDL^T) solving a standing problem.
 void cheetah_solve_once(int* status, int* iterations, double* cost) {

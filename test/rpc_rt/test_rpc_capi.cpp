@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cheetahrpc.h"
+#include "test/rpc_rt/relaxed_rpc_config.h"
 
 namespace {
 
@@ -33,22 +34,7 @@ cheetah_rpc_input input(const char* gait, double phi0) {
   return in;
 }
 
-// The shipped RPC config with solver time limits a loaded test machine always meets (the limits are
-// exercised by the solver-thread tests; here the point is that the problems solve).
-std::string relaxed_config() {
-  std::ifstream f("config/rpc/rpc.yaml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string text = ss.str();
-  for (const std::string key : {"max_cpu_time: ", "max_solve_time: "}) {
-    const size_t at = text.find(key);
-    const size_t end = text.find(' ', at + key.size());
-    text.replace(at + key.size(), end - at - key.size(), "10.0");
-  }
-  const std::string path = "/tmp/cheetah_test_rpc_capi_" + std::to_string(::getpid()) + ".yaml";
-  std::ofstream(path) << text;
-  return path;
-}
+std::string relaxed_config() { return relaxed_rpc_config("rpc_capi"); }
 
 struct Handle {
   cheetah_rpc* h = nullptr;

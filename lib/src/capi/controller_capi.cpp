@@ -249,14 +249,8 @@ CHEETAH_API cheetah_status cheetah_controller_create_ex(const cheetah_controller
     // As cheetah-run (apps/run/experiment.cpp) and cheetah-ctrl build it.
     std::unique_ptr<control::RpcScheduler> sched;
     if (o.solver_mode == CHEETAH_SOLVER_SIMULATED_LATENCY) {
-      control::SimulatedLatencyOptions lat;
-      lat.fixed_latency_s = o.forced_latency_s >= 0 ? o.forced_latency_s : -1.0;
-      lat.rate_hz = o.solve_rate_hz;
-      lat.max_latency_s = h->rcfg.max_solve_time_s;
-      sched = std::make_unique<control::SimulatedLatencyRpcScheduler>(
-          control::make_rpc_solver(h->model, h->rcfg, h->hp, /*start_thread=*/false, o.model_scale,
-                                   /*simulated_time=*/true, lat.fixed_latency_s),
-          lat);
+      sched = control::make_simulated_latency_scheduler(h->model, h->rcfg, h->hp, o.forced_latency_s,
+                                                        o.solve_rate_hz, o.model_scale);
     } else {
       sched = std::make_unique<control::ThreadedRpcScheduler>(
           control::make_rpc_solver(h->model, h->rcfg, h->hp, /*start_thread=*/true, o.model_scale));

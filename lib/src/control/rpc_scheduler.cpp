@@ -41,6 +41,19 @@ RpcSchedulerStats ThreadedRpcScheduler::stats() const {
   return o;
 }
 
+std::unique_ptr<SimulatedLatencyRpcScheduler> make_simulated_latency_scheduler(
+    const RobotModel& model, const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
+    double fixed_latency_s, double rate_hz, double body_scale) {
+  SimulatedLatencyOptions lat;
+  lat.fixed_latency_s = fixed_latency_s >= 0.0 ? fixed_latency_s : -1.0;
+  lat.rate_hz = rate_hz;
+  lat.max_latency_s = rpc_config.max_solve_time_s;
+  return std::make_unique<SimulatedLatencyRpcScheduler>(
+      make_rpc_solver(model, rpc_config, heuristics, /*start_thread=*/false, body_scale, /*simulated_time=*/true,
+                      lat.fixed_latency_s),
+      lat);
+}
+
 SimulatedLatencyRpcScheduler::SimulatedLatencyRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> solver,
                                                            const SimulatedLatencyOptions& opt)
     : solver_(std::move(solver)), opt_(opt), pending_(new rpc::RpcPlan), visible_(new rpc::RpcPlan) {}

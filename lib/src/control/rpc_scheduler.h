@@ -70,6 +70,16 @@ struct SimulatedLatencyOptions {
   double max_latency_s = 0.05;    // a solve slower than this is dropped (the heuristics carry on), thesis 5.3
 };
 
+class SimulatedLatencyRpcScheduler;
+// The in-process runner's scheduler, as cheetah-run and the C API's simulated-latency mode build it (one
+// place, so that a run through either reproduces the other tick for tick): the solver without a thread on the
+// thread's CPU clock, plans released fixed_latency_s (>= 0) or their solve's CPU time (< 0) after their
+// request, at most rate_hz requests a second (0: no limit), solves slower than the RPC file's maximum solve
+// time dropped.
+std::unique_ptr<SimulatedLatencyRpcScheduler> make_simulated_latency_scheduler(
+    const RobotModel& model, const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
+    double fixed_latency_s, double rate_hz, double body_scale);
+
 class SimulatedLatencyRpcScheduler final : public RpcScheduler {
  public:
   SimulatedLatencyRpcScheduler(std::unique_ptr<rpc::RpcSolverThread> solver, const SimulatedLatencyOptions& opt);
