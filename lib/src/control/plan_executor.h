@@ -53,8 +53,6 @@ class PlanExecutor {
   // Per leg: the force and footstep to execute, and where they came from.
   const LegTarget& target(int leg) const { return targets_[leg]; }
   const std::array<LegTarget, kControlMaxLegs>& targets() const { return targets_; }
-  // The reference state now (heuristics at the command), as the fallback used it this tick.
-  const rpc::StateVec& reference_now() const { return x_ref_now_; }
   const rpc::RpcBuilderContext& context() const { return scheduler_->context(); }
   RpcScheduler& scheduler() { return *scheduler_; }
   const RpcScheduler& scheduler() const { return *scheduler_; }
