@@ -56,7 +56,8 @@ std::string run_usage() {
          "  --drop M               start M m above the standing height (default 0)\n"
          "  --model-scale K        the controller's body length and width relative to the robot's (default 1)\n"
          "  --rpc-latency-ms X     plans apply X ms after their request (default: each solve's measured time)\n"
-         "  --rpc-rate-hz F        at most F RPC requests per simulated second (default 0: no limit)\n"
+         "  --rpc-rate-hz F        at most F RPC requests per simulated second (default 100, the thesis' robot\n"
+         "                         replanned at ~120 Hz trotting; 0: no limit, a new request as each plan arrives)\n"
          "  --seed N               sensor-noise seed (default 1)\n"
          "  --ideal-actuators      torques applied as commanded (no motor model)\n"
          "  --controller FILE      controller file (default config/controller/<robot>.yaml)\n"
@@ -112,7 +113,7 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   o.drop_m = args.number("--drop", 0.0, 0.0, 5.0);
   o.model_scale = args.number("--model-scale", 1.0, 0.01, 10.0);
   o.rpc_latency_ms = args.number("--rpc-latency-ms", -1.0, -1.0, 10000.0);
-  o.rpc_rate_hz = args.number("--rpc-rate-hz", 0.0, 0.0, 1000.0);
+  o.rpc_rate_hz = args.number("--rpc-rate-hz", kDefaultRpcRateHz, 0.0, 1000.0);
   o.seed = args.integer("--seed", 1, 0, 1L << 40);
   o.body_height = args.number("--body-height", 0.0, 0.0, 2.0);
   o.ideal_actuators = args.flag("--ideal-actuators");

@@ -7,6 +7,10 @@
 
 namespace cheetah::run {
 
+// cheetah-run's replanning rate unless --rpc-rate-hz says otherwise: a fixed number of solves per simulated
+// second keeps a run's cost independent of how fast each solve is (docs/controller.md, "Solver latency").
+constexpr double kDefaultRpcRateHz = 100.0;
+
 struct Push {
   double t_s = 0.0;        // when
   double impulse_Ns = 0.0; // magnitude [N s]
@@ -39,7 +43,7 @@ struct RunOptions {
   double drop_m = 0.0;                       // initial CoM height above standing [m] (0 = none)
   double model_scale = 1.0;                  // the controller's body length/width relative to the robot
   double rpc_latency_ms = -1.0;              // < 0: measured solve time
-  double rpc_rate_hz = 0.0;                  // > 0: forced solve rate
+  double rpc_rate_hz = kDefaultRpcRateHz;    // > 0: at most this many requests per simulated second
   long seed = 1;
   bool ideal_actuators = false;
   bool json = false;

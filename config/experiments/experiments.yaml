@@ -247,7 +247,7 @@ experiments:
      show: [fell, vx_rmse, fallback_fraction],
      thesis: "good (> 40 Hz); 60-80 Hz typical on the robot", rate_hz: 80}
   - {name: rate_free, title: "Free-running solves (simulated latency = measured solve time), trot 0.5 m/s",
-     group: rate, args: --gait trot --vx 0.5 --duration 10, pass: ["not fell", "rpc_rate_hz_median >= 40"],
+     group: rate, args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 0, pass: ["not fell", "rpc_rate_hz_median >= 40"],
      show: [fell, rpc_rate_hz_median, solve_ms_median, solve_ms_p99, fallback_fraction],
      thesis: "~120 Hz trotting at speed, spikes to 20 ms (6.4); 60-80 Hz (5.6)", rate_hz: free}
 

@@ -387,6 +387,14 @@ bool IpoptRunner::run(const RpcNlp& nlp, const double* x_init, bool same_structu
                     static_cast<int>(s.tnlp->z_l.size()) == nlp.n();
   auto opt = s.app->Options();
   opt->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  // Near the optimum (a warm start) the probing oracle's one extra back-solve per iteration costs less than the
+  // quality function's search, though it takes a few more iterations: 8.5% fewer instructions in rpc-bench
+  // --closed-loop (callgrind; cold solves, where it takes many more iterations, keep the quality function).
+  opt->SetStringValue("mu_oracle", warm || primal_warm ? "probing" : "quality-function");
+  // A primal warm start without multipliers (the contact schedule changed, so the rows did) starts from zero
+  // constraint multipliers instead of IPOPT's least-squares estimate, which costs one more factorization: 3.5%
+  // fewer instructions in rpc-bench --closed-loop, iterations +0.03 to +0.08 per solve.
+  opt->SetNumericValue("constr_mult_init_max", !warm && primal_warm ? 0.0 : 1000.0);
   if (warm) {
     opt->SetNumericValue("warm_start_bound_push", 1e-6);
     opt->SetNumericValue("warm_start_mult_bound_push", 1e-6);

@@ -19,14 +19,41 @@ constexpr int kOrdered = 0x4f524452;
 // A pivot smaller than this times the largest entry of its row is zero (the matrix is singular).
 constexpr double kZeroPivot = 1e-14;
 
-// The order and the elimination tree of the last pattern factorized on this thread.  IPOPT 3.11 re-runs the
-// analysis (MA27AD) at every solve, even when the KKT pattern is the one of the previous solve; the cache
-// spares CAMD and the tree then.  Keyed by the pattern's hash and the zero-diagonal rows.
-struct OrderCache {
+// The orders and elimination trees of the last patterns factorized on this thread.  IPOPT 3.11 re-runs the
+// analysis (MA27AD) at every solve, even when the KKT pattern is one it has factorized before; the cache
+// spares CAMD and the tree then.  A trotting robot's contact schedules cycle through a few layouts (one per
+// gait phase the horizon starts in), so the cache holds several, the least recently used replaced.  Keyed by
+// the pattern's hash and size and the zero-diagonal rows.
+struct OrderEntry {
   int n = -1, nz = -1;
   unsigned long long hash = 0;
   std::vector<int> delayed, perm, parent, lnz;
   long long nnz_l = -1;
+  unsigned long long used = 0;  // last use, for replacement
+};
+constexpr int kOrderCacheSize = 16;
+
+struct OrderCache {
+  OrderEntry entries[kOrderCacheSize];
+  unsigned long long clock = 0;
+  long long largest_nnz_l = -1;  // of any factorization on this thread: a first estimate for a new pattern
+  // The entry for this pattern (and these zero-diagonal rows, when given), or nullptr.
+  OrderEntry* find(int n, int nz, unsigned long long h, const int* delayed) {
+    for (OrderEntry& e : entries)
+      if (e.n == n && e.nz == nz && e.hash == h &&
+          (delayed == nullptr || std::equal(delayed, delayed + n, e.delayed.begin()))) {
+        e.used = ++clock;
+        return &e;
+      }
+    return nullptr;
+  }
+  OrderEntry& replace() {
+    OrderEntry* oldest = &entries[0];
+    for (OrderEntry& e : entries)
+      if (e.used < oldest->used) oldest = &e;
+    oldest->used = ++clock;
+    return *oldest;
+  }
 };
 
 struct Scratch {
@@ -46,10 +73,6 @@ unsigned long long pattern_hash(int n, int nz, const int* irn, const int* icn) {
     h = (h ^ static_cast<unsigned int>(icn[t])) * 1099511628211ULL;
   }
   return h;
-}
-
-bool cache_matches(const OrderCache& c, int n, int nz, unsigned long long h) {
-  return c.n == n && c.nz == nz && c.hash == h;
 }
 
 int count_out_of_range(int n, int nz, const int* irn, const int* icn) {
@@ -106,11 +129,16 @@ void cheetah_ldl_ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*
   }
   Scratch& s = scratch();
   // The order is chosen at the first factorization, from the values; here only the memory is estimated: by
-  // the last factorization of this pattern, or by the plain minimum-degree fill, twice over for the
-  // constrained order.
+  // an earlier factorization of this pattern, by the largest one of this thread, or (the first time) by the
+  // plain minimum-degree fill, twice over for the constrained order.
   double lnz = 0.0;
-  if (cache_matches(s.cache, N, NZ, pattern_hash(N, NZ, irn, icn)) && s.cache.nnz_l >= 0) {
-    lnz = 0.5 * static_cast<double>(s.cache.nnz_l);
+  const OrderEntry* known = s.cache.find(N, NZ, pattern_hash(N, NZ, irn, icn), nullptr);
+  if (known != nullptr && known->nnz_l >= 0) {
+    lnz = 0.5 * static_cast<double>(known->nnz_l);
+  } else if (s.cache.largest_nnz_l >= 0) {
+    // A new pattern of the same problem: half again the largest factor seen (too little only costs IPOPT
+    // one more call with the size INFO(2) asks for).
+    lnz = 0.75 * static_cast<double>(s.cache.largest_nnz_l);
   } else {
     pattern_by_columns(N, NZ, irn, icn, s);
     s.delayed.assign(static_cast<size_t>(N), 0);
@@ -159,15 +187,15 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
     }
     int* delayed = ikeep + N;
     for (int i = 0; i < N; ++i) delayed[i] = s.diag[static_cast<size_t>(i)] == 0.0 ? 1 : 0;
-    OrderCache& c = s.cache;
-    if (cache_matches(c, N, NZ, h) && std::equal(delayed, delayed + N, c.delayed.begin())) {
-      std::copy(c.perm.begin(), c.perm.end(), perm);
+    if (const OrderEntry* e = s.cache.find(N, NZ, h, delayed)) {
+      std::copy(e->perm.begin(), e->perm.end(), perm);
     } else {
       pattern_by_columns(N, NZ, irn, icn, s);
       if (!ldl::order_primal_first(N, s.colp.data(), s.rowi.data(), delayed, perm, nullptr)) {
         info[0] = -5;
         return;
       }
+      OrderEntry& c = s.cache.replace();
       c.n = N;
       c.nz = NZ;
       c.hash = h;
@@ -215,18 +243,19 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   // The elimination tree: the cached one for this pattern and order, else computed (into the cache when the
   // order is the cached one).
   s.flag.resize(nn);
-  OrderCache& c = s.cache;
-  const bool same_order = cache_matches(c, N, NZ, h) && std::equal(perm, perm + N, c.perm.begin());
-  std::vector<int>& tree = same_order ? c.parent : s.parent;
-  std::vector<int>& counts = same_order ? c.lnz : s.lnz;
-  long long nnz_l = same_order ? c.nnz_l : -1;
+  OrderEntry* c = s.cache.find(N, NZ, h, ikeep + N);
+  const bool same_order = c != nullptr && std::equal(perm, perm + N, c->perm.begin());
+  std::vector<int>& tree = same_order ? c->parent : s.parent;
+  std::vector<int>& counts = same_order ? c->lnz : s.lnz;
+  long long nnz_l = same_order ? c->nnz_l : -1;
   if (nnz_l < 0) {
     tree.resize(nn);
     counts.resize(nn);
     ldl::symbolic(N, s.Ap.data(), s.Ai.data(), tree.data(), counts.data(), s.flag.data());
     nnz_l = 0;
     for (size_t k = 0; k < nn; ++k) nnz_l += counts[k];
-    if (same_order) c.nnz_l = nnz_l;
+    if (same_order) c->nnz_l = nnz_l;
+    s.cache.largest_nnz_l = std::max(s.cache.largest_nnz_l, nnz_l);
   }
   const long long need_a = static_cast<long long>(NZ) + nnz_l + N;
   const long long need_iw = kHeader + 2LL * N + 1 + nnz_l;
