@@ -7,24 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_clock.h"
+
 namespace cheetah::rpc::bench {
-namespace {
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (static_cast<double>(v.size()) - 1.0);
-  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = static_cast<size_t>(std::ceil(pos));
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-double thread_cpu_ms() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-}
-
-}  // namespace
-
 bool run_bench(const RpcInstance& inst, int repeats, RpcNlpSolver* solver, BenchResult* out, std::string* error) {
   out->name = inst.name;
   out->num_segments = inst.problem.num_segments();

@@ -7,20 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_clock.h"
+
 #include "rpc/ipopt_backend.h"
 #include "rpc/segmentation.h"
 #include "rpc/solver_thread.h"
 
 namespace cheetah::rpc::bench {
 namespace {
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (static_cast<double>(v.size()) - 1.0);
-  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = static_cast<size_t>(std::ceil(pos));
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 // The plan's state tau seconds after its knot 0 (linear between knots; the last knot after the horizon).
 StateVec plan_state_at(const RpcPlan& p, double tau) {
@@ -33,12 +27,6 @@ StateVec plan_state_at(const RpcPlan& p, double tau) {
     t += p.dt[k];
   }
   return p.x[p.num_segments];
-}
-
-double thread_cpu_ms() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
 Eigen::Vector3d hip_under_body_W(const RpcBuilderContext& ctx, const StateVec& x, int leg, double ground_z) {
@@ -129,24 +117,32 @@ bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, Sequ
   out->median_ms = percentile(times, 0.5);
   out->p99_ms = percentile(times, 0.99);
   out->cpu_median_ms = percentile(cpu_times, 0.5);
+  out->cpu_p99_ms = percentile(cpu_times, 0.99);
   return true;
 }
 
-std::string sequence_results_to_table(const std::vector<SequenceResult>& results) {
+std::string sequence_results_to_table(const std::vector<SequenceResult>& results, double reference_ms) {
   std::string s;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%-20s %6s %6s %7s %9s %9s %9s\n", "closed loop", "solves", "failed", "iter",
-                "med[ms]", "p99[ms]", "cpu[ms]");
+  std::snprintf(buf, sizeof buf, "%-20s %6s %6s %7s %9s %9s %9s %9s %8s\n", "closed loop", "solves", "failed", "iter",
+                "med[ms]", "p99[ms]", "cpu[ms]", "cpu.p99", "cpu/ref");
   s += buf;
   for (const auto& r : results) {
-    std::snprintf(buf, sizeof buf, "%-20s %6d %6d %7.2f %9.3f %9.3f %9.3f\n", r.name.c_str(), r.solves,
-                  r.failures, r.mean_iterations, r.median_ms, r.p99_ms, r.cpu_median_ms);
+    std::snprintf(buf, sizeof buf, "%-20s %6d %6d %7.2f %9.3f %9.3f %9.3f %9.3f %8.2f\n", r.name.c_str(), r.solves,
+                  r.failures, r.mean_iterations, r.median_ms, r.p99_ms, r.cpu_median_ms, r.cpu_p99_ms,
+                  reference_ms > 0.0 ? r.cpu_median_ms / reference_ms : 0.0);
+    s += buf;
+  }
+  if (reference_ms > 0.0) {
+    std::snprintf(buf, sizeof buf,
+                  "reference workload (dense 192x192 LDL^T, CPU median, same run): %.3f ms; cpu/ref = cpu[ms] / it\n",
+                  reference_ms);
     s += buf;
   }
   return s;
 }
 
-std::string sequence_results_to_json(const std::vector<SequenceResult>& results) {
+std::string sequence_results_to_json(const std::vector<SequenceResult>& results, double reference_ms) {
   nlohmann::ordered_json all = nlohmann::ordered_json::array();
   for (const auto& r : results) {
     nlohmann::ordered_json o;
@@ -157,6 +153,11 @@ std::string sequence_results_to_json(const std::vector<SequenceResult>& results)
     o["median_ms"] = r.median_ms;
     o["p99_ms"] = r.p99_ms;
     o["cpu_median_ms"] = r.cpu_median_ms;
+    o["cpu_p99_ms"] = r.cpu_p99_ms;
+    if (reference_ms > 0.0) {
+      o["reference_ms"] = reference_ms;
+      o["cpu_median_over_reference"] = r.cpu_median_ms / reference_ms;
+    }
     all.push_back(std::move(o));
   }
   return all.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";

@@ -27,6 +27,7 @@ struct SequenceResult {
   double mean_iterations = 0.0;
   double median_ms = 0.0, p99_ms = 0.0;  // wall time of the solves
   double cpu_median_ms = 0.0;             // CPU time of the solving thread (pipeline included)
+  double cpu_p99_ms = 0.0;
 };
 
 // The closed-loop scenarios: stand, trot in place, trot at 1 m/s, turn, a pushed stand-turned-trot.
@@ -36,7 +37,9 @@ const std::vector<SequenceScenario>& sequence_scenarios();
 // measurement).  Returns false with a message on an internal or build error.
 bool run_sequence(const RpcBuilderContext& ctx, const SequenceScenario& sc, SequenceResult* out, std::string* error);
 
-std::string sequence_results_to_table(const std::vector<SequenceResult>& results);
-std::string sequence_results_to_json(const std::vector<SequenceResult>& results);
+// reference_ms > 0: the reference workload's CPU time in the same run (bench_clock.h); each CPU median is then
+// also given as a ratio to it.
+std::string sequence_results_to_table(const std::vector<SequenceResult>& results, double reference_ms);
+std::string sequence_results_to_json(const std::vector<SequenceResult>& results, double reference_ms);
 
 }  // namespace cheetah::rpc::bench

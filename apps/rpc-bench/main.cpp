@@ -12,6 +12,7 @@
 #include "config/data_files.h"
 #include "bench_instances.h"
 #include "bench_runner.h"
+#include "bench_clock.h"
 #include "closed_loop.h"
 #include "heuristics/heuristic_params.h"
 #include "model/robot_model.h"
@@ -63,6 +64,8 @@ int run_closed_loop(bool as_json, int steps, const std::string& linear_solver, b
   std::vector<bench::SequenceResult> results;
   std::string err;
   std::vector<double> ratios;
+  // The reference workload before and after the sequences (the machine's speed may drift in between).
+  const double ref_before = bench::reference_workload_ms();
   for (bench::SequenceScenario sc : bench::sequence_scenarios()) {
     if (steps > 0) sc.steps = steps;
     for (const char* ls : kLinearSolvers) {
@@ -82,8 +85,9 @@ int run_closed_loop(bool as_json, int steps, const std::string& linear_solver, b
       ratios.push_back(m.cpu_median_ms / std::max(1e-9, l.cpu_median_ms));
     }
   }
-  std::fputs(as_json ? bench::sequence_results_to_json(results).c_str()
-                     : bench::sequence_results_to_table(results).c_str(),
+  const double reference_ms = 0.5 * (ref_before + bench::reference_workload_ms());
+  std::fputs(as_json ? bench::sequence_results_to_json(results, reference_ms).c_str()
+                     : bench::sequence_results_to_table(results, reference_ms).c_str(),
              stdout);
   if (compare && !as_json) {
     std::printf("CPU median ratio mumps/ldl per sequence:");

@@ -1,7 +1,8 @@
 # rpc-bench: the RPC NLP's deterministic instances, timing, and JSON instance files.
 BINS += $(BUILD)/bin/rpc-bench
 RPC_BENCH_OBJS := $(BUILD)/obj/apps/rpc-bench/main.o $(BUILD)/obj/apps/rpc-bench/bench_runner.o \
-                  $(BUILD)/obj/apps/rpc-bench/bench_instances.o $(BUILD)/obj/apps/rpc-bench/closed_loop.o
+                  $(BUILD)/obj/apps/rpc-bench/bench_instances.o $(BUILD)/obj/apps/rpc-bench/closed_loop.o \
+                  $(BUILD)/obj/apps/rpc-bench/bench_clock.o
 $(BUILD)/bin/rpc-bench: $(RPC_BENCH_OBJS) $(BUILD)/obj/apps/common/cli_args.o $(LIB_A)
 	$(link_cxx) $(LINK_INTERNAL)
 # Our solve times next to the CasADi formulation's, on the same instances, in one run (exit 1 if they disagree).
