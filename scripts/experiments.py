@@ -405,13 +405,16 @@ def ours_cell(exp, metrics):
 
 
 def rpc_cell(metrics):
-    """Solve rate and share of ticks on heuristics: the context of every row (they depend on the load)."""
+    """Solve rate, solve median and share of ticks on heuristics: the context of every row (they depend on
+    the load)."""
     if not metrics or "rpc_solves" not in metrics:
         return ""
     if not metrics["rpc_solves"]:
         return f"no solve arrived, {format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics"
     failed = f", {metrics['rpc_failures']} failed" if metrics.get("rpc_failures") else ""
-    return (f"{format_value('rpc_rate_hz_median', metrics.get('rpc_rate_hz_median'))}, "
+    median = (f"{format_value('solve_ms_median', metrics['solve_ms_median'])} median solve, "
+              if metrics.get("solve_ms_median") is not None else "")
+    return (f"{format_value('rpc_rate_hz_median', metrics.get('rpc_rate_hz_median'))}, {median}"
             f"{format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics{failed}")
 
 

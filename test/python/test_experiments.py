@@ -249,7 +249,7 @@ def test_report_from_canned_runs(tmp_path):
     assert "**2 PASS, 1 FAIL, 1 INFO, 1 NOT RUN of 5 rows.**" in md
     assert "## Basic" in md and "## Rates" in md
     row = next(line for line in md.splitlines() if line.startswith("| turn "))
-    assert "0.47 deg" in row and "**FAIL**" in row and "mean roll 0.40 deg" in row and "90 Hz, 2% heuristics" in row
+    assert "0.47 deg" in row and "**FAIL**" in row and "mean roll 0.40 deg" in row and "90 Hz, 9.0 ms median solve, 2% heuristics" in row
     assert "fell at 2.60 s" in next(line for line in md.splitlines() if line.startswith("| r10 "))
     for png in ("grf_trot.png", "footsteps.png", "velocity_tracking.png", "turn_rate_tracking.png",
                 "solve_time.png", "solve_rate_stability.png"):
