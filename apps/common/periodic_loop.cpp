@@ -31,6 +31,7 @@ void PeriodicLoop::wait_next() {
     if (!started_) {
         started_ = true;
         deadline_ns_ = clock_->now_ns();
+        start_ns_ = deadline_ns_;
         last_wake_ns_ = deadline_ns_;
         ++ticks_total_;
         ++iv_ticks_;
@@ -56,6 +57,7 @@ void PeriodicLoop::wait_next() {
     const double jitter = std::fabs(period - static_cast<double>(period_ns_));
     const double lateness = static_cast<double>(wake - next);
     last_wake_ns_ = wake;
+    lateness_.add(wake - next);
     ++ticks_total_;
     ++iv_ticks_;
     ++iv_periods_;

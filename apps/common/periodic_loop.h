@@ -8,6 +8,8 @@
 //     the loop starts the next tick at once if it is less than one period late; when it is a whole period
 //     or more late it drops the lost ticks (counted in `ticks_skipped`) and re-aligns to the grid instead of
 //     running a burst of catch-up ticks.
+//   * over the whole run, the lateness of every tick in a LatenessHistogram (p50 / p99 / max at the end).
+//     A tick started at once after a miss counts with its lateness from its own deadline.
 // No allocation after construction; `wait_next()` is safe in a 1 kHz path.  The clock is an interface so
 // tests can drive the loop with simulated time.
 //
@@ -16,6 +18,8 @@
 #pragma once
 
 #include <cstdint>
+
+#include "apps/common/lateness_histogram.h"
 
 namespace cheetah {
 namespace apps {
@@ -58,8 +62,14 @@ public:
     long ticks_total() const { return ticks_total_; }
     long deadline_misses_total() const { return misses_total_; }
     long ticks_skipped_total() const { return skipped_total_; }
+    // Lateness of every tick after the first (wake-up minus deadline), since construction.
+    const LatenessHistogram& lateness() const { return lateness_; }
     // Deadline of the tick in progress [ns, monotonic].
     int64_t current_deadline_ns() const { return deadline_ns_; }
+    // The loop's running time at the tick in progress: its deadline since the first tick, less the periods
+    // lost whole (ticks_skipped).  A stall of the loop's own thread or host advances it by one period, not
+    // by the stall: timeouts on it measure how long something stayed silent while the loop was running.
+    int64_t running_ns() const { return deadline_ns_ - start_ns_ - skipped_total_ * period_ns_; }
 
 private:
     MonotonicLoopClock own_clock_;
@@ -67,10 +77,12 @@ private:
     int64_t period_ns_;
     bool started_ = false;
     int64_t deadline_ns_ = 0;
+    int64_t start_ns_ = 0;
     int64_t last_wake_ns_ = 0;
     long ticks_total_ = 0;
     long misses_total_ = 0;
     long skipped_total_ = 0;
+    LatenessHistogram lateness_;
     // interval accumulators
     long iv_ticks_ = 0;
     long iv_periods_ = 0;

@@ -1,5 +1,6 @@
 // apps/common: argument parsing, the rate-limited log, the periodic loop's statistics (on a simulated
-// clock), message validation and the counting of bad messages by ValidatedSubscription.
+// clock), its lateness histogram and running time, CPU lists and pinning, message validation and the
+// counting of bad messages by ValidatedSubscription.
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,10 +9,13 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include "apps/common/cli_args.h"
 #include "apps/common/instance_lock.h"
+#include "apps/common/lateness_histogram.h"
 #include "apps/common/lcm_validate.h"
 #include "apps/common/periodic_loop.h"
 #include "apps/common/rate_limited_log.h"
@@ -185,6 +189,82 @@ TEST(PeriodicLoop, CountsJitterMissesAndSkipsLostTicks) {
     EXPECT_NEAR(s.jitter_us_max, 2500.0, 1e-6);   // the 3.5 ms period
     EXPECT_EQ(s.ticks, 5);
     EXPECT_THROW(PeriodicLoop(0), std::invalid_argument);
+}
+
+TEST(PeriodicLoop, LatenessOverTheRunAndRunningTimeWithoutStalls) {
+    FakeClock clock;
+    clock.wake_delay_ns = 30000;  // every wake-up 30 us late
+    PeriodicLoop loop(1000000, &clock);
+    loop.wait_next();
+    for (int i = 0; i < 198; ++i) {
+        clock.now += 200000;
+        loop.wait_next();
+    }
+    EXPECT_EQ(loop.running_ns(), 198 * 1000000LL);
+    clock.now += 25300000;  // a 25 ms stall of the loop itself: one miss, 24 ticks lost whole
+    loop.wait_next();
+    EXPECT_EQ(loop.deadline_misses_total(), 1);
+    EXPECT_EQ(loop.ticks_skipped_total(), 24);
+    // The running time moves on by one period, the deadline by 25.
+    EXPECT_EQ(loop.running_ns(), 199 * 1000000LL);
+    EXPECT_EQ(loop.current_deadline_ns() - 1000000000LL, 223 * 1000000LL);
+    const LatenessHistogram& h = loop.lateness();
+    EXPECT_EQ(h.count(), 199);                       // every tick after the first
+    EXPECT_DOUBLE_EQ(h.quantile_us(0.5), 31.0);      // 30 us, in its 1 us bucket [30, 31)
+    EXPECT_DOUBLE_EQ(h.quantile_us(0.99), 31.0);     // 198 of 199 at 30 us
+    EXPECT_NEAR(h.max_us(), 330.0, 1e-9);            // the stalled tick ran at once, 0.33 ms after its deadline
+    EXPECT_DOUBLE_EQ(h.quantile_us(1.0), 330.0);
+}
+
+TEST(LatenessHistogram, QuantilesBucketsAndOverflow) {
+    LatenessHistogram h;
+    EXPECT_EQ(h.quantile_us(0.99), 0.0);  // empty
+    for (int i = 0; i < 1000; ++i) h.add(static_cast<int64_t>(i) * 1000 + 500);  // 0.5, 1.5, ... 999.5 us
+    EXPECT_EQ(h.count(), 1000);
+    EXPECT_DOUBLE_EQ(h.quantile_us(0.5), 500.0);   // the 500th value, 499.5 us, in [499, 500)
+    EXPECT_DOUBLE_EQ(h.quantile_us(0.99), 990.0);
+    EXPECT_DOUBLE_EQ(h.quantile_us(0.0), 1.0);
+    h.add(-5000);                                   // early counts as on time
+    EXPECT_DOUBLE_EQ(h.quantile_us(0.0), 1.0);
+    h.add(2550000);                                 // 2.55 ms: a 100 us bucket [2.5, 2.6) ms
+    h.add(250000000);                               // 250 ms: the overflow bucket
+    EXPECT_DOUBLE_EQ(h.max_us(), 250000.0);
+    EXPECT_DOUBLE_EQ(h.quantile_us(1.0), 250000.0);  // the overflow reads as the maximum
+    LatenessHistogram coarse;
+    coarse.add(2550000);
+    EXPECT_DOUBLE_EQ(coarse.quantile_us(0.5), 2550.0);  // the bucket edge 2600 us, capped at the maximum
+    coarse.add(2520000);
+    EXPECT_DOUBLE_EQ(coarse.quantile_us(0.5), 2550.0);
+}
+
+TEST(Realtime, CpuListsParseAndPin) {
+    const cpu_set_t s = parse_cpu_list("0,2-3");
+    EXPECT_EQ(CPU_COUNT(&s), 3);
+    EXPECT_TRUE(CPU_ISSET(0, &s) && CPU_ISSET(2, &s) && CPU_ISSET(3, &s));
+    const cpu_set_t none = parse_cpu_list("");
+    EXPECT_EQ(CPU_COUNT(&none), 0);
+    for (const char* bad : {"a", "1,", ",1", "3-1", "1--2", "0-", "99999", "1 2"})
+        EXPECT_THROW(parse_cpu_list(bad), std::invalid_argument) << bad;
+    // Pin to the first CPU this process may use, then back to the starting mask.
+    cpu_set_t start;
+    ASSERT_EQ(sched_getaffinity(0, sizeof start, &start), 0);
+    int first = 0;
+    while (!CPU_ISSET(first, &start)) ++first;
+    const std::string one = std::to_string(first);
+    EXPECT_EQ(pin_thread(one), "CPU " + one);
+    cpu_set_t now;
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof now, &now), 0);
+    EXPECT_EQ(CPU_COUNT(&now), 1);
+    EXPECT_TRUE(CPU_ISSET(first, &now));
+    EXPECT_EQ(pin_thread(""), "any CPU");
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof now, &now), 0);
+    EXPECT_TRUE(CPU_EQUAL(&now, &start));
+    // A CPU that is not there: the note says so and the thread stays where it was.
+    const std::string note = pin_thread("1000");
+    EXPECT_NE(note.find("refused"), std::string::npos) << note;
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof now, &now), 0);
+    EXPECT_TRUE(CPU_EQUAL(&now, &start));
+    EXPECT_EQ(set_normal_priority(), "normal priority (SCHED_OTHER)");
 }
 
 TEST(PeriodicLoop, RealClockSleepsToAbsoluteDeadlines) {
