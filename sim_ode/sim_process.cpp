@@ -4,9 +4,12 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+
+#include "apps/common/lateness_histogram.h"
 
 #include "cheetah/imu_t.hpp"
 #include "cheetah/motor_state_t.hpp"
@@ -22,6 +25,8 @@ const char* const kLegNames[4] = {"FR", "FL", "BR", "BL"};
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// Realtime: messages handled at most per step once the step is due (a flood cannot stall the physics).
+constexpr int kMaxMessagesWhenDue = 100;
 
 }  // namespace
 
@@ -36,6 +41,7 @@ struct SimProcess::Impl {
   bool ever_answered[4] = {false, false, false, false};
   bool paused = false, quit = false, reset_requested = false;
   int64_t truth_every = 10;
+  apps::LatenessHistogram lateness;  // realtime: each step's start after its time on the pacing grid
   Clock::time_point rtf_wall0 = Clock::now();
   double rtf_sim0 = 0.0;
 
@@ -119,6 +125,30 @@ struct SimProcess::Impl {
       if (n < 0) continue;  // EINTR
       if (stop_fd >= 0 && (fds[1].revents & POLLIN)) return false;
       if (fds[0].revents & POLLIN) lcm.handle();
+    }
+  }
+
+  // Realtime: handles LCM traffic until `due` (nanosecond timeouts: the step starts on time, not on the next
+  // millisecond), and what is already waiting when `due` has passed.  False when stop_fd fired.
+  bool serve_until(Clock::time_point due, int stop_fd) {
+    for (int handled = 0;;) {
+      if (quit) return true;
+      const auto left = due - Clock::now();
+      timespec ts{0, 0};
+      if (left.count() > 0) {
+        const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+        ts.tv_sec = static_cast<time_t>(ns / 1000000000);
+        ts.tv_nsec = static_cast<long>(ns % 1000000000);
+      }
+      pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {stop_fd, POLLIN, 0}};
+      const int n = ppoll(fds, stop_fd >= 0 ? 2 : 1, &ts, nullptr);
+      if (n < 0 && errno == EINTR) continue;
+      if (n > 0 && stop_fd >= 0 && (fds[1].revents & POLLIN)) return false;
+      if (n > 0 && (fds[0].revents & POLLIN)) {
+        lcm.handle();
+        if (left.count() > 0 || ++handled < kMaxMessagesWhenDue) continue;
+      }
+      if (Clock::now() >= due) return true;
     }
   }
 
@@ -217,8 +247,14 @@ struct SimProcess::Impl {
         }
       } else {
         if (need_publish) publish_state();
-        const double next_s = (sim.step_count() - pace_step0 + 1) * dt;
-        const double late_s = seconds_since(pace0) - next_s;
+        // Step k is due at pace0 + (k - pace_step0 + 1) dt: an absolute grid, so waits do not drift.
+        const Clock::time_point due =
+            pace0 + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>((sim.step_count() - pace_step0 + 1) * dt));
+        if (!serve_until(due, stop_fd)) return 0;
+        if (quit || paused || reset_requested) continue;
+        const double late_s = std::chrono::duration<double>(Clock::now() - due).count();
+        lateness.add(static_cast<int64_t>(late_s * 1e9));
         if (late_s > 0.005) {
           ++stats.behind;
           if (seconds_since(last_behind_report) > 1.0) {
@@ -226,13 +262,11 @@ struct SimProcess::Impl {
                          late_s * 1e3, static_cast<long long>(stats.behind));
             last_behind_report = Clock::now();
           }
-          if (late_s > 0.1) {  // do not try to catch up a long stall
-            pace0 = Clock::now();
+          if (late_s > 0.1) {  // do not try to catch up a long stall: this step starts a new grid
+            pace0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
             pace_step0 = sim.step_count();
           }
         }
-        if (!serve(std::max(0.0, next_s - seconds_since(pace0)), stop_fd, [] { return false; })) return 0;
-        if (quit || paused || reset_requested) continue;
       }
       const StepStatus st = sim.step(tau);
       if (st == StepStatus::kDiverged) {
@@ -256,14 +290,19 @@ const ProcessStats& SimProcess::stats() const { return impl_->stats; }
 
 std::string SimProcess::stats_json() const {
   const ProcessStats& s = impl_->stats;
-  char buf[400];
+  const apps::LatenessHistogram& h = impl_->lateness;
+  char lateness[160] = "\"lateness_us_p50\": null, \"lateness_us_p99\": null, \"lateness_us_max\": null";
+  if (!impl_->opt.lockstep)
+    std::snprintf(lateness, sizeof lateness, "\"lateness_us_p50\": %.1f, \"lateness_us_p99\": %.1f, \"lateness_us_max\": %.1f",
+                  h.quantile_us(0.5), h.quantile_us(0.99), h.max_us());
+  char buf[600];
   std::snprintf(buf, sizeof buf,
-                "{\"steps\": %lld, \"timeouts\": %lld, \"malformed\": %lld, \"stale\": %lld, \"behind\": %lld, "
-                "\"clamped\": %lld, \"real_time_factor\": %.2f, \"sim_time_s\": %.4f}",
-                static_cast<long long>(s.steps), static_cast<long long>(s.timeouts),
-                static_cast<long long>(s.malformed), static_cast<long long>(s.stale),
-                static_cast<long long>(s.behind), static_cast<long long>(s.clamped), s.real_time_factor,
-                impl_->sim.time_s());
+                "{\"mode\": \"%s\", \"steps\": %lld, \"timeouts\": %lld, \"malformed\": %lld, \"stale\": %lld, "
+                "\"behind\": %lld, \"clamped\": %lld, \"real_time_factor\": %.2f, \"sim_time_s\": %.4f, %s}",
+                impl_->opt.lockstep ? "lockstep" : "realtime", static_cast<long long>(s.steps),
+                static_cast<long long>(s.timeouts), static_cast<long long>(s.malformed),
+                static_cast<long long>(s.stale), static_cast<long long>(s.behind), static_cast<long long>(s.clamped),
+                s.real_time_factor, impl_->sim.time_s(), lateness);
   return buf;
 }
 

@@ -2,8 +2,10 @@
 //
 // Every physics step k it publishes SIM_IMU (imu_t) and SIM_LEG_<FR|FL|BR|BL> (motor_state_t with step = k),
 // SIM_TRUTH (sim_truth_t) at a lower rate, and takes LEG_TORQUE_<leg> (motor_torque_t) answers.
-//  - realtime (default): paced to the wall clock with the latest torques of each leg; falling behind is
-//    counted and reported on stderr at most once a second.
+//  - realtime (default): paced to the wall clock on an absolute grid (step k at start + k dt, waited for
+//    with nanosecond poll timeouts) with the latest torques of each leg; each step's lateness after its
+//    time is kept (stats_json: p50 / p99 / max), steps over 5 ms late are counted as behind and reported on
+//    stderr at most once a second, and after a stall of over 100 ms the grid restarts (no catch-up burst).
 //  - lockstep: step k runs only when all four legs answered step k (answers for other steps are counted as
 //    stale and ignored); on a timeout the missing legs keep their last torques and the timeout is counted.
 //    Until every leg has answered once, the state of step 0 is re-sent each timeout and nothing advances.
@@ -33,7 +35,7 @@ struct ProcessStats {
   int64_t timeouts = 0;           // lockstep: steps advanced without every leg's answer
   int64_t malformed = 0;          // torque or control messages that failed to decode or were not finite
   int64_t stale = 0;              // lockstep: answers for another step
-  int64_t behind = 0;             // realtime: steps that started late by more than 5 ms
+  int64_t behind = 0;             // realtime: steps that started late by more than 5 ms (see stats_json)
   int64_t clamped = 0;            // torques clamped at tau_max
   double real_time_factor = 0.0;  // recent
 };
