@@ -56,6 +56,7 @@ class TickTimer {
   void tick_done(int64_t now_ns) {
     if ((now_ns - last_ns_) * 1e-3 > period_us_) ++misses_;
   }
+  long misses_total() const { return static_cast<long>(misses_); }
   LoopTiming take() {
     LoopTiming t;
     t.period_us_mean = n_ > 0 ? sum_ / n_ : 0.0;
@@ -92,10 +93,21 @@ struct ControllerNode::Impl {
   control::RpcScheduler* scheduler = nullptr;
 
   ImuSample imu;
-  int64_t imu_wall_ns = 0;
   bool imu_new = false;
   bool legs_started = false;
   double t_now = 0.0;
+  // The clock of the silence timeouts (legs over CAN, the IMU): in real time the loop's running time
+  // (PeriodicLoop::running_ns: periods the loop lost whole to a stall of its own thread or host do not
+  // count, so a stall of the controller is not taken for a silent leg or IMU), in lockstep the simulator's.
+  double watch_s = 0.0;
+  double imu_watch_s = 0.0;  // watch_s when the newest IMU sample arrived
+
+  // The loop's timing over the whole run, for stats_json().
+  struct RunTiming {
+    long ticks = 0, deadline_misses = 0, ticks_skipped = 0;
+    bool lateness = false;  // realtime: the lateness quantiles below are measured
+    double lateness_us_p50 = 0.0, lateness_us_p99 = 0.0, lateness_us_max = 0.0;
+  } run_timing;
 
   StatusAccumulator acc;
   state_estimate_t est_msg{};
@@ -112,34 +124,38 @@ struct ControllerNode::Impl {
     imu.accel_B = Eigen::Vector3d(m.accel_B[0], m.accel_B[1], m.accel_B[2]);
     imu.gyro_B = Eigen::Vector3d(m.gyro_B[0], m.gyro_B[1], m.gyro_B[2]);
     imu.quat_WB = Eigen::Quaterniond(m.quat_WB[0], m.quat_WB[1], m.quat_WB[2], m.quat_WB[3]).normalized();
-    imu_wall_ns = apps::monotonic_ns();
+    imu_watch_s = watch_s;
     imu_new = true;
   }
 
   // The published messages' sensor time: the IMU sample's utime.
   int64_t sensor_utime() const { return imu.utime; }
 
+  // Motor mode on every leg (waits up to kStartTimeoutMs for the replies).
+  void start_legs() {
+    const auto ok = legs->start(watch_s, kStartTimeoutMs);
+    std::string missing;
+    for (int l = 0; l < kLegs; ++l)
+      if (!ok[l]) missing += std::string(" ") + hw::leg_name(l) + "(" + legs->address(l) + ")";
+    if (!missing.empty())
+      std::fprintf(stderr, "%s: no motor-mode reply from leg%s; waiting for it\n", kProgram, missing.c_str());
+    legs_started = true;
+  }
+
   void tick(double t) {
     t_now = t;
-    if (!legs_started) {
-      const auto ok = legs->start(t, kStartTimeoutMs);
-      std::string missing;
-      for (int l = 0; l < kLegs; ++l)
-        if (!ok[l]) missing += std::string(" ") + hw::leg_name(l) + "(" + legs->address(l) + ")";
-      if (!missing.empty())
-        std::fprintf(stderr, "%s: no motor-mode reply from leg%s; waiting for it\n", kProgram, missing.c_str());
-      legs_started = true;
-    }
-    legs->collect(t, opt.lockstep ? kLockstepReplyWaitS : 0.0);
+    if (opt.lockstep) watch_s = t;
+    if (!legs_started) start_legs();
+    legs->collect(watch_s, opt.lockstep ? kLockstepReplyWaitS : 0.0);
     LegsInput li;
     li.joints = legs->joint_data();
     for (int l = 0; l < kLegs; ++l) {
-      li.silent_s[l] = legs->silent_s(l, t);
+      li.silent_s[l] = legs->silent_s(l, watch_s);
       li.ever_answered[l] = legs->ever_answered(l);
     }
-    const double imu_age = opt.lockstep ? 0.0 : (apps::monotonic_ns() - imu_wall_ns) * 1e-9;
+    const double imu_age = opt.lockstep ? 0.0 : watch_s - imu_watch_s;
     core->tick(t, now_wall_s(), imu, imu.have ? imu_age : 0.0, li, &cmd);
-    legs->send(cmd, t);
+    legs->send(cmd, watch_s);
     if (const char* ev = core->take_new_event()) std::fprintf(stderr, "%s: %s\n", kProgram, ev);
 
     const control::ControllerTelemetry& tel = core->telemetry();
@@ -198,10 +214,10 @@ struct ControllerNode::Impl {
     hw::JointCommands12 damp;
     damp.kd.fill(core->controller().config().damping_kd);
     for (int i = 0; i < 3; ++i) {
-      legs->send(damp, t_now);
-      legs->collect(t_now, 0.001);
+      legs->send(damp, watch_s);
+      legs->collect(watch_s, 0.001);
     }
-    legs->stop(t_now, 10);
+    legs->stop(watch_s, 10);
   }
 };
 
@@ -229,10 +245,17 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   if (opt.core.leg_silent_s > 0.05) throw std::runtime_error("--leg-silent-ms must be at most 50");
   I.legs = std::make_unique<CanLegs>(I.model, opt.can, opt.actuators, opt.mem_hub);
 
-  // The solver thread inherits the scheduling of the thread that creates it: SCHED_FIFO at solver_priority
-  // (below the loop's) when asked and permitted, else normal priority.
-  apps::RealtimeResult solver_rt;
-  if (opt.rt_priority > 0 && opt.solver_priority > 0) solver_rt = apps::try_realtime(opt.solver_priority, false);
+  // Placement (docs/multiprocess.md, "Real time on two cores").  A thread inherits the scheduling policy and the CPU
+  // mask of the thread that creates it: this thread takes the solver's, creates the solver thread, then
+  // takes the loop's before LCM starts its receive thread (which thereby runs like the loop).
+  std::string solver_note;
+  if (opt.rt_priority > 0 && opt.solver_priority > 0) {
+    solver_note = apps::try_realtime(opt.solver_priority, false).note;
+  } else {
+    solver_note = apps::set_normal_priority();
+    if (opt.solver_priority > 0) solver_note += " (--solver-priority needs --rt-priority)";
+  }
+  solver_note += ", " + apps::pin_thread(opt.solver_cpus);
   std::unique_ptr<control::RpcScheduler> sched;
   if (opt.lockstep) {
     // Solve times on the solver thread's CPU clock: a loaded host slows the simulation, not the plans.
@@ -245,6 +268,13 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   I.scheduler = sched.get();
   I.core = std::make_unique<ControlCore>(I.model, ccfg, rcfg, std::move(sched), opt.core);
 
+  if (opt.rt_priority > 0) {
+    I.rt = apps::try_realtime(opt.rt_priority, true);
+  } else {
+    I.rt.note = "SCHED_FIFO not asked for (--rt-priority 0)";
+  }
+  I.rt.note += ", " + apps::pin_thread(opt.loop_cpus);
+
   I.lcm = std::make_unique<lcm::LCM>(opt.lcm_url);
   if (!I.lcm->good()) throw std::runtime_error("--lcm-url " + opt.lcm_url + ": LCM could not be opened");
   I.imu_sub = std::make_unique<apps::ValidatedSubscription<imu_t>>(
@@ -252,14 +282,8 @@ ControllerNode::ControllerNode(const NodeOptions& opt) : impl_(std::make_unique<
   I.op_sub = std::make_unique<apps::ValidatedSubscription<operator_command_t>>(
       *I.lcm, "OPERATOR_CMD", [&I](const operator_command_t& m) { I.core->on_operator(m, now_wall_s(), I.t_now); }, &I.log);
 
-  if (opt.rt_priority > 0) {
-    I.rt = apps::try_realtime(opt.rt_priority, true);
-  } else {
-    I.rt.note = "SCHED_FIFO not asked for (--rt-priority 0)";
-  }
   std::fprintf(stderr, "%s: control loop: %s\n", kProgram, I.rt.note.c_str());
-  if (opt.rt_priority > 0 && opt.solver_priority > 0)
-    std::fprintf(stderr, "%s: RPC solver thread: %s\n", kProgram, solver_rt.note.c_str());
+  std::fprintf(stderr, "%s: RPC solver thread: %s\n", kProgram, solver_note.c_str());
   if (!I.rt.fifo && !opt.lockstep)
     std::fprintf(stderr, "%s: note: the %.0f Hz loop runs at normal priority; on a loaded machine it will miss "
                          "deadlines (see CONTROLLER_STATUS), --lockstep does not depend on it\n",
@@ -290,11 +314,13 @@ int ControllerNode::run(int stop_fd) {
   };
 
   if (!I.opt.lockstep) {
+    I.start_legs();  // before the loop's first deadline: waiting for the replies is not a tick's work
     apps::PeriodicLoop loop(static_cast<int64_t>(1e9 / I.opt.rate_hz));
     int64_t t0_ns = -1;
     while (!fd_readable(stop_fd)) {
       loop.wait_next();
       if (t0_ns < 0) t0_ns = loop.current_deadline_ns();
+      I.watch_s = static_cast<double>(loop.running_ns()) * 1e-9;  // before the drain: IMU samples are stamped on it
       I.drain_lcm();
       const double t = (apps::monotonic_ns() - t0_ns) * 1e-9;
       I.tick(t);
@@ -310,8 +336,19 @@ int ControllerNode::run(int stop_fd) {
         if (next_status_ns < apps::monotonic_ns()) next_status_ns = apps::monotonic_ns() + status_period_ns;
       }
     }
-    std::fprintf(stderr, "%s: stopping after %ld ticks, %ld deadline misses, %ld ticks skipped\n", kProgram,
-                 loop.ticks_total(), loop.deadline_misses_total(), loop.ticks_skipped_total());
+    Impl::RunTiming& rt = I.run_timing;
+    rt.ticks = loop.ticks_total();
+    rt.deadline_misses = loop.deadline_misses_total();
+    rt.ticks_skipped = loop.ticks_skipped_total();
+    rt.lateness = true;
+    rt.lateness_us_p50 = loop.lateness().quantile_us(0.5);
+    rt.lateness_us_p99 = loop.lateness().quantile_us(0.99);
+    rt.lateness_us_max = loop.lateness().max_us();
+    std::fprintf(stderr,
+                 "%s: stopping after %ld ticks, %ld deadline misses, %ld ticks skipped; lateness p50 %.0f us, "
+                 "p99 %.0f us, max %.0f us\n",
+                 kProgram, rt.ticks, rt.deadline_misses, rt.ticks_skipped, rt.lateness_us_p50, rt.lateness_us_p99,
+                 rt.lateness_us_max);
   } else {
     TickTimer timer(1.0 / I.opt.rate_hz);
     int64_t last_utime = -1;
@@ -339,6 +376,8 @@ int ControllerNode::run(int stop_fd) {
         next_status_ns = apps::monotonic_ns() + status_period_ns;
       }
     }
+    I.run_timing.ticks = ticks;
+    I.run_timing.deadline_misses = timer.misses_total();
     std::fprintf(stderr, "%s: stopping after %ld lockstep ticks\n", kProgram, ticks);
   }
   I.shut_down();
@@ -356,6 +395,28 @@ int ControllerNode::run(int stop_fd) {
                I.op_sub->counters().bad_total(), static_cast<unsigned long long>(I.legs->stats().timeouts),
                static_cast<unsigned long long>(I.core->nonfinite_outputs()));
   return 0;
+}
+
+std::string ControllerNode::stats_json() const {
+  const Impl& I = *impl_;
+  const Impl::RunTiming& t = I.run_timing;
+  const control::RpcSchedulerStats rs = I.scheduler->stats();
+  auto us = [&t](double v) {
+    if (!t.lateness) return std::string("null");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f", v);
+    return std::string(b);
+  };
+  const std::string p50 = us(t.lateness_us_p50), p99 = us(t.lateness_us_p99), mx = us(t.lateness_us_max);
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "{\"mode\": \"%s\", \"ticks\": %ld, \"deadline_misses\": %ld, \"ticks_skipped\": %ld, "
+                "\"lateness_us_p50\": %s, \"lateness_us_p99\": %s, \"lateness_us_max\": %s, \"loop_fifo\": %s, "
+                "\"rpc_requests\": %llu, \"rpc_plans\": %llu, \"rpc_failures\": %llu}",
+                I.opt.lockstep ? "lockstep" : "realtime", t.ticks, t.deadline_misses, t.ticks_skipped, p50.c_str(),
+                p99.c_str(), mx.c_str(), I.rt.fifo ? "true" : "false", static_cast<unsigned long long>(rs.requests),
+                static_cast<unsigned long long>(rs.solves), static_cast<unsigned long long>(rs.failures));
+  return buf;
 }
 
 }  // namespace cheetah::ctrl_app

@@ -36,7 +36,10 @@ int main(int argc, char** argv) {
     ctrl_app::ControllerNode node(opt);
     std::printf("READY %s\n", node.describe().c_str());
     std::fflush(stdout);
-    return node.run(stop.fd());
+    const int rc = node.run(stop.fd());
+    std::printf("STATS %s\n", node.stats_json().c_str());
+    std::fflush(stdout);
+    return rc;
   } catch (const apps::CliError& e) {
     return apps::usage_error("cheetah-ctrl", e.what(), ctrl_app::kCtrlUsage);
   } catch (const std::exception& e) {

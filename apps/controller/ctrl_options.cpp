@@ -2,7 +2,11 @@
 #include "apps/controller/ctrl_options.h"
 
 #include "apps/common/cli_args.h"
+#include "apps/common/realtime.h"
 #include "apps/controller/can_legs.h"
+
+#include <stdexcept>
+#include <utility>
 
 namespace cheetah::ctrl_app {
 
@@ -18,11 +22,15 @@ const char* const kCtrlUsage =
     "  --robot NAME|FILE      default mini_cheetah (config/robots/NAME.yaml on the data search path)\n"
     "  --controller NAME|FILE default the robot's name (config/controller/NAME.yaml)\n"
     "  --rate-hz F            control loop rate (default 1000)\n"
-    "  --rt-priority N        SCHED_FIFO priority asked for the loop (default 80, with --lockstep 0: a\n"
+    "  --rt-priority N        SCHED_FIFO priority asked for the loop (default 90, with --lockstep 0: a\n"
     "                         lockstep run does not depend on timing, and real-time processes spinning\n"
     "                         through the simulation would starve the operator; 0: do not ask)\n"
-    "  --solver-priority N    SCHED_FIFO priority of the RPC solver thread (default 70, below the loop's;\n"
-    "                         0: normal priority)\n"
+    "  --solver-priority N    SCHED_FIFO priority of the RPC solver thread (default 1: below the loop and\n"
+    "                         every other 1 kHz process, which a solver busy all the time must not delay,\n"
+    "                         above ordinary jobs; a solve slowed past max_solve_time is dropped and the\n"
+    "                         heuristics carry on; 0: normal priority, the default with --lockstep)\n"
+    "  --cpu LIST             CPUs of the loop thread, e.g. 1 or 0-1 (default: any)\n"
+    "  --solver-cpu LIST      CPUs of the RPC solver thread (default: any)\n"
     "  --estimate-rate-hz F   STATE_ESTIMATE / CONTACT_ESTIMATE rate (default 250)\n"
     "  --status-rate-hz F     CONTROLLER_STATUS rate (default 10)\n"
     "  --heartbeat-timeout-s S  operator silence before stop-and-stand (default 0.5)\n"
@@ -48,8 +56,16 @@ NodeOptions parse_ctrl_options(int argc, const char* const* argv) {
   o.robot_file = args.value("--robot").value_or(o.robot_file);
   o.controller_file = args.value("--controller").value_or("");
   o.rate_hz = args.number("--rate-hz", 1000.0, 50.0, 10000.0);
-  o.rt_priority = static_cast<int>(args.integer("--rt-priority", o.lockstep ? 0 : 80, 0, 99));
-  o.solver_priority = static_cast<int>(args.integer("--solver-priority", 70, 0, 99));
+  o.rt_priority = static_cast<int>(args.integer("--rt-priority", o.lockstep ? 0 : 90, 0, 99));
+  o.solver_priority = static_cast<int>(args.integer("--solver-priority", o.lockstep ? 0 : 1, 0, 99));
+  for (auto [flag, field] : {std::pair{"--cpu", &o.loop_cpus}, std::pair{"--solver-cpu", &o.solver_cpus}}) {
+    *field = args.value(flag).value_or("");
+    try {
+      apps::parse_cpu_list(*field);
+    } catch (const std::invalid_argument& e) {
+      throw apps::CliError(std::string(flag) + ": " + e.what());
+    }
+  }
   o.estimate_rate_hz = args.number("--estimate-rate-hz", 250.0, 1.0, 10000.0);
   o.status_rate_hz = args.number("--status-rate-hz", 10.0, 0.5, 1000.0);
   o.core.heartbeat_timeout_s = args.number("--heartbeat-timeout-s", 0.5, 0.05, 60.0);

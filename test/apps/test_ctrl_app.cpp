@@ -57,11 +57,21 @@ TEST(CtrlOptions, DefaultsAndValues) {
   EXPECT_FALSE(d.lockstep);
   EXPECT_DOUBLE_EQ(d.core.heartbeat_timeout_s, 0.5);
   EXPECT_LE(d.core.leg_silent_s, 0.05);
+  // Real time: the loop at the top, the solver at the bottom of SCHED_FIFO; no CPU pinned.
+  EXPECT_EQ(d.rt_priority, 90);
+  EXPECT_EQ(d.solver_priority, 1);
+  EXPECT_EQ(d.loop_cpus, "");
+  EXPECT_EQ(d.solver_cpus, "");
   const NodeOptions o = parse({"--can", "socketcan:can0", "--lockstep", "--leg-silent-ms", "30", "--rt-priority", "0"});
   EXPECT_EQ(o.can[3], "socketcan:can3");
   EXPECT_TRUE(o.lockstep);
   EXPECT_DOUBLE_EQ(o.core.leg_silent_s, 0.03);
   EXPECT_EQ(o.rt_priority, 0);
+  EXPECT_EQ(o.solver_priority, 0);  // lockstep: normal priority everywhere
+  const NodeOptions p = parse({"--cpu", "1", "--solver-cpu", "0,2-3", "--solver-priority", "0"});
+  EXPECT_EQ(p.loop_cpus, "1");
+  EXPECT_EQ(p.solver_cpus, "0,2-3");
+  EXPECT_EQ(p.solver_priority, 0);
 }
 
 TEST(CtrlOptions, BadValuesNameTheFlag) {
@@ -70,6 +80,13 @@ TEST(CtrlOptions, BadValuesNameTheFlag) {
   EXPECT_THROW(parse({"--firmware", "v9"}), apps::CliError);
   EXPECT_THROW(parse({"--lcm-url", "http://x"}), apps::CliError);
   EXPECT_THROW(parse({"--bogus"}), apps::CliError);
+  EXPECT_THROW(parse({"--solver-priority", "100"}), apps::CliError);
+  try {
+    parse({"--solver-cpu", "0-x"});
+    FAIL();
+  } catch (const apps::CliError& e) {
+    EXPECT_NE(std::string(e.what()).find("--solver-cpu"), std::string::npos) << e.what();
+  }
   try {
     parse({"--heartbeat-timeout-s", "-1"});
     FAIL();
