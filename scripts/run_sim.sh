@@ -17,13 +17,26 @@
 #                        see docs/vcan.md), or a first-bus address such as socketcan:can0 or udp:can4@17610
 #                        (legs FR, FL, BR, BL take it and the next three numbers)
 #   --legboards N        1: one `cheetah-legboard --leg all` (default); 4: one process per leg
-#   --no-rt              do not start the simulator and the leg boards with SCHED_FIFO (by default they
-#                        get priority 60 and 65 through chrt when the system permits it, below the
-#                        controller's loop at 80 and its solver at 70; without permission they run at
-#                        normal priority and a note says so).  With --lockstep nothing gets SCHED_FIFO:
-#                        the run does not depend on timing, and real-time processes passing each step
-#                        back and forth as fast as they can would starve the operator and the logger
-#   --json               print one JSON object (the summary) on stdout, messages on stderr
+#   Real time on the wall clock (without --lockstep; docs/multiprocess.md, "Real time on two cores"), the
+#   SCHED_FIFO priority of each process (0: normal priority):
+#   --ctrl-priority N    cheetah-ctrl's 1 kHz loop and its LCM receive thread (default 90)
+#   --sim-priority N     cheetah-sim (default 85)
+#   --legboard-priority N  the leg boards (default 80)
+#   --tools-priority N   the operator, the summary listener and lcm-logger (default 2)
+#   --solver-priority N  cheetah-ctrl's RPC solver thread (default 1: below all of them, so a solver busy
+#                        all the time delays none; above ordinary jobs, so a shared machine does not take
+#                        its CPU)
+#   --sim-cpu LIST, --legboard-cpu LIST, --ctrl-cpu LIST, --solver-cpu LIST
+#                        CPU lists (taskset syntax: 1, 0-1, 0,2); default: none pinned (on two cores
+#                        pinning did worse: see the doc)
+#   --no-rt              no SCHED_FIFO for anything (CPU lists still apply).  Without permission for
+#                        SCHED_FIFO (root, CAP_SYS_NICE or an rtprio limit) the run goes on at normal
+#                        priority and a note says so.  With --lockstep nothing gets SCHED_FIFO: the run
+#                        does not depend on timing, and real-time processes passing each step back and
+#                        forth as fast as they can would starve the operator and the logger
+#   --json               print one JSON object (the summary: scripts/run_summary.py lists its keys, among them
+#                        ticks, deadline_misses and the loop's and the simulator's lateness) on stdout,
+#                        messages on stderr
 #   --summary            print the human-readable summary (the default without --json)
 #   --run-dir DIR        where logs go (default runs/<timestamp>)
 #   --build DIR          build folder with bin/ and lcmtypes/ (default: $BUILD or build)
@@ -53,6 +66,8 @@ RT=1
 RUN_DIR=""
 READY_TIMEOUT=30
 STOP_TIMEOUT="${RUN_SIM_STOP_TIMEOUT:-5}"   # seconds a process gets between SIGTERM and SIGKILL
+CTRL_PRIO=90 SIM_PRIO=85 BOARD_PRIO=80 TOOLS_PRIO=2 SOLVER_PRIO=1
+SIM_CPU="" BOARD_CPU="" CTRL_CPU="" SOLVER_CPU=""
 SIM_ARGS=""
 LEGBOARD_ARGS=""
 CTRL_ARGS=""
@@ -75,6 +90,15 @@ while [[ $# -gt 0 ]]; do
         --legboards) need_value "$@"; LEGBOARDS="$2"; shift 2 ;;
         --json) JSON=1; shift ;;
         --no-rt) RT=0; shift ;;
+        --sim-priority) need_value "$@"; SIM_PRIO="$2"; shift 2 ;;
+        --legboard-priority) need_value "$@"; BOARD_PRIO="$2"; shift 2 ;;
+        --ctrl-priority) need_value "$@"; CTRL_PRIO="$2"; shift 2 ;;
+        --solver-priority) need_value "$@"; SOLVER_PRIO="$2"; shift 2 ;;
+        --tools-priority) need_value "$@"; TOOLS_PRIO="$2"; shift 2 ;;
+        --sim-cpu) need_value "$@"; SIM_CPU="$2"; shift 2 ;;
+        --legboard-cpu) need_value "$@"; BOARD_CPU="$2"; shift 2 ;;
+        --ctrl-cpu) need_value "$@"; CTRL_CPU="$2"; shift 2 ;;
+        --solver-cpu) need_value "$@"; SOLVER_CPU="$2"; shift 2 ;;
         --summary) shift ;;
         --run-dir) need_value "$@"; RUN_DIR="$2"; shift 2 ;;
         --build) need_value "$@"; BUILD_DIR="$2"; shift 2 ;;
@@ -107,6 +131,13 @@ leg_can_addr() {
     echo "${BASH_REMATCH[1]}$(( BASH_REMATCH[2] + i ))$port"
 }
 [[ "$LEGBOARDS" == "1" || "$LEGBOARDS" == "4" ]] || usage_error "--legboards: '$LEGBOARDS' is not 1 or 4"
+for kv in "sim-priority=$SIM_PRIO" "legboard-priority=$BOARD_PRIO" "ctrl-priority=$CTRL_PRIO" \
+          "solver-priority=$SOLVER_PRIO" "tools-priority=$TOOLS_PRIO"; do
+    [[ "${kv#*=}" =~ ^[0-9]+$ ]] && (( ${kv#*=} <= 99 )) || usage_error "--${kv%%=*}: '${kv#*=}' is not a priority 0..99"
+done
+for kv in "sim-cpu=$SIM_CPU" "legboard-cpu=$BOARD_CPU" "ctrl-cpu=$CTRL_CPU" "solver-cpu=$SOLVER_CPU"; do
+    [[ -z "${kv#*=}" || "${kv#*=}" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] || usage_error "--${kv%%=*}: '${kv#*=}' is not a CPU list (e.g. 1, 0-1, 0,2)"
+done
 case "$LCM_URL" in udpm://*|memq://*|tcpq://*) ;; *) usage_error "--lcm-url: '$LCM_URL' is not an LCM URL (udpm://...)" ;; esac
 if [[ $KEYBOARD -eq 1 && ! -t 0 ]]; then usage_error "--keyboard needs a terminal on stdin"; fi
 
@@ -216,31 +247,44 @@ wait_ready() {
     say "$name ready (pid ${PID[$name]})"
 }
 
+# Real-time priority and CPUs (see the options above).  The simulator and the boards get theirs through chrt
+# and taskset (every thread of the process, LCM's receive thread too); the controller asks for its loop's
+# and its solver thread's itself.  The operator, the listener and the logger are light (a few % of a core)
+# but must not starve behind the solver, which is busy all the time.  Not in lockstep (see --no-rt above).
+SIM_RT=() BOARD_RT=() CTRL_RT=() TOOLS_RT=()
+if [[ $RT -eq 1 && $LOCKSTEP -eq 0 ]]; then
+    if command -v chrt >/dev/null && chrt -f 1 true 2>/dev/null; then
+        (( SIM_PRIO > 0 )) && SIM_RT=(chrt -f "$SIM_PRIO")
+        (( BOARD_PRIO > 0 )) && BOARD_RT=(chrt -f "$BOARD_PRIO")
+        (( TOOLS_PRIO > 0 )) && TOOLS_RT=(chrt -f "$TOOLS_PRIO")
+        CTRL_RT=(--rt-priority "$CTRL_PRIO" --solver-priority "$SOLVER_PRIO")
+    else
+        say "note: SCHED_FIFO not permitted here (needs root, CAP_SYS_NICE or an rtprio limit); every process runs at normal priority, expect late steps and deadline misses on a loaded machine"
+        CTRL_RT=(--rt-priority 0 --solver-priority 0)
+    fi
+elif [[ $LOCKSTEP -eq 0 ]]; then
+    CTRL_RT=(--rt-priority 0 --solver-priority 0)
+fi
+pin() { [[ -n "$1" ]] && echo taskset -c "$1"; }
+# shellcheck disable=SC2207
+SIM_RT+=($(pin "$SIM_CPU")) BOARD_RT+=($(pin "$BOARD_CPU"))
+[[ -n "$CTRL_CPU" ]] && CTRL_RT+=(--cpu "$CTRL_CPU")
+[[ -n "$SOLVER_CPU" ]] && CTRL_RT+=(--solver-cpu "$SOLVER_CPU")
+
 # --- start ---------------------------------------------------------------------------------------------
 say "run folder $RUN_DIR"
 if [[ $LOG -eq 1 ]]; then
-    start lcm-logger setsid lcm-logger -q -f --lcm-url="$LCM_URL" "$RUN_DIR/run.lcmlog"
+    start lcm-logger "${TOOLS_RT[@]}" setsid lcm-logger -q -f --lcm-url="$LCM_URL" "$RUN_DIR/run.lcmlog"
     sleep 0.3
     running "${PID[lcm-logger]}" || { reap lcm-logger; say "lcm-logger failed to start (see $RUN_DIR/lcm-logger.log)"; exit 1; }
 else
-    start run_summary "$PYTHON" "$ROOT/scripts/run_summary.py" listen --lcm-url "$LCM_URL" --build "$BUILD_DIR" \
+    start run_summary "${TOOLS_RT[@]}" "$PYTHON" "$ROOT/scripts/run_summary.py" listen --lcm-url "$LCM_URL" --build "$BUILD_DIR" \
         --out "$RUN_DIR/metrics.json"
     wait_ready run_summary
 fi
 
 LOCKSTEP_ARG=()
 [[ $LOCKSTEP -eq 1 ]] && LOCKSTEP_ARG=(--lockstep)
-# Real-time priority for the simulator and the boards: on a loaded machine a 1 kHz loop at normal priority
-# falls behind (the controller asks for SCHED_FIFO itself).  Not in lockstep (see --no-rt above; the
-# controller does not ask for it either with --lockstep).
-SIM_RT=() BOARD_RT=()
-if [[ $RT -eq 1 && $LOCKSTEP -eq 0 ]]; then
-    if command -v chrt >/dev/null && chrt -f 60 true 2>/dev/null; then
-        SIM_RT=(chrt -f 60) BOARD_RT=(chrt -f 65)
-    else
-        say "note: SCHED_FIFO not permitted here (needs root, CAP_SYS_NICE or an rtprio limit); the simulator and leg boards run at normal priority"
-    fi
-fi
 # shellcheck disable=SC2086  # the *_ARGS strings are word-split on purpose
 start cheetah-sim "${SIM_RT[@]}" "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
 wait_ready cheetah-sim
@@ -257,9 +301,13 @@ else
     done
     for leg in FR FL BR BL; do wait_ready "cheetah-legboard-$leg"; done
 fi
-start cheetah-ctrl "$CTRL" --can "$CAN_ADDR" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $CTRL_ARGS
+start cheetah-ctrl "$CTRL" --can "$CAN_ADDR" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" "${CTRL_RT[@]}" $CTRL_ARGS
 wait_ready cheetah-ctrl
 
+# CPU time the hypervisor took from this machine (steal, all CPUs) during the run: a stalled virtual machine
+# stalls every process at once, whatever their priorities, and the summary says how much of it there was.
+steal_ticks() { awk '/^cpu /{ print $9 + 0; exit }' /proc/stat 2>/dev/null || echo 0; }
+STEAL0=$(steal_ticks)
 T_START=$(date +%s.%N)
 elapsed_over() {  # true once the wall time since start exceeds $1 seconds
     awk -v a="$T_START" -v b="$(date +%s.%N)" -v d="$1" 'BEGIN { exit !((b - a) >= d) }'
@@ -270,7 +318,7 @@ if [[ -n "$SCRIPT" ]]; then
     SIM_TIME_ARG=()
     [[ $LOCKSTEP -eq 1 ]] && SIM_TIME_ARG=(--sim-time)
     OPERATOR_NAME=cheetah-operator
-    start cheetah-operator "$OPERATOR" --script "$SCRIPT" --lcm-url "$LCM_URL" "${SIM_TIME_ARG[@]}" $OPERATOR_ARGS
+    start cheetah-operator "${TOOLS_RT[@]}" "$OPERATOR" --script "$SCRIPT" --lcm-url "$LCM_URL" "${SIM_TIME_ARG[@]}" $OPERATOR_ARGS
     wait_ready cheetah-operator
 fi
 
@@ -293,7 +341,7 @@ check_others() {  # any process other than the operator gone early ends the run
 if [[ $KEYBOARD -eq 1 ]]; then
     say "keyboard operator in this terminal; q quits (logs in $RUN_DIR)"
     # shellcheck disable=SC2086
-    "$OPERATOR" --keyboard --lcm-url "$LCM_URL" $OPERATOR_ARGS 2> "$RUN_DIR/cheetah-operator.log"
+    "${TOOLS_RT[@]}" "$OPERATOR" --keyboard --lcm-url "$LCM_URL" $OPERATOR_ARGS 2> "$RUN_DIR/cheetah-operator.log"
     RC[cheetah-operator]=$?
     check_others
 else
@@ -313,6 +361,7 @@ else
 fi
 
 # --- stop and summarise --------------------------------------------------------------------------------
+STEAL_MS=$(( ($(steal_ticks) - STEAL0) * 1000 / $(getconf CLK_TCK 2>/dev/null || echo 100) ))
 cleanup
 METRICS="$RUN_DIR/metrics.json"
 if [[ $LOG -eq 1 ]]; then
@@ -333,6 +382,8 @@ done
 JSON_ARG=()
 [[ $JSON -eq 1 ]] && JSON_ARG=(--json)
 [[ $LOCKSTEP -eq 1 ]] && REPORT_ARGS+=(--lockstep)
+for name in cheetah-ctrl cheetah-sim; do REPORT_ARGS+=(--stats "$name=$RUN_DIR/$name.log"); done
+REPORT_ARGS+=(--host-steal-ms "$STEAL_MS")
 "$PYTHON" "$ROOT/scripts/run_summary.py" report "$METRICS" "${REPORT_ARGS[@]}" "${JSON_ARG[@]}" | tee "$RUN_DIR/summary.txt"
 report_rc=${PIPESTATUS[0]}
 say "logs in $RUN_DIR"

@@ -16,7 +16,17 @@ Metrics (keys of the JSON):
                        vx_rmse_steady: only where the commanded vx had not changed for --settle-s seconds
   yaw_rate_rmse        the same for the yaw rate
   rpc_rate_hz_median   median of CONTROLLER_STATUS rpc_rate_hz while in locomotion (all reports if never)
-  solve_ms_median      median RPC_PLAN solve_time_ms; deadline_misses: the controller's total
+  solve_ms_median      median RPC_PLAN solve_time_ms
+  deadline_misses      the controller's total (from its CONTROLLER_STATUS; with --stats, from its STATS line)
+  (report --stats cheetah-ctrl=LOG --stats cheetah-sim=LOG: the STATS line each process prints at exit)
+  ticks                control-loop ticks; ticks_skipped: ticks lost whole to stalls of a period or more;
+                       deadline_miss_fraction: deadline_misses / ticks (in lockstep: ticks over one period
+                       of wall time); lateness_us_p50/_p99/_max: each tick's wake-up after its deadline
+                       (null in lockstep, where ticks follow the simulator)
+  sim_steps, sim_behind  the simulator's steps and those over 5 ms late; sim_lateness_us_p50/_p99/_max:
+                       each step's start after its time on the wall-clock grid (null in lockstep)
+  host_steal_ms        (report --host-steal-ms) CPU time the hypervisor took from this machine during the
+                       run, all CPUs; a virtual machine stalled that way stalls every process at once
   nan_messages         messages with a NaN or infinite field; bad_messages: bytes that did not decode
   operator_seq_gaps    missing operator sequence numbers; counts: messages per channel
   processes_ok         (report) every process exited with status 0
@@ -188,8 +198,50 @@ def fmt(v, spec):
     return "n/a" if v is None else format(v, spec)
 
 
-def report(metrics, processes, as_json, lockstep=False):
+def read_stats_line(path):
+    """The JSON of the last `STATS {...}` line of a process log, or None (no file, no line, bad JSON)."""
+    try:
+        with open(path, errors="replace") as f:
+            lines = [l for l in f if l.startswith("STATS {")]
+    except OSError:
+        return None
+    try:
+        return json.loads(lines[-1][len("STATS "):]) if lines else None
+    except ValueError:
+        return None
+
+
+def timing_from_stats(ctrl, sim):
+    """The loop and pacing keys of the summary from the controller's and the simulator's STATS (either None)."""
+    out = {}
+    if ctrl is not None:
+        ticks = ctrl.get("ticks")
+        out.update({
+            "ticks": ticks,
+            "deadline_misses": ctrl.get("deadline_misses"),
+            "ticks_skipped": ctrl.get("ticks_skipped"),
+            "deadline_miss_fraction": (ctrl.get("deadline_misses") or 0) / ticks if ticks else None,
+            "lateness_us_p50": ctrl.get("lateness_us_p50"),
+            "lateness_us_p99": ctrl.get("lateness_us_p99"),
+            "lateness_us_max": ctrl.get("lateness_us_max"),
+        })
+    if sim is not None:
+        out.update({
+            "sim_steps": sim.get("steps"),
+            "sim_behind": sim.get("behind"),
+            "sim_lateness_us_p50": sim.get("lateness_us_p50"),
+            "sim_lateness_us_p99": sim.get("lateness_us_p99"),
+            "sim_lateness_us_max": sim.get("lateness_us_max"),
+        })
+    return out
+
+
+def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_ms=None):
     out = dict(metrics)
+    stats = stats or {}
+    out.update(timing_from_stats(stats.get("cheetah-ctrl"), stats.get("cheetah-sim")))
+    if host_steal_ms is not None:
+        out["host_steal_ms"] = host_steal_ms
     out["processes"] = processes
     out["processes_ok"] = bool(processes) and all(rc == 0 for rc in processes.values())
     if as_json:
@@ -205,11 +257,25 @@ def report(metrics, processes, as_json, lockstep=False):
         fmt(out["yaw_rate_rmse"], ".3f")))
     print("  RPC solve rate:     %s Hz median, solve %s ms median" % (
         fmt(out["rpc_rate_hz_median"], ".1f"), fmt(out["solve_ms_median"], ".1f")))
+    of_ticks = ""
+    if out.get("ticks"):
+        of_ticks = " of %d ticks (%.3f%%), %s skipped" % (
+            out["ticks"], 100.0 * out["deadline_miss_fraction"], fmt(out.get("ticks_skipped"), "d"))
     if lockstep:  # no deadline in lockstep: the count is of ticks that took over one period of wall time
-        print("  deadline misses:    %s (lockstep: ticks over 1 ms of wall time, not missed deadlines)" %
-              fmt(out["deadline_misses"], "d"))
+        print("  deadline misses:    %s%s (lockstep: ticks over one period of wall time, not missed deadlines)" %
+              (fmt(out["deadline_misses"], "d"), of_ticks))
     else:
-        print("  deadline misses:    %s" % fmt(out["deadline_misses"], "d"))
+        print("  deadline misses:    %s%s" % (fmt(out["deadline_misses"], "d"), of_ticks))
+        if out.get("lateness_us_p99") is not None:
+            print("  loop lateness:      p50 %s us, p99 %s us, max %s us" % (
+                fmt(out["lateness_us_p50"], ".0f"), fmt(out["lateness_us_p99"], ".0f"),
+                fmt(out["lateness_us_max"], ".0f")))
+        if out.get("host_steal_ms") is not None:
+            print("  host steal:         %d ms of CPU taken by the hypervisor during the run" % out["host_steal_ms"])
+        if out.get("sim_lateness_us_p99") is not None:
+            print("  simulator pacing:   %s steps, %s over 5 ms late; lateness p50 %s us, p99 %s us, max %s us" % (
+                fmt(out["sim_steps"], "d"), fmt(out["sim_behind"], "d"), fmt(out["sim_lateness_us_p50"], ".0f"),
+                fmt(out["sim_lateness_us_p99"], ".0f"), fmt(out["sim_lateness_us_max"], ".0f")))
     print("  NaN messages:       %d%s, undecodable %d, operator seq gaps %d" % (
         out["nan_messages"], " on " + ",".join(out["nan_channels"]) if out["nan_channels"] else "",
         out["bad_messages"], out["operator_seq_gaps"]))
@@ -233,6 +299,9 @@ def main():
     re_.add_argument("--process", action="append", default=[], metavar="NAME=RC")
     re_.add_argument("--json", action="store_true")
     re_.add_argument("--lockstep", action="store_true", help="the run was in lockstep (how the loop timing reads)")
+    re_.add_argument("--host-steal-ms", type=int, help="hypervisor steal time during the run (run_sim.sh)")
+    re_.add_argument("--stats", action="append", default=[], metavar="NAME=LOG",
+                     help="a process log whose last STATS line to read (cheetah-ctrl, cheetah-sim)")
     a = ap.parse_args()
 
     if a.cmd == "report":
@@ -248,7 +317,13 @@ def main():
                 processes[name] = int(rc)
             except ValueError:
                 sys.exit("run_summary: --process %s: expected NAME=exit-status" % item)
-        out = report(metrics, processes, a.json, a.lockstep)
+        stats = {}
+        for item in a.stats:
+            name, _, path = item.partition("=")
+            if not path:
+                sys.exit("run_summary: --stats %s: expected NAME=LOG" % item)
+            stats[name] = read_stats_line(path)
+        out = report(metrics, processes, a.json, a.lockstep, stats, a.host_steal_ms)
         return 0 if out["processes_ok"] else 1
 
     cheetah_lcm.use_build(a.build)

@@ -3,8 +3,10 @@
 line conventions (--lcm-url, READY on stdout, clean exit on SIGTERM), a toy behaviour, and faults chosen by
 the environment variable STANDIN_FAULT="<role>:<fault>" with fault one of noready, crash, ignoreterm, fall.
 
-  sim:      SIM_TRUTH at 100 Hz; the trunk moves forward at the commanded vx while in locomotion
-  ctrl:     CONTROLLER_STATUS at 10 Hz echoing the operator's mode, rpc_rate_hz 40, 2 deadline misses
+  sim:      SIM_TRUTH at 100 Hz; the trunk moves forward at the commanded vx while in locomotion; at exit
+            a STATS line with its step count and lateness
+  ctrl:     CONTROLLER_STATUS at 10 Hz echoing the operator's mode, rpc_rate_hz 40, 2 deadline misses; at
+            exit a STATS line with 3 deadline misses of 1000 ticks (the summary takes the exit totals)
   legboard: idles
 """
 import math
@@ -87,4 +89,10 @@ while not stop:
         lc.publish("CONTROLLER_STATUS", s.encode())
     else:
         next_pub += 1.0
+if role == "ctrl":
+    print('STATS {"mode": "realtime", "ticks": 1000, "deadline_misses": 3, "ticks_skipped": 1, '
+          '"lateness_us_p50": 12.0, "lateness_us_p99": 45.0, "lateness_us_max": 2100.0}', flush=True)
+elif role == "sim":
+    print('STATS {"mode": "realtime", "steps": %d, "behind": 0, "lateness_us_p50": 10.0, '
+          '"lateness_us_p99": 33.0, "lateness_us_max": 900.0}' % step, flush=True)
 sys.exit(0)

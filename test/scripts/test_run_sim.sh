@@ -2,7 +2,8 @@
 # scripts/run_sim.sh orchestration, with stand-ins for the simulator, leg boards and controller
 # (test/scripts/standin_process.py) and the real cheetah-operator: start order, READY waits and their
 # timeout, missing binaries, a process dying mid-run, Ctrl-C, a process ignoring SIGTERM, the summary JSON,
-# --log, four leg-board processes, and that nothing is left running afterwards.
+# --log, four leg-board processes, the loop and simulator timing from their STATS lines, bad priorities and
+# CPU lists refused, and that nothing is left running afterwards.
 set -u
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
@@ -46,7 +47,12 @@ check ok_exit_0 '[[ $(cat $TMP/ok.rc) == 0 ]]' "$TMP/ok.err"
 check ok_one_json_object 'json $TMP/ok.out "[\"processes_ok\"]" | grep -qx True' "$TMP/ok.out"
 check ok_not_fallen 'json $TMP/ok.out "[\"fell\"]" | grep -qx False'
 check ok_distance_matches_0.5mps_for_1.1s 'awk -v d=$(json $TMP/ok.out "[\"distance_m\"]") "BEGIN{exit !(d > 0.35 && d < 0.9)}"'
-check ok_tracking_and_status 'awk -v r=$(json $TMP/ok.out "[\"vx_rmse_steady\"]") -v h=$(json $TMP/ok.out "[\"rpc_rate_hz_median\"]") -v m=$(json $TMP/ok.out "[\"deadline_misses\"]") "BEGIN{exit !(r < 0.1 && h == 40 && m == 2)}"'
+check ok_tracking_and_status 'awk -v r=$(json $TMP/ok.out "[\"vx_rmse_steady\"]") -v h=$(json $TMP/ok.out "[\"rpc_rate_hz_median\"]") "BEGIN{exit !(r < 0.1 && h == 40)}"'
+# The loop's and the simulator's timing come from the STATS lines the processes print at exit.
+check ok_loop_timing_from_stats '[[ $(json $TMP/ok.out "[\"ticks\"]") == 1000 && $(json $TMP/ok.out "[\"deadline_misses\"]") == 3 && $(json $TMP/ok.out "[\"deadline_miss_fraction\"]") == 0.003 && $(json $TMP/ok.out "[\"lateness_us_p99\"]") == 45.0 ]]' "$TMP/ok.out"
+check ok_sim_timing_from_stats '[[ $(json $TMP/ok.out "[\"sim_lateness_us_p99\"]") == 33.0 && $(json $TMP/ok.out "[\"sim_steps\"]") -gt 50 ]]' "$TMP/ok.out"
+check ok_host_steal_reported 'json $TMP/ok.out "[\"host_steal_ms\"]" | grep -qE "^[0-9]+$"' "$TMP/ok.out"
+check ok_realtime_priorities_passed 'grep -q "^ctrl --can udp:can0 .*--rt-priority 90 --solver-priority 1" $TMP/args.log || ! chrt -f 1 true 2>/dev/null' "$TMP/args.log"
 check ok_start_order 'sed -n "s/^run_sim.sh: \([a-z_-]*\) ready.*/\1 ready/p" $TMP/ok.err | tr "\n" " " | grep -q "run_summary ready cheetah-sim ready cheetah-legboard ready cheetah-ctrl ready cheetah-operator ready"' "$TMP/ok.err"
 check ok_logs_kept 'for f in cheetah-sim cheetah-legboard cheetah-ctrl cheetah-operator; do grep -q "^READY" $TMP/run_ok/$f.log || exit 1; done'
 check ok_operator_sent_final_stand 'grep -q "sent stop-and-stand" $TMP/run_ok/cheetah-operator.log'
@@ -109,3 +115,7 @@ run usage2 --script /nonexistent.yaml
 check missing_script_refused '[[ $(cat $TMP/usage2.rc) == 2 ]]' "$TMP/usage2.err"
 run usage3 --duration 1 --can carrier-pigeon
 check bad_can_refused '[[ $(cat $TMP/usage3.rc) == 2 ]] && grep -q "carrier-pigeon" $TMP/usage3.err' "$TMP/usage3.err"
+run usage4 --duration 1 --solver-priority 120
+check bad_priority_refused '[[ $(cat $TMP/usage4.rc) == 2 ]] && grep -q "solver-priority" $TMP/usage4.err' "$TMP/usage4.err"
+run usage5 --duration 1 --sim-cpu one
+check bad_cpu_list_refused '[[ $(cat $TMP/usage5.rc) == 2 ]] && grep -q "sim-cpu" $TMP/usage5.err' "$TMP/usage5.err"
