@@ -180,3 +180,102 @@ TEST(StateEstimator, RefusesNonFiniteJointsAndKeepsEstimate) {
   EXPECT_TRUE(est.estimate().p_W.isApprox(p));
   EXPECT_TRUE(est.estimate().p_W.allFinite());
 }
+
+namespace {
+
+// The Kalman filter's step written as the thesis' batch update, for the comparison below: dense A and H,
+// S = H P H^T + R, a Cholesky factorization of S, z from the same kinematics (2.17-2.19).
+struct BatchKF {
+  using Vec = PositionVelocityKF::StateVec;
+  using Mat = PositionVelocityKF::StateMat;
+  static constexpr int kM = PositionVelocityKF::kMeas, kN = PositionVelocityKF::kStates;
+  Vec x;
+  Mat P;
+  void step(const RobotModel& m, const PositionVelocityKFParams& p, double dt, const Eigen::Matrix3d& R,
+            const Eigen::Vector3d& w, const Eigen::Vector3d& a, const double* q, const double* qd,
+            const double* trust) {
+    Eigen::Matrix<double, kM, kN> H = Eigen::Matrix<double, kM, kN>::Zero();
+    Eigen::Matrix<double, kM, 1> z, r;
+    Mat A = Mat::Identity(), Q = Mat::Zero();
+    A.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
+    const double qa = p.accel_noise * dt;
+    Q.diagonal().segment<3>(0).setConstant(p.position_process_noise * p.position_process_noise * dt +
+                                           0.25 * qa * qa * dt * dt);
+    Q.diagonal().segment<3>(3).setConstant(qa * qa);
+    for (int i = 0; i < 4; ++i) {
+      const LegParams& leg = m.legs[i];
+      const Eigen::Vector3d qi(q[3 * i], q[3 * i + 1], q[3 * i + 2]), qdi(qd[3 * i], qd[3 * i + 1], qd[3 * i + 2]);
+      const Eigen::Vector3d pB = foot_position_body(leg, qi);
+      const Eigen::Vector3d y_abad(0.0, std::cos(qi[0]), std::sin(qi[0]));
+      const Eigen::Vector3d w_shank = R * (w + qdi[0] * Eigen::Vector3d::UnitX() + (qdi[1] + qdi[2]) * y_abad);
+      const double k = 1.0 + (1.0 - std::clamp(trust[i], 0.0, 1.0)) * p.swing_noise_scale;
+      z.segment<3>(3 * i) = R * pB;
+      z.segment<3>(12 + 3 * i) = R * (w.cross(pB) + foot_jacobian(leg, qi) * qdi) -
+                                 w_shank.cross(Eigen::Vector3d(0, 0, leg.foot_radius));
+      z(24 + i) = p.ground_height + leg.foot_radius;
+      r.segment<3>(3 * i).setConstant(p.foot_position_noise * p.foot_position_noise * k);
+      r.segment<3>(12 + 3 * i).setConstant(p.foot_velocity_noise * p.foot_velocity_noise * k);
+      r(24 + i) = p.foot_height_noise * p.foot_height_noise * k;
+      H.block<3, 3>(3 * i, 6 + 3 * i).setIdentity();
+      H.block<3, 3>(3 * i, 0) = -Eigen::Matrix3d::Identity();
+      H.block<3, 3>(12 + 3 * i, 3) = -Eigen::Matrix3d::Identity();
+      H(24 + i, 6 + 3 * i + 2) = 1.0;
+      Q.diagonal().segment<3>(6 + 3 * i).setConstant(p.foot_process_noise * p.foot_process_noise * dt * k);
+    }
+    const Eigen::Vector3d u = R * a + Eigen::Vector3d(0, 0, -p.gravity);
+    x.segment<3>(0) += dt * x.segment<3>(3) + 0.5 * dt * dt * u;
+    x.segment<3>(3) += dt * u;
+    P = A * P * A.transpose() + Q;
+    const Eigen::Matrix<double, kM, kM> S = H * P * H.transpose() + Eigen::Matrix<double, kM, kM>(r.asDiagonal());
+    const Eigen::LLT<Eigen::Matrix<double, kM, kM>> llt(S);
+    const Eigen::Matrix<double, kN, kM> K = llt.solve(H * P).transpose();
+    x += K * (z - H * x);
+    P = P - K * H * P;
+    P = 0.5 * (P + P.transpose()).eval();
+  }
+};
+
+}  // namespace
+
+// The filter takes its 28 measurements one at a time (position_velocity_kf.h); that must be the batch update
+// up to rounding, with legs going through swing (trust 0 .. 1) and the body moving.
+TEST(PositionVelocityKF, EqualsTheBatchUpdate) {
+  const RobotModel model = load_robot_model("config/robots/mini_cheetah.yaml");
+  const PositionVelocityKFParams params;
+  PositionVelocityKF kf(model, params);
+  SwayingTrunk trunk;
+  const auto feet = planted_feet(model, trunk.height);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  BatchKF ref;
+  double max_dx = 0.0, max_dP = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const TrunkTruth s = trunk.at(k * kDt);
+    double q[12], qd[12], trust[4];
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Vector3d qi, qdi;
+      ASSERT_TRUE(leg_joints(model.legs[i], s, feet[i], &qi, &qdi));
+      for (int j = 0; j < 3; ++j) {
+        q[3 * i + j] = qi[j] + 0.01 * n01(rng);
+        qd[3 * i + j] = qdi[j] + 0.5 * n01(rng);
+      }
+      // Diagonal pairs alternate between stance and swing every 0.2 s with 20 ms ramps of the trust.
+      const double phase = std::fmod(k * kDt + (i == 0 || i == 3 ? 0.0 : 0.2), 0.4);
+      trust[i] = std::clamp(std::min(phase, 0.2 - phase) / 0.02, 0.0, 1.0);
+    }
+    const Eigen::Vector3d w = s.omega_B + 0.05 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    const Eigen::Vector3d a = s.R_WB.transpose() * (s.a_W + Eigen::Vector3d(0, 0, 9.81)) +
+                              0.5 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    ref.x = kf.state();
+    ref.P = kf.covariance();
+    ASSERT_TRUE(kf.update(kDt, s.R_WB, w, a, q, qd, trust));
+    if (k == 0) continue;  // the first update also places the feet
+    ref.step(model, params, kDt, s.R_WB, w, a, q, qd, trust);
+    max_dx = std::max(max_dx, (kf.state() - ref.x).cwiseAbs().maxCoeff() / ref.x.cwiseAbs().maxCoeff());
+    max_dP = std::max(max_dP, (kf.covariance() - ref.P).cwiseAbs().maxCoeff() / ref.P.cwiseAbs().maxCoeff());
+  }
+  std::printf("[ measured ] sequential vs batch Kalman update over 3 s: max relative difference x %.2e, P %.2e\n",
+              max_dx, max_dP);
+  EXPECT_LT(max_dx, 1e-12);
+  EXPECT_LT(max_dP, 1e-12);
+}

@@ -11,14 +11,6 @@ PositionVelocityKF::PositionVelocityKF(const RobotModel& model, const PositionVe
   if (model.num_legs() != kLegs)
     throw std::invalid_argument("PositionVelocityKF: needs a four-legged model, '" + model.name + "' has " +
                                 std::to_string(model.num_legs()));
-  // Rows per leg i: 3 relative position (3i..), 3 velocity (12 + 3i..), 1 height (24 + i).
-  H_.setZero();
-  for (int i = 0; i < kLegs; ++i) {
-    H_.block<3, 3>(3 * i, 6 + 3 * i) = Eigen::Matrix3d::Identity();
-    H_.block<3, 3>(3 * i, 0) = -Eigen::Matrix3d::Identity();
-    H_.block<3, 3>(12 + 3 * i, 3) = -Eigen::Matrix3d::Identity();
-    H_(24 + i, 6 + 3 * i + 2) = 1.0;
-  }
   reset(Eigen::Vector3d(0.0, 0.0, model.nominal_body_height), Eigen::Vector3d::Zero());
 }
 
@@ -32,6 +24,36 @@ void PositionVelocityKF::reset(const Eigen::Vector3d& p_W, const Eigen::Vector3d
   P_.diagonal().segment<3>(3).setConstant(sv * sv);
   P_.diagonal().segment<3 * kLegs>(6).setConstant(sp * sp);
   feet_initialized_ = false;
+}
+
+// One scalar measurement z = x[plus] - x[minus] + noise of variance r (an index < 0: that term is absent).
+bool PositionVelocityKF::correct(int plus, int minus, double z, double r) {
+  StateVec& a = Ph_;  // P h
+  double hx, s;
+  if (plus >= 0 && minus >= 0) {
+    a = P_.col(plus) - P_.col(minus);
+    hx = x_[plus] - x_[minus];
+    s = a[plus] - a[minus] + r;
+  } else if (plus >= 0) {
+    a = P_.col(plus);
+    hx = x_[plus];
+    s = a[plus] + r;
+  } else {
+    a = -P_.col(minus);
+    hx = -x_[minus];
+    s = -a[minus] + r;
+  }
+  if (!(s > 0.0) || !std::isfinite(s)) return false;
+  gain_ = a / s;
+  x_ += gain_ * (z - hx);
+  P_.noalias() -= gain_ * a.transpose();
+  return true;
+}
+
+bool PositionVelocityKF::restore(const StateVec& x, const StateMat& P) {
+  x_ = x;
+  P_ = P;
+  return false;
 }
 
 bool PositionVelocityKF::update(double dt, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& omega_B,
@@ -93,20 +115,19 @@ bool PositionVelocityKF::update(double dt, const Eigen::Matrix3d& R_WB, const Ei
     P_.diagonal().segment<3>(6 + 3 * i).array() +=
         params_.foot_process_noise * params_.foot_process_noise * dt * inflate[i];
 
-  // Correct (2.17-2.19).
-  const Eigen::Matrix<double, kMeas, 1> y = z - H_ * x_;
-  PHt_.noalias() = P_ * H_.transpose();
-  S_.noalias() = H_ * PHt_;
-  S_.diagonal() += r_diag;
-  ldlt_.compute(S_);
-  if (ldlt_.info() != Eigen::Success) {
-    x_ = x_before;
-    P_ = P_before;
-    return false;
-  }
-  x_.noalias() += PHt_ * ldlt_.solve(y);
-  // P = P - P H^T S^-1 H P
-  P_.noalias() -= PHt_ * ldlt_.solve(PHt_.transpose());
+  // Correct (2.17-2.19).  R is diagonal, so the 28 scalar measurements are taken one after the other: that is
+  // the batch update x += P H^T S^-1 (z - H x), P -= P H^T S^-1 H P with S = H P H^T + R (sequential
+  // processing of uncorrelated measurements), without S.  Every row h of H is a selection or a difference of
+  // two states (rows per leg i: relative position 3i.. = foot - body position, velocity 12 + 3i.. = -v,
+  // height 24 + i = foot z), so P h is a column of P or the difference of two.
+  for (int i = 0; i < kLegs; ++i)
+    for (int c = 0; c < 3; ++c)
+      if (!correct(6 + 3 * i + c, c, z(3 * i + c), r_diag(3 * i + c))) return restore(x_before, P_before);
+  for (int i = 0; i < kLegs; ++i)
+    for (int c = 0; c < 3; ++c)
+      if (!correct(-1, 3 + c, z(12 + 3 * i + c), r_diag(12 + 3 * i + c))) return restore(x_before, P_before);
+  for (int i = 0; i < kLegs; ++i)
+    if (!correct(6 + 3 * i + 2, -1, z(24 + i), r_diag(24 + i))) return restore(x_before, P_before);
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   return true;
 }

@@ -13,7 +13,9 @@
 // the leg's three measurement noises are multiplied by 1 + (1 - trust_i) * swing_noise_scale, so swing legs
 // stop informing the body state and their foot state follows the kinematics freely.
 //
-// Fixed-size matrices: no allocation in update().
+// The correction takes the 28 scalar measurements one at a time (R is diagonal: the same update as the batch
+// form with S = H P H^T + R, without forming or factorizing S); H is never formed, its rows being selections
+// and differences of states.  Fixed-size matrices: no allocation in update().
 #pragma once
 
 #include <Eigen/Dense>
@@ -68,10 +70,13 @@ class PositionVelocityKF {
   StateVec x_ = StateVec::Zero();
   StateMat P_ = StateMat::Identity();
   bool feet_initialized_ = false;
-  Eigen::Matrix<double, kMeas, kStates> H_;
-  Eigen::Matrix<double, kStates, kMeas> PHt_;
-  Eigen::Matrix<double, kMeas, kMeas> S_;
-  Eigen::LDLT<Eigen::Matrix<double, kMeas, kMeas>> ldlt_;
+  StateVec Ph_, gain_;  // workspaces of correct()
+
+  // x, P corrected by the scalar measurement z = x[plus] - x[minus] (+ noise of variance r; an index < 0
+  // drops that term).  False (state partly corrected) when the innovation variance is not positive and finite.
+  bool correct(int plus, int minus, double z, double r);
+  // Puts back the state before the update; returns false.
+  bool restore(const StateVec& x, const StateMat& P);
 };
 
 }  // namespace cheetah
