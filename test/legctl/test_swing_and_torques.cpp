@@ -1,7 +1,10 @@
 // Swing trajectory shape, stance torques J^T f, leg dynamics consistency, safety of the joint commands.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "legctl/leg_controller.h"
 #include "legctl/leg_dynamics.h"
@@ -153,6 +156,41 @@ TEST(LegDynamics, GravityHoldsAndEnergyIsConserved) {
                                    Eigen::Vector3d(0.0, leg.side * leg.knee_y_offset, -leg.l_hip);
   const double knee_torque_of_weight = ((c[2] - knee).cross(leg.shank.mass * g_B)).y();
   EXPECT_NEAR(leg_gravity_torque(leg, qs, g_B)[2], -knee_torque_of_weight, 1e-6);
+}
+
+// G, C qd and the kinetic-energy gradient are exact derivatives of the link description; central differences
+// of U and M (h = 1e-5: truncation ~1e-10, rounding ~1e-11 relative) must agree with them on every leg.
+TEST(LegDynamics, DerivativesMatchCentralDifferences) {
+  const RobotModel m = mini();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double h = 1e-5;
+  double worst = 0.0;
+  for (const LegParams& leg : m.legs)
+    for (int n = 0; n < 50; ++n) {
+      const Eigen::Vector3d q(0.6 * u(rng), -0.8 + 1.2 * u(rng), 1.5 + 1.0 * u(rng));
+      const Eigen::Vector3d qd(10 * u(rng), 20 * u(rng), 20 * u(rng)), g_B(3 * u(rng), 3 * u(rng), -9.81);
+      Eigen::Matrix3d dM[3];
+      Eigen::Vector3d G, grad;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d e = h * Eigen::Vector3d::Unit(k);
+        dM[k] = (leg_mass_matrix(leg, q + e) - leg_mass_matrix(leg, q - e)) / (2 * h);
+        G[k] = (leg_potential_energy(leg, q + e, g_B) - leg_potential_energy(leg, q - e, g_B)) / (2 * h);
+        grad[k] = 0.5 * qd.dot(dM[k] * qd);
+      }
+      const Eigen::Vector3d coriolis = (dM[0] * qd[0] + dM[1] * qd[1] + dM[2] * qd[2]) * qd - grad;
+      const auto rel = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+        return (a - b).norm() / std::max(b.norm(), 1e-3);
+      };
+      worst = std::max({worst, rel(leg_gravity_torque(leg, q, g_B), G),
+                        rel(leg_kinetic_energy_gradient(leg, q, qd), grad), rel(leg_coriolis_torque(leg, q, qd), coriolis)});
+      // The frame forms are the same functions.
+      const LegLinkFrames f = leg_link_frames(leg, q);
+      EXPECT_EQ(leg_coriolis_torque(leg, f, qd), leg_coriolis_torque(leg, q, qd));
+      EXPECT_EQ(leg_mass_matrix(leg, f), leg_mass_matrix(leg, q));
+    }
+  std::printf("[ measured ] leg dynamics vs central differences: largest relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 1e-7);
 }
 
 TEST(LegController, StraightKneeKeepsGainsBoundedAndJointTargetsInLimits) {

@@ -22,8 +22,9 @@ bool LegForceObserver::update(double dt, const Eigen::Vector3d& q, const Eigen::
       !accel_B.allFinite())
     return false;
   const LegParams& leg = *leg_;
-  const Eigen::Vector3d G = leg_gravity_torque(leg, q, -accel_B);
-  const Eigen::Vector3d p = leg_mass_matrix(leg, q) * qd;
+  const LegLinkFrames frames = leg_link_frames(leg, q);
+  const Eigen::Vector3d G = leg_gravity_torque(leg, frames, -accel_B);
+  const Eigen::Vector3d p = leg_mass_matrix(leg, frames) * qd;
   const double K = params_.gain;
   if (!started_) {
     r_ = G - tau;  // static balance
@@ -32,7 +33,7 @@ bool LegForceObserver::update(double dt, const Eigen::Vector3d& q, const Eigen::
     return true;
   }
   const Eigen::Vector3d drive = tau - G - leg_joint_friction(leg, qd, params_.friction_speed_rad_s) +
-                                leg_kinetic_energy_gradient(leg, q, qd);
+                                leg_kinetic_energy_gradient(leg, frames, qd);
   integral_ += (drive + r_) * dt;
   r_ = K * (p - integral_);
   return true;

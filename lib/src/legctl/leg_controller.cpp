@@ -29,9 +29,9 @@ Eigen::Vector3d joint_rate(const Eigen::Matrix3d& J, const Eigen::Vector3d& v) {
 
 // Lambda = (J M^-1 J^T)^-1 with the eigenvalues of J M^-1 J^T floored at 1 / lambda_max: bounded everywhere,
 // equal to foot_op_space_inertia away from a straight knee.
-Eigen::Matrix3d bounded_op_space_inertia(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Matrix3d& J,
+Eigen::Matrix3d bounded_op_space_inertia(const LegParams& leg, const LegLinkFrames& frames, const Eigen::Matrix3d& J,
                                          double lambda_max) {
-  const Eigen::Matrix3d M = leg_mass_matrix(leg, q);
+  const Eigen::Matrix3d M = leg_mass_matrix(leg, frames);
   Eigen::Matrix3d inv_lambda = J * M.ldlt().solve(J.transpose());
   inv_lambda = 0.5 * (inv_lambda + inv_lambda.transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inv_lambda);
@@ -99,7 +99,8 @@ bool LegController::update_leg(int leg, const LegReference& ref, const Eigen::Ve
       error_[0] = 0;
       return true;
     case LegMode::kSwing: {
-      const Eigen::Matrix3d Lambda = bounded_op_space_inertia(L, q, J, params_.lambda_max_kg);
+      const LegLinkFrames frames = leg_link_frames(L, q);
+      const Eigen::Matrix3d Lambda = bounded_op_space_inertia(L, frames, J, params_.lambda_max_kg);
       const Eigen::Vector3d p = foot_position_body(L, q);
       const Eigen::Vector3d v = J * qd;
       const Eigen::Vector3d lam = Lambda.diagonal().cwiseMax(0.0);
@@ -110,7 +111,7 @@ bool LegController::update_leg(int leg, const LegReference& ref, const Eigen::Ve
       if (params_.feedforward) {
         const Eigen::Vector3d g_B = R_WB.transpose() * params_.gravity_W;
         tau += J.transpose() * (Lambda * (ref.a_ref_B - foot_jdot_qdot(L, q, qd))) +
-               leg_coriolis_torque(L, q, qd) + leg_gravity_torque(L, q, g_B);  // (2.20)
+               leg_coriolis_torque(L, frames, qd) + leg_gravity_torque(L, frames, g_B);  // (2.20)
       }
       Eigen::Vector3d q_ik;
       if (inverse_kinematics(L, ref.p_ref_B - L.hip_B, &q_ik) && q_ik.allFinite()) q_des = q_ik;

@@ -66,33 +66,40 @@ Eigen::Vector3d foot_jdot_qdot(const LegParams& leg, const Eigen::Vector3d& q, c
   return -rot_x(t, v_yz) * (qd[0] * qd[0]) + 2.0 * qd[0] * rot_x_deriv(t, v_dot) + rot_x(t, v_ddot);
 }
 
-Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q) {
-  // Composite of the three links: M = sum_i m_i Jv_i^T Jv_i + Jw_i^T (R_i I_i R_i^T) Jw_i, the link Jacobians
-  // built from the joint axes (revolute joint j moves a point p at  axis_j x (p - o_j)).
-  const Eigen::Matrix3d R0 = Eigen::AngleAxisd(q[0], Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Eigen::Matrix3d R1 = R0 * Eigen::AngleAxisd(q[1], Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const Eigen::Matrix3d R2 = R1 * Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const Eigen::Vector3d axis0 = Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d axis12 = R0.col(1);
-  const Eigen::Vector3d o0 = Eigen::Vector3d::Zero();
-  const Eigen::Vector3d o1 = R0 * Eigen::Vector3d(0.0, leg.side * leg.l_abad, 0.0);
-  const Eigen::Vector3d o2 = o1 + R1 * Eigen::Vector3d(0.0, leg.side * leg.knee_y_offset, -leg.l_hip);
-  const Eigen::Vector3d axes[3] = {axis0, axis12, axis12};
-  const Eigen::Vector3d origins[3] = {o0, o1, o2};
+LegLinkFrames leg_link_frames(const LegParams& leg, const Eigen::Vector3d& q) {
+  LegLinkFrames f;
+  f.R[0] = Eigen::AngleAxisd(q[0], Eigen::Vector3d::UnitX()).toRotationMatrix();
+  f.R[1] = f.R[0] * Eigen::AngleAxisd(q[1], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  f.R[2] = f.R[1] * Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  f.axis[0] = Eigen::Vector3d::UnitX();
+  f.axis[1] = f.axis[2] = f.R[0].col(1);
+  f.origin[0] = Eigen::Vector3d::Zero();
+  f.origin[1] = f.R[0] * Eigen::Vector3d(0.0, leg.side * leg.l_abad, 0.0);
+  f.origin[2] = f.origin[1] + f.R[1] * Eigen::Vector3d(0.0, leg.side * leg.knee_y_offset, -leg.l_hip);
   const LinkInertia* links[3] = {&leg.abad, &leg.thigh, &leg.shank};
-  const Eigen::Matrix3d* rots[3] = {&R0, &R1, &R2};
-
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   for (int i = 0; i < 3; ++i) {  // link i is moved by joints 0..i
-    const Eigen::Vector3d p_com = origins[i] + *rots[i] * links[i]->com;
-    Eigen::Matrix3d Jv = Eigen::Matrix3d::Zero(), Jw = Eigen::Matrix3d::Zero();
+    f.com[i] = f.origin[i] + f.R[i] * links[i]->com;
+    f.I[i] = f.R[i] * links[i]->inertia * f.R[i].transpose();
+    f.Jv[i].setZero();
+    f.Jw[i].setZero();
     for (int j = 0; j <= i; ++j) {
-      Jv.col(j) = axes[j].cross(p_com - origins[j]);
-      Jw.col(j) = axes[j];
+      f.Jv[i].col(j) = f.axis[j].cross(f.com[i] - f.origin[j]);
+      f.Jw[i].col(j) = f.axis[j];
     }
-    const Eigen::Matrix3d I_world = *rots[i] * links[i]->inertia * rots[i]->transpose();
-    M += links[i]->mass * Jv.transpose() * Jv + Jw.transpose() * I_world * Jw;
   }
+  return f;
+}
+
+Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q) {
+  return leg_mass_matrix(leg, leg_link_frames(leg, q));
+}
+
+Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const LegLinkFrames& f) {
+  // Composite of the three links: M = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i.
+  const LinkInertia* links[3] = {&leg.abad, &leg.thigh, &leg.shank};
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    M += links[i]->mass * f.Jv[i].transpose() * f.Jv[i] + f.Jw[i].transpose() * f.I[i] * f.Jw[i];
   // Rotors spin at N qd about the joint axis: kinetic energy 1/2 N^2 I_rotor qd^2 (gyroscopic coupling between
   // a rotor and the joints upstream of it is neglected, as in the thesis' leg model).
   for (int j = 0; j < 3; ++j) M(j, j) += leg.gear_ratio[j] * leg.gear_ratio[j] * leg.rotor_inertia[j];

@@ -84,8 +84,19 @@ Eigen::Vector3d foot_position_body(const LegParams& leg, const Eigen::Vector3d& 
 Eigen::Matrix3d foot_jacobian(const LegParams& leg, const Eigen::Vector3d& q);
 // Jdot * qdot, the velocity-product term of the foot acceleration [m/s^2].
 Eigen::Vector3d foot_jdot_qdot(const LegParams& leg, const Eigen::Vector3d& q, const Eigen::Vector3d& qd);
-// Joint-space inertia of the leg alone (links plus reflected rotor inertia N^2 I_rotor), fixed trunk.
+// The three links of a leg at q in the hip frame: link i (abad, thigh, shank) has the orientation R[i], turns
+// about joint i's axis axis[i] through origin[i], has its centre of mass at com[i] [m] and the inertia I[i]
+// about it (R_i I_i R_i^T); Jv[i], Jw[i] map qd to the velocity of that centre and the link's angular
+// velocity (joint j moves a point p at axis_j x (p - origin_j); columns j > i are zero).
+struct LegLinkFrames {
+  Eigen::Matrix3d R[3], I[3], Jv[3], Jw[3];
+  Eigen::Vector3d axis[3], origin[3], com[3];
+};
+LegLinkFrames leg_link_frames(const LegParams& leg, const Eigen::Vector3d& q);
+// Joint-space inertia of the leg alone (links plus reflected rotor inertia N^2 I_rotor), fixed trunk; the second
+// form from the link frames at q.
 Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const Eigen::Vector3d& q);
+Eigen::Matrix3d leg_mass_matrix(const LegParams& leg, const LegLinkFrames& frames);
 // Operational-space inertia at the foot, Lambda = (J M^-1 J^T)^-1 [kg].  Where J M^-1 J^T has an eigenvalue
 // below kOpSpaceRankTolerance times its largest (straight knee: Lambda unbounded) *singular is set (when not
 // NULL) and that eigenvalue is floored there, so the result stays finite but large.
