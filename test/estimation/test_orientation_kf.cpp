@@ -237,8 +237,9 @@ struct BatchKF {
 
 }  // namespace
 
-// The filter takes its 28 measurements one at a time (position_velocity_kf.h); that must be the batch update
-// up to rounding, with legs going through swing (trust 0 .. 1) and the body moving.
+// The filter takes its measurements one at a time, each axis's four velocity readings as one
+// (position_velocity_kf.h); that must be the batch update up to rounding, with legs going through swing
+// (trust 0 .. 1) and the body moving.
 TEST(PositionVelocityKF, EqualsTheBatchUpdate) {
   const RobotModel model = load_robot_model("config/robots/mini_cheetah.yaml");
   const PositionVelocityKFParams params;

@@ -115,17 +115,24 @@ bool PositionVelocityKF::update(double dt, const Eigen::Matrix3d& R_WB, const Ei
     P_.diagonal().segment<3>(6 + 3 * i).array() +=
         params_.foot_process_noise * params_.foot_process_noise * dt * inflate[i];
 
-  // Correct (2.17-2.19).  R is diagonal, so the 28 scalar measurements are taken one after the other: that is
+  // Correct (2.17-2.19).  R is diagonal, so the scalar measurements are taken one after the other: that is
   // the batch update x += P H^T S^-1 (z - H x), P -= P H^T S^-1 H P with S = H P H^T + R (sequential
   // processing of uncorrelated measurements), without S.  Every row h of H is a selection or a difference of
   // two states (rows per leg i: relative position 3i.. = foot - body position, velocity 12 + 3i.. = -v,
-  // height 24 + i = foot z), so P h is a column of P or the difference of two.
+  // height 24 + i = foot z), so P h is a column of P or the difference of two.  The four legs' readings of
+  // the same -v_c are one reading of it, their inverse-variance-weighted mean with variance 1 / sum(1 / r):
+  // the same information, three updates instead of twelve.
   for (int i = 0; i < kLegs; ++i)
     for (int c = 0; c < 3; ++c)
       if (!correct(6 + 3 * i + c, c, z(3 * i + c), r_diag(3 * i + c))) return restore(x_before, P_before);
-  for (int i = 0; i < kLegs; ++i)
-    for (int c = 0; c < 3; ++c)
-      if (!correct(-1, 3 + c, z(12 + 3 * i + c), r_diag(12 + 3 * i + c))) return restore(x_before, P_before);
+  for (int c = 0; c < 3; ++c) {
+    double info = 0.0, weighted = 0.0;
+    for (int i = 0; i < kLegs; ++i) {
+      info += 1.0 / r_diag(12 + 3 * i + c);
+      weighted += z(12 + 3 * i + c) / r_diag(12 + 3 * i + c);
+    }
+    if (!correct(-1, 3 + c, weighted / info, 1.0 / info)) return restore(x_before, P_before);
+  }
   for (int i = 0; i < kLegs; ++i)
     if (!correct(6 + 3 * i + 2, -1, z(24 + i), r_diag(24 + i))) return restore(x_before, P_before);
   P_ = 0.5 * (P_ + P_.transpose()).eval();

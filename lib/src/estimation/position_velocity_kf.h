@@ -13,9 +13,10 @@
 // the leg's three measurement noises are multiplied by 1 + (1 - trust_i) * swing_noise_scale, so swing legs
 // stop informing the body state and their foot state follows the kinematics freely.
 //
-// The correction takes the 28 scalar measurements one at a time (R is diagonal: the same update as the batch
-// form with S = H P H^T + R, without forming or factorizing S); H is never formed, its rows being selections
-// and differences of states.  Fixed-size matrices: no allocation in update().
+// The correction takes the scalar measurements one at a time (R is diagonal: the same update as the batch
+// form with S = H P H^T + R, without forming or factorizing S), the four velocity readings of each axis as
+// their inverse-variance-weighted mean; H is never formed, its rows being selections and differences of
+// states.  Fixed-size matrices: no allocation in update().
 #pragma once
 
 #include <Eigen/Dense>
