@@ -45,10 +45,11 @@ void PlanExecutor::fallback(const PlanStageInput& in) {
   const double xi = heuristics::gait_impulse_factor(*in.gait);
   for (int i = 0; i < c.num_legs; ++i) {
     f_h_[i] = c.stance[i] ? rpc::heuristic_force_W(ctx, x_ref_now_, xi, c.n_stance) : Eigen::Vector3d::Zero();
-    const LegSchedule ls = in.schedule->leg(i);
-    const double t_td = c.stance[i] ? 0.0 : ls.time_remaining_s;
+    // A stance leg's touchdown state is the reference now (the same call at t = 0).
+    const double t_td = in.schedule->leg(i).time_remaining_s;
     const rpc::StateVec x_td =
-        rpc::reference_state(ctx, in.x, in.command, in.gait, phi0, std::isfinite(t_td) ? t_td : 0.0);
+        c.stance[i] ? x_ref_now_
+                    : rpc::reference_state(ctx, in.x, in.command, in.gait, phi0, std::isfinite(t_td) ? t_td : 0.0);
     step_h_[i] = rpc::heuristic_footstep_W(ctx, i, x_td, in.x, x_ref_now_, ctx.physics.ground_z);
   }
 }
