@@ -13,9 +13,9 @@
 // in the caller's arrays (IKEEP, IW, A), so it is reentrant.  What differs: no threshold pivoting (CNTL(1) is
 // ignored), the order is chosen at the first factorization from the values (zero-diagonal rows last) and then
 // kept in IKEEP until the next analysis, and MAXFRT is N (the solve's workspace W holds one permuted vector).
-// Each thread also keeps the order and elimination tree of the last pattern it factorized (keyed by the
+// Each thread also keeps the orders and elimination trees of the last 16 patterns it factorized (keyed by the
 // pattern's hash, size and zero-diagonal rows): IPOPT 3.11 re-runs the analysis at every solve, and the RPC's
-// pattern repeats while the contact schedule does.
+// patterns repeat as the contact schedules cycle.
 #pragma once
 
 namespace cheetah::rpc {
