@@ -32,7 +32,8 @@ fi
 PY=${PYTHON:-python3}
 if ! "$PY" - <<'PYEOF' 2>/dev/null
 import importlib, sys
-mods = ["numpy", "scipy", "matplotlib", "yaml", "lcm", "casadi", "cantools", "can", "msgpack", "pytest"]
+mods = ["numpy", "scipy", "matplotlib", "yaml", "lcm", "casadi", "cantools", "can", "msgpack", "pytest", "dask",
+        "distributed", "tqdm"]
 missing = [m for m in mods if importlib.util.find_spec(m) is None]
 sys.exit(1 if missing else 0)
 PYEOF
