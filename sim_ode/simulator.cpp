@@ -585,6 +585,11 @@ void Simulator::apply_link_impulse(int leg, LegLink link, const Eigen::Vector3d&
                               point_L - link_inertia(model_.legs[leg], j).com, 1};
 }
 
+Eigen::Vector3d Simulator::link_com_L(int leg, LegLink link) const {
+  if (leg < 0 || leg >= w_->num_legs) throw SimError("link_com_L: leg index " + std::to_string(leg) + " out of range");
+  return link_inertia(model_.legs[leg], static_cast<int>(link)).com;
+}
+
 void Simulator::apply_scheduled_disturbances() {
   const auto& list = scenario_.disturbances;
   const double t = truth_.time_s + 1e-9;

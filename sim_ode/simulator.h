@@ -125,6 +125,8 @@ class Simulator {
   void apply_trunk_force(const Eigen::Vector3d& force_W, const Eigen::Vector3d& point_B, double duration_s);
   void apply_link_impulse(int leg, LegLink link, const Eigen::Vector3d& impulse_W,
                           const Eigen::Vector3d& point_L);
+  // A link's centre of mass in its own frame (the point_L of a hit that turns the link least).
+  Eigen::Vector3d link_com_L(int leg, LegLink link) const;
 
   // ---- read-out ----
   const Sensors& sensors() const { return sensors_; }

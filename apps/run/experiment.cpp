@@ -163,7 +163,13 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         const auto& tr = sim.truth();
         const double yaw = rpy_of(tr.quat_WB).z(), az = o.pushes[i].az_deg * M_PI / 180.0;
         const Eigen::Vector3d J = o.pushes[i].impulse_Ns * Eigen::Vector3d(std::cos(yaw + az), std::sin(yaw + az), 0.0);
-        sim.apply_trunk_impulse(J, Eigen::Vector3d::Zero());
+        if (o.pushes[i].leg < 0)
+          sim.apply_trunk_impulse(J, Eigen::Vector3d::Zero());
+        else if (o.pushes[i].leg < robot.num_legs())
+          sim.apply_link_impulse(o.pushes[i].leg, sim::LegLink::kShank, J,
+                                 sim.link_com_L(o.pushes[i].leg, sim::LegLink::kShank));
+        else
+          throw std::runtime_error("--hit: the robot has no leg " + std::to_string(o.pushes[i].leg));
         metrics.mark_disturbance(t);
         push_done[i] = true;
       }

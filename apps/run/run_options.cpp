@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "apps/common/cli_args.h"
+#include "sim_ode/scenario.h"
 
 namespace cheetah::run {
 namespace {
@@ -53,6 +54,8 @@ std::string run_usage() {
          "  --terrain NAME         config/scenarios/NAME.yaml (default flat)\n"
          "  --scenario FILE        an explicit scenario file (overrides --terrain)\n"
          "  --push T:NS:AZ_DEG     push the trunk at T s with NS N s towards AZ_DEG (0 forward, 90 left; repeatable)\n"
+         "  --hit T:LEG:NS:AZ_DEG  hit LEG's shank (FR, FL, BR, BL) at its centre of mass at T s with NS N s,\n"
+         "                         horizontally towards AZ_DEG in the body frame (a mallet hit; repeatable)\n"
          "  --drop M               start M m above the standing height (default 0)\n"
          "  --model-scale K        the controller's body length and width relative to the robot's (default 1)\n"
          "  --rpc-latency-ms X     plans apply X ms after their request (default: each solve's measured time)\n"
@@ -91,6 +94,17 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
       Push p{number_field(f[0], "--push"), number_field(f[1], "--push"), number_field(f[2], "--push")};
       if (p.t_s < 0 || p.impulse_Ns < 0 || p.impulse_Ns > 200)
         throw apps::CliError("--push: time must be >= 0 and impulse in [0, 200] N s");
+      o.pushes.push_back(p);
+      continue;
+    }
+    if (repeatable_value("--hit", "T:LEG:NS:AZ_DEG", argc, argv, &i, &v)) {
+      const auto f = split(v, ':');
+      if (f.size() != 4) throw apps::CliError("--hit: expected T:LEG:NS:AZ_DEG, got '" + v + "'");
+      Push p{number_field(f[0], "--hit"), number_field(f[2], "--hit"), number_field(f[3], "--hit"),
+             sim::leg_index_from_name(f[1])};
+      if (p.leg < 0) throw apps::CliError("--hit: leg '" + f[1] + "' is not one of FR, FL, BR, BL");
+      if (p.t_s < 0 || p.impulse_Ns < 0 || p.impulse_Ns > 20)
+        throw apps::CliError("--hit: time must be >= 0 and impulse in [0, 20] N s");
       o.pushes.push_back(p);
       continue;
     }

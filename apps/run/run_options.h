@@ -15,6 +15,7 @@ struct Push {
   double t_s = 0.0;        // when
   double impulse_Ns = 0.0; // magnitude [N s]
   double az_deg = 0.0;     // horizontal direction in the body frame (0 = forward, 90 = left)
+  int leg = -1;            // -1: at the trunk's CoM (--push); 0..3: at that leg's shank centre (--hit)
 };
 
 // One step of the velocity timeline: from t_s on, command (vx, vy, yaw_rate).
@@ -39,7 +40,7 @@ struct RunOptions {
   std::vector<CommandStep> timeline;         // when set, replaces vx/vy/yaw_rate
   double start_s = 1.5;                      // stand-up and settle before locomotion starts
   double duration_s = 5.0;
-  std::vector<Push> pushes;
+  std::vector<Push> pushes;  // --push and --hit, in the order given
   double drop_m = 0.0;                       // initial CoM height above standing [m] (0 = none)
   double model_scale = 1.0;                  // the controller's body length/width relative to the robot
   double rpc_latency_ms = -1.0;              // < 0: measured solve time

@@ -54,3 +54,9 @@ experiments:
   - name: closed_loop_shaking_platform
     args: --gait stand --duration 10 --terrain shaking --rpc-latency-ms 5
     pass: ["not fell", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 10"]
+  # A mallet hit (--hit) on the front-right shank while trotting in place, 1.5 N s sideways: the leg is knocked
+  # off its swing or stance and the trot recovers.  The roll bound from below says the hit happened (0.6 deg
+  # without it; 13.7 deg with it at this forced 10 ms).
+  - name: closed_loop_shank_hit
+    args: --gait trot --duration 5 --rpc-latency-ms 10 --hit 2.5:FR:1.5:90
+    pass: ["not fell", "recovered", "max_abs_roll_deg >= 3"]

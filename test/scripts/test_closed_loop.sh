@@ -23,3 +23,13 @@ if [[ $rc == 1 ]] && grep -q '^{"error": ".*none.yaml' <<<"$out" && [[ $(wc -l <
 else
     echo "FAIL cheetah_run_bad_config_reported (rc $rc)"; sed 's/^/    /' "$WORK/bad.err"
 fi
+
+# --hit refuses an unknown leg and an impulse out of range with one line and exit 2 (bad usage).
+for bad in "1:XX:1:0" "1:FR:50:0" "1:FR:1"; do
+    "$BUILD_DIR/bin/cheetah-run" --hit "$bad" --duration 0.1 --json > /dev/null 2>"$WORK/hit.err"; rc=$?
+    if [[ $rc == 2 ]] && head -1 "$WORK/hit.err" | grep -q -- '--hit'; then
+        echo "PASS cheetah_run_hit_refuses_${bad//:/_}"
+    else
+        echo "FAIL cheetah_run_hit_refuses_${bad//:/_} (rc $rc)"; sed 's/^/    /' "$WORK/hit.err" | head -3
+    fi
+done
