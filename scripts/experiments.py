@@ -13,7 +13,6 @@ Format of the experiment file and the criteria: docs/experiments.md.
 """
 import argparse
 import ast
-import concurrent.futures
 import csv
 import datetime
 import fnmatch
@@ -21,14 +20,19 @@ import json
 import math
 import os
 import shlex
+import statistics
 import subprocess
 import sys
-import threading
 import time
 
 import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+from cheetahrpc import sweep  # noqa: E402
+
+DEFAULT_SEEDS = 5
+INDEX_NAME = "index.json"
 DEFAULT_CONFIG = os.path.join("config", "experiments", "experiments.yaml")
 LEGS = ("FR", "FL", "BR", "BL")
 
@@ -62,7 +66,8 @@ METRICS = {
 }
 DERIVED = ("settled_s", "touchdown_s")
 CRITERION_FUNCS = {"abs": abs, "max": max, "min": min}
-EXPERIMENT_KEYS = {"name", "title", "group", "args", "pass", "show", "thesis", "requires", "rate_hz", "settle_from_s"}
+EXPERIMENT_KEYS = {"name", "title", "group", "args", "pass", "show", "thesis", "requires", "rate_hz", "settle_from_s",
+                   "azimuths"}
 PLOT_KEYS = {"grf", "footsteps", "velocity", "turn_rate", "solve_time", "solve_rate"}
 # Settled (derived from the trace): velocity error, vertical speed, tilt and height change bounds held for 1 s.
 SETTLE = {"vel_err": 0.25, "vz": 0.15, "tilt_deg": 10.0, "dz": 0.03, "window_s": 1.0}
@@ -165,9 +170,17 @@ class Experiment:
         self.settle_from_s = d.get("settle_from_s", 0.0)
         if isinstance(self.settle_from_s, bool) or not isinstance(self.settle_from_s, (int, float)):
             raise ConfigError(f"{key('settle_from_s')}: expected a time in seconds")
-        for flag in ("--json", "--trace"):
+        for flag in ("--json", "--trace", "--plan-trace", "--seed"):
             if flag in self.args:
                 raise ConfigError(f"{key('args')}: {flag} is added by the harness")
+        self.azimuths = d.get("azimuths")
+        if self.azimuths is not None:
+            if not isinstance(self.azimuths, list) or not self.azimuths or any(
+                    isinstance(a, bool) or not isinstance(a, (int, float)) for a in self.azimuths):
+                raise ConfigError(f"{key('azimuths')}: expected a list of push directions in degrees")
+            pushes = [i for i, a in enumerate(self.args) if a == "--push"]
+            if len(pushes) != 1 or pushes[0] + 1 >= len(self.args) or len(self.args[pushes[0] + 1].split(":")) != 3:
+                raise ConfigError(f"{key('azimuths')}: needs exactly one --push T:NS:AZ in args")
         for i, k in enumerate(self.show):
             if k not in METRICS:
                 raise ConfigError(f"{key(f'show[{i}]')}: unknown metric '{k}'")
@@ -301,67 +314,135 @@ def cheetah_run_usage(binary):
         return ""
 
 
-def parse_json_line(text):
-    """The last line of stdout that is a JSON object, or None."""
-    for line in reversed(text.splitlines()):
-        line = line.strip()
-        if line.startswith("{"):
-            try:
-                d = json.loads(line)
-                return d if isinstance(d, dict) else None
-            except ValueError:
-                return None
-    return None
+def push_at_azimuth(args, az):
+    """args with the azimuth of its one --push T:NS:AZ replaced by az."""
+    i = args.index("--push")
+    t, ns, _ = args[i + 1].split(":")
+    return args[:i + 1] + [f"{t}:{ns}:{az:g}"] + args[i + 2:]
 
 
-def run_experiment(exp, binary, outdir, extra_args=(), timeout=None):
-    """Runs one experiment; stores and returns the record {name, cmd, rc, metrics, stderr, wall_s, trace}."""
-    trace = os.path.join(outdir, exp.name + ".csv")
-    cmd = [binary] + exp.args + list(extra_args) + ["--json", "--trace", trace]
-    duration = 10.0
-    if "--duration" in exp.args:
+def run_label(run):
+    """How the report names one run of a row: its seed, and its push azimuth when the row has azimuths."""
+    return f"seed {run['seed']}" + (f" az {run['azimuth']:g}" if run.get("azimuth") is not None else "")
+
+
+def plotted(cfg):
+    """The experiments the figures draw from their traces (the solve-rate figure reads metrics only)."""
+    return {ref for v in cfg.plots.values() for role, ref in v.items()
+            if role in ("experiment", "standing", "trotting", "disturbances")}
+
+
+def _rel(path):
+    return os.path.relpath(path, ROOT) if os.path.abspath(path).startswith(ROOT + os.sep) else os.path.abspath(path)
+
+
+def plan_runs(cfg, exps, work, seeds, usage):
+    """{name: {"skipped": why} or {"runs": [{seed, azimuth, args, trace, plan_trace}]}}: every experiment over
+    seeds 1..seeds (cheetah-run --seed, the sensor-noise and contact-solver seed) and, when it has azimuths,
+    over them too.  The first run (seed 1, the first azimuth) is the representative one the figures are drawn
+    from; it writes a trace when a figure uses the row, every run does when a criterion or the "ours" column
+    needs a metric derived from the trace."""
+    figs = plotted(cfg)
+    plan_for = cfg.plots.get("footsteps", {}).get("experiment") if "--plan-trace" in usage else None
+    out = {}
+    for e in exps:
+        if e.requires and e.requires not in usage:
+            out[e.name] = {"skipped": f"needs cheetah-run {e.requires}"}
+            continue
+        needs_trace = any(n in DERIVED for n in e.show) or any(n in DERIVED for c in e.criteria for n in c.names)
+        runs = []
+        for az in (e.azimuths or [None]):
+            for seed in range(1, seeds + 1):
+                args = (push_at_azimuth(e.args, az) if az is not None else list(e.args)) + ["--seed", str(seed)]
+                tag = f"{e.name}.s{seed}" + (f".az{az:g}" if az is not None else "")
+                first = not runs
+                trace = _rel(os.path.join(work, "traces", tag + ".csv")) if needs_trace or (
+                    first and e.name in figs) else None
+                plans = _rel(os.path.join(work, "traces", tag + ".plans.jsonl")) if first and e.name == plan_for \
+                    else None
+                args += (["--trace", trace] if trace else []) + (["--plan-trace", plans] if plans else [])
+                runs.append({"seed": seed, "azimuth": az, "args": sweep.job_args(args), "trace": trace,
+                             "plan_trace": plans})
+        out[e.name] = {"runs": runs}
+    return out
+
+
+def duration_of(args):
+    try:
+        return float(args[args.index("--duration") + 1])
+    except (ValueError, IndexError):
+        return 5.0   # cheetah-run's default
+
+
+def run_plan(plan, binary, work, jobs=2, scheduler=None, quiet=False):
+    """Runs the planned runs through the sweep engine (cheetahrpc.sweep: resumable, keyed, retried once) into
+    the store `work`, and records each run's key in work/index.json; returns the engine's summary."""
+    os.makedirs(os.path.join(work, "traces"), exist_ok=True)
+    version = sweep.build_version(binary, ROOT)
+    runs = [r for p in plan.values() for r in p.get("runs", [])]
+    for r in runs:
+        r["key"] = sweep.job_key(r["args"], version, ROOT)
+    log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if quiet else None
+    summary = {"jobs": 0, "skipped": 0, "executed": 0, "done": 0, "failed": 0}
+    if runs:
+        timeout = max(60 + 20 * duration_of(r["args"]) for r in runs)
+        client = sweep.connect(scheduler, jobs, log)
         try:
-            duration = float(exp.args[exp.args.index("--duration") + 1])
-        except (IndexError, ValueError):
-            pass
-    t0 = time.time()
-    try:
-        p = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           timeout=timeout or 60 + 20 * duration)
-        rc, out, err = p.returncode, p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace")
-    except subprocess.TimeoutExpired as e:
-        rc, out, err = -1, (e.stdout or b"").decode(errors="replace"), "timed out"
-    except OSError as e:
-        rc, out, err = -1, "", str(e)
-    rec = {"name": exp.name, "cmd": [os.path.relpath(cmd[0], ROOT)] + cmd[1:], "rc": rc,
-           "metrics": parse_json_line(out), "stderr": err.strip().splitlines()[-5:], "wall_s": time.time() - t0,
-           "trace": os.path.relpath(trace, ROOT) if os.path.exists(trace) else None}
-    with open(os.path.join(outdir, exp.name + ".json"), "w") as f:
-        json.dump(rec, f, indent=1)
-    return rec
+            summary = sweep.run_sweep([r["args"] for r in runs], work, binary, client, root=ROOT, timeout=timeout,
+                                      progress=not quiet, **({"log": log} if log else {}))
+        finally:
+            sweep.close_client(client)
+    index = load_index(work)
+    index.update(plan)
+    sweep.write_json(os.path.join(work, INDEX_NAME), index)
+    return summary
 
 
-def load_record(outdir, name):
-    path = os.path.join(outdir, name + ".json")
-    if not os.path.exists(path):
-        return None
+def load_index(work):
     try:
-        with open(path) as f:
-            return json.load(f)
-    except ValueError:
-        return None
+        with open(os.path.join(work, INDEX_NAME)) as f:
+            d = json.load(f)
+        return d if isinstance(d, dict) else {}
+    except (OSError, ValueError):
+        return {}
+
+
+def load_runs(work, index, name):
+    """A row's runs as records for evaluate (None for a run not in the store), or {"skipped": why}, or None
+    when the row was never run."""
+    entry = index.get(name)
+    if entry is None or entry.get("skipped"):
+        return entry
+    store = sweep.ResultStore(work)
+    out = []
+    for r in entry["runs"]:
+        stored = store.load(r["key"])
+        if stored is None or stored.get("status") not in ("done", "failed"):
+            out.append(None)
+            continue
+        last = (stored.get("attempts") or [{}])[-1]
+        out.append({"seed": r["seed"], "azimuth": r.get("azimuth"), "status": stored["status"],
+                    "error": stored.get("error"), "rc": last.get("rc"), "metrics": stored.get("metrics"),
+                    "stderr": last.get("stderr_tail") or [], "wall_s": last.get("wall_s"),
+                    "load_1m_start": last.get("load_1m_start"), "host": last.get("host"),
+                    "trace": r.get("trace") if r.get("trace") and os.path.exists(os.path.join(ROOT, r["trace"]))
+                    else None,
+                    "plan_trace": r.get("plan_trace") if r.get("plan_trace") and os.path.exists(
+                        os.path.join(ROOT, r["plan_trace"])) else None})
+    return {"runs": out, "planned": entry["runs"]}
 
 
 def evaluate(exp, rec, trace=None):
-    """(status, reasons, metrics): status PASS, FAIL, INFO (no criteria), SKIP or NOT RUN."""
+    """One run's (status, reasons, metrics): status PASS, FAIL, INFO (no criteria), SKIP or NOT RUN."""
     if rec is None:
         return "NOT RUN", [], {}
     if rec.get("skipped"):
         return "SKIP", [rec["skipped"]], {}
     m = dict(rec.get("metrics") or {})
     # rc 0: upright, 3: fell (a result, judged by the criteria); anything else: the run was not carried out.
-    if rec.get("rc") not in (0, 3) or not rec.get("metrics"):
-        why = "; ".join(rec.get("stderr") or []) or f"exit status {rec.get('rc')}"
+    # The sweep engine's "failed" (after its retry) carries the error: a bad exit status, no JSON, a timeout.
+    if rec.get("status") == "failed" or rec.get("rc") not in (0, 3) or not rec.get("metrics"):
+        why = rec.get("error") or "; ".join(rec.get("stderr") or []) or f"exit status {rec.get('rc')}"
         return "FAIL", [f"run error: {why}"], m
     if m.get("fell") is False:
         m["time_to_fall_s"] = None
@@ -392,7 +473,8 @@ def format_value(name, v, metrics=None):
         return str(v)
 
 
-def ours_cell(exp, metrics):
+def one_run_cell(exp, metrics):
+    """The "ours" column of one run: the shown metrics' values."""
     parts = []
     for k in exp.show:
         v = metrics.get(k)
@@ -401,6 +483,37 @@ def ours_cell(exp, metrics):
         parts.append(format_value(k, v, metrics) if k == "fell" else f"{METRICS[k][0]} {format_value(k, v)}")
     if metrics.get("fell") and "fell" not in exp.show:
         parts.insert(0, format_value("fell", True, metrics))
+    return ", ".join(parts)
+
+
+def ours_cell(exp, metrics_list):
+    """The "ours" column over a row's carried-out runs: one run's values, or for several each shown metric's
+    median and worst run (worse_direction), and how many of the runs fell or recovered."""
+    if len(metrics_list) == 1:
+        return one_run_cell(exp, metrics_list[0])
+    n = len(metrics_list)
+    fell = [m for m in metrics_list if m.get("fell")]
+
+    def fell_part():
+        if not fell:
+            return f"upright {n}/{n}"
+        first = min((m["time_to_fall_s"] for m in fell if (m.get("time_to_fall_s") or -1) >= 0), default=None)
+        return f"fell {len(fell)}/{n}" + (f" (first at {first:.2f} s)" if first is not None else "")
+
+    parts = []
+    for k in exp.show:
+        if k == "time_to_fall_s":
+            continue
+        if k == "fell":
+            parts.append(fell_part())
+        elif k == "recovered":
+            parts.append(f"recovered {sum(1 for m in metrics_list if m.get('recovered'))}/{n}")
+        else:
+            med, worst = median_and_worst(exp, k, [m.get(k) for m in metrics_list])
+            w = "never" if worst is None and k in NONE_IS_WORST else format_value(k, worst)
+            parts.append(f"{METRICS[k][0]} {format_value(k, med)} (worst {w})")
+    if fell and "fell" not in exp.show:
+        parts.insert(0, fell_part())
     return ", ".join(parts)
 
 
@@ -416,6 +529,151 @@ def rpc_cell(metrics):
               if metrics.get("solve_ms_median") is not None else "")
     return (f"{format_value('rpc_rate_hz_median', metrics.get('rpc_rate_hz_median'))}, {median}"
             f"{format_value('fallback_fraction', metrics.get('fallback_fraction', 0))} heuristics{failed}")
+
+
+# ---------------------------------------------------------------------------------------------- statistics
+# Which way a metric gets worse where no criterion of its row says: +1 higher is worse, -1 lower is worse.
+# Every metric not named here is an error, a tilt, a time or a share that is worse when higher.
+WORSE_LOWER = {"rpc_rate_hz_median", "rpc_solves", "real_time_factor", "distance_m", "time_to_fall_s", "duration_s"}
+# None in these means "never": not recovered, never standing again; the worst value then.
+NONE_IS_WORST = {"recovery_time_s", "settled_s"}
+MOVES = ("--vx", "--vy", "--yaw-rate", "--timeline", "--gait-at")
+
+
+def _worse(node, sign, out):
+    """Collects {metric: {signs}} from a numeric expression: +1 when the metric growing makes it grow."""
+    if isinstance(node, ast.Name) and node.id in METRICS:
+        out.setdefault(node.id, set()).add(sign)
+    elif isinstance(node, ast.Call) and node.func.id in ("max", "min"):   # both increase with each argument
+        for a in node.args:
+            _worse(a, sign, out)
+    elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        _worse(node.operand, -sign, out)
+    elif isinstance(node, ast.BinOp):
+        left_pos = isinstance(node.left, ast.Constant) and node.left.value > 0
+        right_pos = isinstance(node.right, ast.Constant) and node.right.value > 0
+        if isinstance(node.op, ast.Add):
+            _worse(node.left, sign, out)
+            _worse(node.right, sign, out)
+        elif isinstance(node.op, ast.Sub):
+            _worse(node.left, sign, out)
+            _worse(node.right, -sign, out)
+        elif isinstance(node.op, ast.Mult) and (left_pos or right_pos):
+            _worse(node.right if left_pos else node.left, sign, out)
+        elif isinstance(node.op, ast.Div) and right_pos:
+            _worse(node.left, sign, out)
+
+
+def _failing(node, p, out):
+    """Collects {metric: {signs}} from a criterion: +1 when the metric growing moves it towards failing (p is
+    -1 under a `not`)."""
+    if isinstance(node, ast.BoolOp):
+        for v in node.values:
+            _failing(v, p, out)
+    elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
+        _failing(node.operand, -p, out)
+    elif isinstance(node, ast.Compare):
+        left = node.left
+        for op, right in zip(node.ops, node.comparators):
+            if isinstance(op, (ast.Lt, ast.LtE)):
+                _worse(left, p, out)
+                _worse(right, -p, out)
+            elif isinstance(op, (ast.Gt, ast.GtE)):
+                _worse(left, -p, out)
+                _worse(right, p, out)
+            left = right
+
+
+def worse_direction(exp, metric):
+    """+1 when a higher value of the metric is the worse run of this row, -1 when a lower one is: what the
+    row's criteria say (e.g. `distance_m >= 2.5`: lower is worse), else the metric's default (WORSE_LOWER),
+    except that distance counts as drift, higher worse, on a row that stands in place."""
+    signs = {}
+    for c in exp.criteria:
+        _failing(c.tree.body, +1, signs)
+    if len(signs.get(metric, ())) == 1:
+        return next(iter(signs[metric]))
+    if metric == "distance_m" and "stand" in exp.args and not any(a in exp.args for a in MOVES):
+        return +1
+    return -1 if metric in WORSE_LOWER else +1
+
+
+def median_and_worst(exp, metric, values):
+    """(median, worst) of one metric over a row's carried-out runs; None values are left out of the median
+    and are the worst for NONE_IS_WORST metrics."""
+    known = [v for v in values if v is not None]
+    if metric in NONE_IS_WORST and len(known) < len(values):
+        worst = None
+    elif not known:
+        return None, None
+    else:
+        worst = max(known) if worse_direction(exp, metric) > 0 else min(known)
+    return (statistics.median(known) if known else None), worst
+
+
+def median_metrics(metrics_list):
+    """{metric: median over the runs} of every numeric metric (the RPC column's context)."""
+    out = {}
+    for k in {k for m in metrics_list for k in m}:
+        vals = [m.get(k) for m in metrics_list]
+        nums = [v for v in vals if isinstance(v, (int, float)) and not isinstance(v, bool)]
+        if nums:
+            out[k] = statistics.median(nums)
+    return out
+
+
+def evaluate_row(exp, entry):
+    """A row over all its runs (seeds x azimuths): {status, passed, total, reasons, carried (the metrics of
+    the runs carried out), results [(run, record, status, reasons, metrics)]}.  PASS only when every run
+    passes; a run that could not be carried out is a FAIL, one not in the store makes the row NOT RUN."""
+    row = {"status": "NOT RUN", "passed": 0, "total": 0, "reasons": [], "carried": [], "results": []}
+    if entry is None:
+        return row
+    if entry.get("skipped"):
+        return dict(row, status="SKIP", reasons=[entry["skipped"]])
+    for plan, rec in zip(entry["planned"], entry["runs"]):
+        row["results"].append((plan, rec) + evaluate(exp, rec))
+    res = row["results"]
+    row["total"] = len(res)
+    row["passed"] = sum(1 for r in res if r[2] == "PASS")
+    missing = [run_label(r[0]) for r in res if r[2] == "NOT RUN"]
+    errors = [r for r in res if r[2] == "FAIL" and r[3] and r[3][0].startswith("run error")]
+    row["carried"] = [r[4] for r in res if r[2] in ("PASS", "FAIL", "INFO") and not (r in errors)]
+    failing = [r for r in res if r[2] == "FAIL"]
+    if missing:
+        row["status"] = "NOT RUN"
+        row["reasons"] = [f"{len(res) - len(missing)} of {len(res)} runs stored, not run: {', '.join(missing)}"]
+        return row
+    row["status"] = ("FAIL" if errors else "INFO") if not exp.criteria else ("FAIL" if failing else "PASS")
+    if len(res) == 1:
+        row["reasons"] = list(res[0][3])
+        return row
+    groups = {}   # the failing runs by what failed: "seed 1, 3: not fell (...)"
+    for r in failing:
+        groups.setdefault("; ".join(r[3]), []).append(r[0])
+    shown = list(groups.items())[:4]
+    for why, runs in shown:
+        by_az = {}
+        for r in runs:
+            by_az.setdefault(r.get("azimuth"), []).append(str(r["seed"]))
+        labels = [("" if az is None else f"az {az:g} ") + f"seed{'s' if len(sd) > 1 else ''} {', '.join(sd)}"
+                  for az, sd in by_az.items()]
+        row["reasons"].append(f"{'; '.join(labels)}: {why}")
+    rest = sum(len(v) for _, v in list(groups.items())[4:])
+    if rest:
+        row["reasons"].append(f"and {rest} more failing runs")
+    return row
+
+
+def by_azimuth(exp, row):
+    """'az 0 5/5, az 45 4/5, ...': passing runs per push direction of a row with azimuths."""
+    if not exp.azimuths:
+        return ""
+    parts = []
+    for az in exp.azimuths:
+        rs = [r for r in row["results"] if r[0].get("azimuth") == az]
+        parts.append(f"az {az:g} {sum(1 for r in rs if r[2] == 'PASS')}/{len(rs)}")
+    return ", ".join(parts)
 
 
 # --------------------------------------------------------------------------------------------------- plots
@@ -707,44 +965,71 @@ def git_describe():
     return sha + (f" plus uncommitted changes in {', '.join(dirty)}" if dirty else "")
 
 
-def write_report(cfg, records, out_md, plots_dir, info):
-    """docs/results.md from the stored records; returns {status: count}."""
+def write_report(cfg, rows, out_md, plots_dir, info):
+    """docs/results.md from the stored runs (rows: {name: load_runs(...)}); returns {status: count}."""
     counts = {}
     sections = []
+    loads = []
     for gkey in list(cfg.groups) or sorted({e.group for e in cfg.experiments}):
-        rows = [e for e in cfg.experiments if e.group == gkey]
-        if not rows:
+        exps = [e for e in cfg.experiments if e.group == gkey]
+        if not exps:
             continue
         lines = [f"## {cfg.groups.get(gkey, gkey)}", "",
-                 "| Experiment | Pass criterion | Ours | RPC | Thesis | Result |", "|---|---|---|---|---|---|"]
-        for e in rows:
-            status, reasons, m = evaluate(e, records.get(e.name))
+                 "| Experiment | Pass criterion | Ours: median (worst) | RPC: median | Thesis | Result: runs passed |",
+                 "|---|---|---|---|---|---|"]
+        for e in exps:
+            row = evaluate_row(e, rows.get(e.name))
+            status, reasons = row["status"], row["reasons"]
             counts[status] = counts.get(status, 0) + 1
             crit = "; ".join(c.text for c in e.criteria) or "(none: thesis expects a fall)"
-            carried_out = status not in ("NOT RUN", "SKIP") and not (reasons and reasons[0].startswith("run error"))
-            ours = ours_cell(e, m) if carried_out else ""
+            carried = row["carried"]
+            ours = ours_cell(e, carried) if carried else ""
+            rpc = rpc_cell(median_metrics(carried)) if carried else ""
+            run_loads = [r[1]["load_1m_start"] for r in row["results"] if r[1] and r[1].get("load_1m_start") is not None]
+            loads += run_loads
+            if rpc and run_loads and "--rpc-latency-ms" not in e.args:   # free-running: the load matters
+                rpc += f"; load {min(run_loads):.1f}-{max(run_loads):.1f}"
             result = f"**{status}**" if status in ("PASS", "FAIL") else status
+            if row["total"] and status in ("PASS", "FAIL", "INFO"):
+                result += f" {row['passed']}/{row['total']}" if e.criteria else f" ({row['total']} runs)"
+            if e.azimuths and status != "NOT RUN":
+                result += f" ({by_azimuth(e, row)})"
             if reasons:
                 result += ": " + "; ".join(reasons)
-            rpc = rpc_cell(m) if carried_out else ""
             lines.append(f"| {md_cell(e.title)} | `{md_cell(crit)}` | {md_cell(ours)} | {md_cell(rpc)} | "
                          f"{md_cell(e.thesis)} | {md_cell(result)} |")
         sections.append("\n".join(lines))
+    records = {name: entry["runs"][0] for name, entry in rows.items()
+               if entry and entry.get("runs") and entry["runs"][0] is not None}
     made, missing = make_plots(cfg, records, plots_dir)
     rel = os.path.relpath(plots_dir, os.path.dirname(os.path.abspath(out_md)))
     total = sum(counts.values())
     summary = ", ".join(f"{counts[s]} {s}" for s in ("PASS", "FAIL", "INFO", "SKIP", "NOT RUN") if counts.get(s))
+    seeds = info.get("seeds", "?")
+    load = f"{min(loads):.1f}-{max(loads):.1f}" if loads else "?"
     head = [
         "# Results: the thesis experiments in simulation", "",
         "Generated by `make experiments` (`scripts/experiments.py`, experiment set and pass criteria in",
         "`config/experiments/experiments.yaml`, format in `docs/experiments.md`); do not edit by hand.", "",
-        f"- Generated {info.get('date', '?')}, commit {info.get('commit', '?')}, binary `{info.get('binary', '?')}`, "
-        f"{info.get('jobs', '?')} runs at a time, load average {info.get('load', '?')} at the start.",
+        f"- Generated {info.get('date', '?')}, commit {info.get('commit', '?')}, binary `{info.get('binary', '?')}`; "
+        f"run on the sweep engine (`cheetahrpc.sweep`, docs/sweeps.md) {info.get('where', '?')}.",
+        f"- Statistics: every row ran over {seeds} seeds (`cheetah-run --seed 1..{seeds}`: sensor noise and the "
+        "contact solver's random order), push rows with `azimuths` also over each push direction. A row "
+        "PASSes only when every run passes; the Result column gives the runs that passed of all (k/K) and names "
+        "the failing runs. *Ours* gives each metric's median over the runs and the worst run in brackets (worst "
+        "by the row's criterion: the largest error, tilt, recovery time or drift, the smallest distance walked "
+        "or solve rate; *never* when a run did not recover or stand again); *fell k/K* counts the runs that "
+        "fell. The RPC column gives the medians. Figures are drawn from the first run of a row (seed 1, its "
+        "first azimuth).",
         "- Every number is measured from simulator truth (`cheetah-run --json`, `apps/run/run_metrics.cpp`). "
         "Solver latency is simulated: a plan is applied its measured solve time after its request (cheetah-run "
         "measures the solver thread's CPU time), so solve times and rates depend on this machine's CPU; the "
         "thesis ran on the robot's 2nd-gen Core i7. The RPC column gives the median solve rate, the share of "
         "control ticks run on heuristics and the solves dropped.",
+        f"- Free-running rows (every row without `--rpc-latency-ms`, `rate_free` among them) ran side by side "
+        f"with other runs, so their solve times include the machine's load (1-minute load average {load} at "
+        "the starts of the runs; the RPC column gives each such row's range). Rows with a forced "
+        "`--rpc-latency-ms` are deterministic for a seed and do not depend on the load.",
         "- *settled_s* / *touchdown_s* are derived from the per-tick trace by the harness: standing again = "
         f"velocity error < {SETTLE['vel_err']} m/s, |vz| < {SETTLE['vz']} m/s, tilt < {SETTLE['tilt_deg']} deg "
         f"and height within {SETTLE['dz']} m, held for {SETTLE['window_s']} s.",
@@ -774,61 +1059,43 @@ def select(cfg, patterns):
     return chosen
 
 
-def run_all(cfg, exps, binary, outdir, jobs, pass_lines=False):
-    """Runs exps, `jobs` at a time, printing progress; returns {name: record}."""
-    usage = cheetah_run_usage(binary)
-    plan_trace_for = {cfg.plots.get("footsteps", {}).get("experiment")} if "--plan-trace" in usage else set()
-    lock = threading.Lock()
-    done = [0]
-    records = {}
-
-    def one(e):
-        if e.requires and e.requires not in usage:
-            rec = {"name": e.name, "skipped": f"needs cheetah-run {e.requires}"}
-            with open(os.path.join(outdir, e.name + ".json"), "w") as f:
-                json.dump(rec, f)
+def print_rows(exps, rows, pass_lines):
+    """One line per row: `PASS NAME`, `FAIL NAME: why`, `SKIP NAME: why` (--pass-lines; INFO prints PASS), or
+    the status with k/K."""
+    for e in exps:
+        row = evaluate_row(e, rows.get(e.name))
+        why = "; ".join(row["reasons"])
+        if pass_lines:
+            word = {"PASS": "PASS", "INFO": "PASS", "SKIP": "SKIP"}.get(row["status"], "FAIL")
+            if word == "FAIL" and row["total"] > 1:
+                why = f"{row['passed']}/{row['total']} runs passed; {why}"
+            print(f"{word} {e.name}" + (f": {why}" if why else ""), flush=True)
         else:
-            extra = []
-            if e.name in plan_trace_for:
-                extra = ["--plan-trace", os.path.join(outdir, e.name + ".plans.jsonl")]
-            rec = run_experiment(e, binary, outdir, extra)
-            if extra and os.path.exists(extra[1]):
-                rec["plan_trace"] = os.path.relpath(extra[1], ROOT)
-                with open(os.path.join(outdir, e.name + ".json"), "w") as f:
-                    json.dump(rec, f, indent=1)
-        status, reasons, _ = evaluate(e, rec)
-        with lock:
-            done[0] += 1
-            records[e.name] = rec
-            if pass_lines:
-                word = {"PASS": "PASS", "INFO": "PASS", "SKIP": "SKIP"}.get(status, "FAIL")
-                print(f"{word} {e.name}" + (f": {'; '.join(reasons)}" if reasons else ""), flush=True)
-            else:
-                wall = f" ({rec['wall_s']:.1f} s)" if "wall_s" in rec else ""
-                why = f"  {'; '.join(reasons)}" if reasons else ""
-                print(f"[{done[0]:2d}/{len(exps)}] {status:4s} {e.name}{wall}{why}", flush=True)
-
-    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        for fut in [pool.submit(one, e) for e in exps]:
-            fut.result()
-    return records
+            k = f" {row['passed']}/{row['total']}" if row["total"] else ""
+            print(f"{row['status']:7s} {e.name}{k}" + (f"  {why}" if why else ""), flush=True)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.environ.get("CHEETAH_BUILD", "build"))
     ap.add_argument("--config", default=DEFAULT_CONFIG)
-    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--jobs", type=int, default=2, help="runs side by side on the local cluster (default 2)")
+    ap.add_argument("--seeds", type=int, default=DEFAULT_SEEDS,
+                    help=f"runs of every row, cheetah-run --seed 1..K (default {DEFAULT_SEEDS})")
+    ap.add_argument("--scheduler", help="a Dask scheduler, tcp://HOST:PORT (docs/sweeps.md; default: a local "
+                                        "cluster of --jobs threads)")
     ap.add_argument("--only", nargs="+", metavar="PATTERN", help="experiment names (shell patterns)")
     ap.add_argument("--report-only", action="store_true", help="rebuild the report from the stored runs")
     ap.add_argument("--no-report", action="store_true")
     ap.add_argument("--pass-lines", action="store_true", help="print PASS/FAIL/SKIP NAME lines (for tests)")
     ap.add_argument("--out", default=os.path.join("docs", "results.md"))
     ap.add_argument("--plots", default=os.path.join("docs", "plots"))
-    ap.add_argument("--work", help="where runs are stored (default BUILD/experiments)")
+    ap.add_argument("--work", help="the results store (default BUILD/experiments)")
     ap.add_argument("--strict", action="store_true", help="exit 1 when a row FAILs")
     ap.add_argument("--list", action="store_true")
     a = ap.parse_args(argv)
+    if a.jobs < 1 or a.seeds < 1:
+        ap.error("--jobs and --seeds must be >= 1")
     build = a.build if os.path.isabs(a.build) else os.path.join(ROOT, a.build)
     binary = os.path.join(build, "bin", "cheetah-run")
     cfg_path = a.config if os.path.isabs(a.config) else os.path.join(ROOT, a.config)
@@ -840,39 +1107,53 @@ def main(argv=None):
         return 2
     if a.list:
         for e in exps:
-            print(f"{e.name:28s} {' '.join(e.args)}")
+            az = f"  azimuths {' '.join(f'{x:g}' for x in e.azimuths)}" if e.azimuths else ""
+            print(f"{e.name:28s} {' '.join(e.args)}{az}")
         return 0
-    outdir = a.work or os.path.join(build, "experiments")
-    os.makedirs(outdir, exist_ok=True)
+    work = a.work or os.path.join(build, "experiments")
+    work = work if os.path.isabs(work) else os.path.join(os.getcwd(), work)
+    os.makedirs(work, exist_ok=True)
+    where = f"on the Dask scheduler {a.scheduler}" if a.scheduler else f"{a.jobs} runs side by side on this machine"
     info = {"date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), "commit": git_describe(),
             "binary": os.path.relpath(binary, ROOT) + (time.strftime(" (built %Y-%m-%d %H:%M)", time.localtime(
-                os.path.getmtime(binary))) if os.path.exists(binary) else ""), "jobs": a.jobs,
-            "load": " ".join(f"{x:.1f}" for x in os.getloadavg())}
+                os.path.getmtime(binary))) if os.path.exists(binary) else ""), "where": where, "seeds": a.seeds}
     if not a.report_only:
         if not os.access(binary, os.X_OK):
             print(f"experiments.py: {os.path.relpath(binary, ROOT)} is missing (make BUILD={a.build})",
                   file=sys.stderr)
             return 2
+        plan = plan_runs(cfg, exps, work, a.seeds, cheetah_run_usage(binary))
+        n = sum(len(p.get("runs", [])) for p in plan.values())
         if not a.pass_lines:
-            print(f"running {len(exps)} experiments, {a.jobs} at a time ({os.path.relpath(outdir, ROOT)})",
-                  flush=True)
+            print(f"{len(exps)} experiments, {n} runs ({a.seeds} seeds; pushes also over azimuths), {where} "
+                  f"({_rel(work)})", flush=True)
         t0 = time.time()
-        fresh = run_all(cfg, exps, binary, outdir, a.jobs, a.pass_lines)
+        try:
+            run_plan(plan, binary, work, a.jobs, a.scheduler, quiet=a.pass_lines)
+        except (sweep.ClusterError, sweep.StoreBusyError, OSError, TimeoutError) as e:
+            print(f"experiments.py: {type(e).__name__}: {e}; the finished runs are kept in {_rel(work)}: run "
+                  "again to resume", file=sys.stderr)
+            return 1
+        except KeyboardInterrupt:
+            print(f"experiments.py: interrupted; the finished runs are kept in {_rel(work)}: run again to resume",
+                  file=sys.stderr)
+            return 1
+        info["wall_s"] = round(time.time() - t0)
         if not a.pass_lines:
-            print(f"done in {time.time() - t0:.0f} s", flush=True)
-    else:
-        fresh = {}
-    records = {e.name: fresh.get(e.name) or load_record(outdir, e.name) for e in cfg.experiments}
-    failed = any(evaluate(e, records.get(e.name))[0] == "FAIL" for e in exps)
+            print(f"done in {info['wall_s']} s", flush=True)
+    index = load_index(work)
+    rows = {e.name: load_runs(work, index, e.name) for e in cfg.experiments}
+    if not a.report_only:
+        print_rows(exps, rows, a.pass_lines)
+    failed = any(evaluate_row(e, rows.get(e.name))["status"] == "FAIL" for e in exps)
     if not a.no_report:
-        info_path = os.path.join(outdir, "run_info.json")
+        info_path = os.path.join(work, "run_info.json")
         if a.report_only and os.path.exists(info_path):
             with open(info_path) as f:
                 info = json.load(f)
         elif not a.report_only:
-            with open(info_path, "w") as f:
-                json.dump(info, f)
-        counts = write_report(cfg, records, os.path.join(ROOT, a.out) if not os.path.isabs(a.out) else a.out,
+            sweep.write_json(info_path, info)
+        counts = write_report(cfg, rows, os.path.join(ROOT, a.out) if not os.path.isabs(a.out) else a.out,
                               os.path.join(ROOT, a.plots) if not os.path.isabs(a.plots) else a.plots, info)
         print(f"wrote {a.out}: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
     return 1 if (a.strict and failed) else 0

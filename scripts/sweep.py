@@ -51,22 +51,12 @@ def main(argv=None):
     except sweep.JobsFileError as e:
         ap.error(str(e))
 
-    import logging
-    from distributed import Client
-    logging.getLogger("distributed").setLevel(logging.WARNING)
     try:
-        client = Client(a.scheduler, timeout="30s") if a.scheduler else sweep.local_client(a.jobs)
+        client = sweep.connect(a.scheduler, a.jobs)
     except (OSError, TimeoutError) as e:
-        print(f"sweep: cannot reach the scheduler {a.scheduler}: {e}", file=sys.stderr)
+        print(f"sweep: cannot reach the scheduler {a.scheduler} or it has no worker: {e}", file=sys.stderr)
         return 1
     try:
-        if a.scheduler:
-            client.wait_for_workers(1, timeout=60)
-            af = sweep.scheduler_allowed_failures(client)
-            if af != 0:
-                print(f"sweep: note: the scheduler reruns a lost worker's job itself up to {af} times without "
-                      "telling the sweep; start it with DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=0 to have "
-                      "every lost worker recorded (docs/sweeps.md)", file=sys.stderr)
         summary = sweep.run_sweep(jobs, a.out, binary, client, root=ROOT, timeout=a.timeout, retries=a.retries,
                                   progress=not a.no_progress)
     except (sweep.ClusterError, sweep.StoreBusyError) as e:
@@ -80,10 +70,7 @@ def main(argv=None):
               file=sys.stderr)
         return 1
     finally:
-        cluster = client.cluster
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        sweep.close_client(client)
     return 0 if summary["failed"] == 0 else 1
 
 

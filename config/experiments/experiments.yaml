@@ -1,14 +1,16 @@
 # The thesis experiments (Bledt 2020, chapters 5 and 6) as cheetah-run runs: `make experiments` runs them all
-# (scripts/experiments.py, two at a time) and writes docs/results.md and docs/plots/.  Format (docs/experiments.md):
-#   name      unique id (also the name of the stored JSON / trace)
+# (scripts/experiments.py on the sweep engine, two at a time, each row over 5 seeds) and writes docs/results.md
+# and docs/plots/.  Format (docs/experiments.md):
+#   name      unique id (names the row's runs and traces in the results store)
 #   title     what the row of docs/results.md says
 #   group     section of docs/results.md (one of `groups`)
-#   args      cheetah-run flags (without --json / --trace, which the harness adds)
+#   args      cheetah-run flags (without --json, --trace, --plan-trace, --seed: the harness adds them)
 #   pass      physical pass criteria: expressions over the metrics of `cheetah-run --json` and the ones the
 #             harness derives from the trace (settled_s, ...); all must hold.  Empty: an INFO row (no verdict).
 #   show      metrics printed in the "ours" column
 #   thesis    the thesis' own number or statement for this row
 #   requires  optional: a cheetah-run flag this run needs; the run is SKIPped while --help does not list it
+#   azimuths  optional, push rows: the one --push T:NS:AZ of args is run at each of these azimuths (x seeds)
 groups:
   basic: Basic capabilities (thesis 5.6, Figs. 5-8 to 5-11)
   gaits: Gaits of Table 6.1 at 0.5 m/s, one set of gains (thesis 6.2)
@@ -110,27 +112,13 @@ experiments:
     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"]
     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m]
     thesis: "13.5 N s (~1.5 m/s), max roll 18.5 deg, control regained within 5 gait cycles (6.3.3)"
-  - {name: push_13.5_left, title: "13.5 N s push at the CoM towards the left (az 90), standing", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:90",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
-  - {name: push_13.5_right, title: "13.5 N s push towards the right (az 270), standing", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:270",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "-"}
-  - {name: push_13.5_from_behind, title: "13.5 N s push from behind (az 0), standing", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:0",
+  # The same push at the CoM in eight directions (azimuths: the --push azimuth replaced by each; every
+  # direction over every seed, docs/experiments.md).
+  - {name: push_13.5_azimuths, title: "13.5 N s push at the CoM, 8 directions (az 0 from behind, 90 left, ...), standing",
+     group: push, args: "--gait stand --duration 8 --push 2:13.5:0", azimuths: [0, 45, 90, 135, 180, 225, 270, 315],
      pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
      show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
-     thesis: "push from behind recovered (Fig. 6-13c)"}
-  - {name: push_13.5_from_front, title: "13.5 N s push from the front (az 180), standing", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:180",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "-"}
-  - {name: push_13.5_diagonal, title: "13.5 N s diagonal push (az 135), standing", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:135",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "-"}
+     thesis: "13.5 N s (~1.5 m/s) recovered; push from behind recovered (Fig. 6-13c)"}
   - name: push_three
     title: "Three 10 N s pushes (side, behind, FR hip), standing"
     group: push
@@ -145,20 +133,9 @@ experiments:
      pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
      show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
      thesis: "max roll 18.5 deg, within 5 gait cycles; worst solve ~16 ms (6.3.3, Fig. 6-13c)"}
-  - {name: push_13.5_left_10ms, title: "13.5 N s push towards the left (az 90), forced 10 ms replanning", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:90 --rpc-latency-ms 10",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
-  - {name: push_13.5_right_10ms, title: "13.5 N s push towards the right (az 270), forced 10 ms replanning", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:270 --rpc-latency-ms 10",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
-  - {name: push_13.5_front_10ms, title: "13.5 N s push from the front (az 180), forced 10 ms replanning", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:180 --rpc-latency-ms 10",
-     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
-     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
-  - {name: push_13.5_diagonal_10ms, title: "13.5 N s diagonal push (az 135), forced 10 ms replanning", group: push,
-     args: "--gait stand --duration 8 --push 2:13.5:135 --rpc-latency-ms 10",
+  - {name: push_13.5_azimuths_10ms, title: "13.5 N s push at the CoM, 8 directions, forced 10 ms replanning",
+     group: push, args: "--gait stand --duration 8 --push 2:13.5:0 --rpc-latency-ms 10",
+     azimuths: [0, 45, 90, 135, 180, 225, 270, 315],
      pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
      show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "as above"}
   - {name: push_three_10ms, title: "Three 10 N s pushes (side, behind, FR hip), forced 10 ms replanning", group: push,

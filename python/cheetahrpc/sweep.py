@@ -476,6 +476,39 @@ def local_client(jobs):
     return Client(cluster)
 
 
+def connect(scheduler=None, jobs=1, log=None):
+    """A Dask client: on the scheduler at `scheduler` (tcp://HOST:PORT; waits up to 60 s for a worker and
+    notes a scheduler that reruns a lost worker's job itself), else on a local cluster of `jobs` threads.
+    Raises OSError or TimeoutError when the scheduler cannot be reached or has no worker.  Close it with
+    close_client."""
+    import logging
+    from distributed import Client
+    log = log or _say
+    logging.getLogger("distributed").setLevel(logging.WARNING)
+    if not scheduler:
+        return local_client(jobs)
+    client = Client(scheduler, timeout="30s")
+    try:
+        client.wait_for_workers(1, timeout=60)
+        af = scheduler_allowed_failures(client)
+        if af != 0:
+            log(f"sweep: note: the scheduler reruns a lost worker's job itself up to {af} times without "
+                "telling the sweep; start it with DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=0 to have "
+                "every lost worker recorded (docs/sweeps.md)")
+    except BaseException:
+        client.close()
+        raise
+    return client
+
+
+def close_client(client):
+    """Closes a client of connect() and its local cluster, if it has one."""
+    cluster = client.cluster
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
 def _say(msg):
     """Prints a line on stderr above the progress bar."""
     from tqdm import tqdm

@@ -105,6 +105,10 @@ def test_experiment_set_covers_the_issue():
     ("experiments: [{name: a, pass: ['not fell ==']}]", "experiments[0].pass[0]"),
     ("experiments: [{name: a}, {name: a}]", "experiments[1].name"),
     ("experiments: [{name: a, args: --json}]", "experiments[0].args"),
+    ("experiments: [{name: a, args: --seed 3}]", "experiments[0].args"),
+    ("experiments: [{name: a, args: --gait stand, azimuths: [0, 90]}]", "experiments[0].azimuths"),
+    ("experiments: [{name: a, args: --push 2:13.5:0, azimuths: [east]}]", "experiments[0].azimuths"),
+    ("experiments: [{name: a, args: --push 2:13.5:0 --push 3:1:0, azimuths: [0]}]", "experiments[0].azimuths"),
     ("experiments: [{name: a, show: [speed]}]", "experiments[0].show[0]"),
     ("experiments: [{name: a, pass: not-a-list}]", "experiments[0].pass"),
     ("experiments: [{name: a, rate_hz: fast}]", "experiments[0].rate_hz"),
@@ -174,12 +178,6 @@ experiments:
     assert ex.evaluate(c, {"rc": 0, "metrics": GOOD, "trace": str(trace)})[0] == "FAIL"
 
 
-def test_json_line_parsing():
-    assert ex.parse_json_line('warming up\n{"fell": false, "vx_rmse": 0.1}\n')["vx_rmse"] == 0.1
-    assert ex.parse_json_line("no json here\n") is None
-    assert ex.parse_json_line('{"fell": tru\n') is None
-
-
 def test_derived_metrics_of_a_drop(tmp_path):
     path = tmp_path / "d.csv"
     write_trace(path, drop_rows(t_touch=0.38, t_still=1.2))
@@ -194,6 +192,29 @@ def test_derived_metrics_of_a_drop(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------------ report
+def store_runs(work, runs_by_row):
+    """Canned runs through the new path: records in the sweep engine's store (work/jobs/<key>.json) and the
+    index of the rows' runs, as run_plan leaves them.  runs_by_row: {name: [run]}; a run is a dict with
+    metrics (None: a failed job, with error), seed, azimuth, trace, plan_trace, load."""
+    store = ex.sweep.ResultStore(str(work))
+    index = {}
+    for name, runs in runs_by_row.items():
+        planned = []
+        for i, r in enumerate(runs):
+            key = f"{name}-{i}"
+            failed = r.get("metrics") is None
+            rc = r.get("rc", 1 if failed else (3 if r["metrics"].get("fell") else 0))
+            store.save({"key": key, "kind": "cheetah-run", "args": ["--seed", str(r.get("seed", i + 1))],
+                        "status": "failed" if failed else "done", "metrics": r.get("metrics"),
+                        "error": r.get("error"), "version": {},
+                        "attempts": [{"attempt": 1, "rc": rc, "stderr_tail": [], "wall_s": 1.0,
+                                      "load_1m_start": r.get("load", 1.0)}]})
+            planned.append({"seed": r.get("seed", i + 1), "azimuth": r.get("azimuth"), "key": key, "args": [],
+                            "trace": r.get("trace"), "plan_trace": r.get("plan_trace")})
+        index[name] = {"runs": planned}
+    ex.sweep.write_json(os.path.join(str(work), ex.INDEX_NAME), index)
+
+
 def canned_set(tmp_path, with_plans=False):
     cfg_path = cfg_file(tmp_path, """
 groups: {basic: Basic, rate: Rates}
@@ -217,13 +238,14 @@ plots:
 """)
     work = tmp_path / "work"
     work.mkdir()
+    runs = {}
     for name, metrics, rows in (("trot", GOOD, trot_rows()), ("turn", GOOD, trot_rows(yaw_rate_cmd=2.0)),
                                 ("r10", dict(GOOD, fell=True, time_to_fall_s=2.6), None),
                                 ("rfree", GOOD, None)):
-        rec = {"name": name, "rc": 3 if metrics["fell"] else 0, "metrics": metrics, "stderr": []}
+        run = {"metrics": metrics, "load": 1.5}
         if rows:
             write_trace(work / f"{name}.csv", rows)
-            rec["trace"] = str(work / f"{name}.csv")
+            run["trace"] = str(work / f"{name}.csv")
         if with_plans and name == "trot":
             with open(work / "trot.plans.jsonl", "w") as f:
                 for k, t in enumerate((2.0, 2.1, 2.3)):
@@ -234,8 +256,9 @@ plots:
                         "segments": [{"dt": 0.05, "contact": [1, 1, 1, 1],
                                       "r_W": [[0.2 + 0.02 * j, -0.1, 0], [0.2, 0.1, 0], [-0.2, -0.1, 0],
                                               [-0.2, 0.1, 0]]} for j in range(3)]}) + "\n")
-            rec["plan_trace"] = str(work / "trot.plans.jsonl")
-        (work / f"{name}.json").write_text(json.dumps(rec))
+            run["plan_trace"] = str(work / "trot.plans.jsonl")
+        runs[name] = [run]
+    store_runs(work, runs)
     return cfg_path, work
 
 
@@ -249,7 +272,8 @@ def test_report_from_canned_runs(tmp_path):
     assert "**2 PASS, 1 FAIL, 1 INFO, 1 NOT RUN of 5 rows.**" in md
     assert "## Basic" in md and "## Rates" in md
     row = next(line for line in md.splitlines() if line.startswith("| turn "))
-    assert "0.47 deg" in row and "**FAIL**" in row and "mean roll 0.40 deg" in row and "90 Hz, 9.0 ms median solve, 2% heuristics" in row
+    assert "0.47 deg" in row and "**FAIL** 0/1" in row and "mean roll 0.40 deg" in row
+    assert "90 Hz, 9.0 ms median solve, 2% heuristics; load 1.5-1.5" in row
     assert "fell at 2.60 s" in next(line for line in md.splitlines() if line.startswith("| r10 "))
     for png in ("grf_trot.png", "footsteps.png", "velocity_tracking.png", "turn_rate_tracking.png",
                 "solve_time.png", "solve_rate_stability.png"):
@@ -276,52 +300,85 @@ plots: {footsteps: {experiment: a}, grf: {experiment: a}}
 
 # -------------------------------------------------------------------------------------------------- runs
 STANDIN = r"""#!/usr/bin/env python3
-import sys
+import os, sys
 a = sys.argv[1:]
 if "--help" in a:
-    sys.stderr.write("usage: cheetah-run [--gait NAME] [--json] [--trace FILE.csv]\n")
+    sys.stderr.write("usage: cheetah-run [--gait NAME] [--seed N] [--json] [--trace FILE.csv]\n")
     sys.exit(2)
+with open(os.environ["STANDIN_LOG"], "a") as f:   # one line per run: what a resumed sweep must not repeat
+    f.write(" ".join(a) + "\n")
 if "--robot" in a:
     sys.stderr.write("cheetah-run: config/controller/x.yaml: cannot open controller file\n")
     print('{"fell": false}')
     sys.exit(1)
-with open(a[a.index("--trace") + 1], "w") as f:
-    f.write("t,z\n0,0.29\n")
-fell = "--vx" in a
+if "--trace" in a:
+    with open(a[a.index("--trace") + 1], "w") as f:
+        f.write("t,z\n0,0.29\n")
+seed = int(a[a.index("--seed") + 1])
+fell = "--vx" in a or ("pace" in a and seed == 2)      # the pace falls with seed 2 only
+push = a[a.index("--push") + 1] if "--push" in a else "0:0:0"
+az = float(push.split(":")[2])
 print("starting")
-print('{"fell": %s, "time_to_fall_s": %s, "vx_rmse": 0.05, "distance_m": 0.01, "rpc_solves": 10}'
-      % ("true" if fell else "false", "2.5" if fell else "-1"))
+print('{"fell": %s, "time_to_fall_s": %s, "vx_rmse": %g, "distance_m": 0.01, "rpc_solves": 10, '
+      '"recovered": %s, "recovery_time_s": %g}'
+      % ("true" if fell else "false", "2.5" if fell else "-1", 0.01 * seed, "false" if az == 90 else "true",
+         -1 if az == 90 else 0.1 * seed))
 sys.exit(3 if fell else 0)
 """
 
 
-def test_runs_against_a_standin(tmp_path, capsys):
+def test_runs_against_a_standin(tmp_path, capsys, monkeypatch):
+    """The whole path on the sweep engine (a local Dask cluster): K seeds per row, azimuths, k/K verdicts,
+    the stored runs and the report from them, and a rerun that runs nothing."""
     build = tmp_path / "build"
     (build / "bin").mkdir(parents=True)
     binary = build / "bin" / "cheetah-run"
     binary.write_text(STANDIN)
     binary.chmod(binary.stat().st_mode | stat.S_IXUSR)
+    log = tmp_path / "runs.log"
+    monkeypatch.setenv("STANDIN_LOG", str(log))
     cfg_path = cfg_file(tmp_path, """
 experiments:
   - {name: stands, args: --gait stand --duration 1, pass: ["not fell", "distance_m <= 0.05"]}
   - {name: falls, args: --gait trot --vx 0.5 --duration 1, pass: ["not fell"]}
+  - {name: unlucky, args: --gait pace --duration 1, pass: ["not fell"], show: [vx_rmse]}
   - {name: broken, args: --robot x --duration 1, pass: ["not fell"]}
   - {name: later, args: --gait-at 1:pace, requires: --gait-at, pass: ["not fell"]}
+  - {name: pushed, args: --gait stand --duration 1 --push 1:5:0, azimuths: [0, 90], pass: ["recovered"],
+     show: [recovery_time_s]}
 """)
     work = tmp_path / "work"
-    rc = ex.main(["--build", str(build), "--config", cfg_path, "--work", str(work), "--pass-lines", "--no-report"])
+    args = ["--build", str(build), "--config", cfg_path, "--work", str(work), "--seeds", "3"]
+    rc = ex.main(args + ["--pass-lines", "--no-report"])
     assert rc == 0
     lines = sorted(capsys.readouterr().out.splitlines())
-    assert lines == ["FAIL broken: run error: cheetah-run: config/controller/x.yaml: cannot open controller file",
-                     "FAIL falls: not fell (fell at 2.50 s)", "PASS stands",
+    err = "run error: exit status 1 (error): cheetah-run: config/controller/x.yaml: cannot open controller file"
+    assert lines == [f"FAIL broken: 0/3 runs passed; seeds 1, 2, 3: {err}",
+                     "FAIL falls: 0/3 runs passed; seeds 1, 2, 3: not fell (fell at 2.50 s)",
+                     "FAIL pushed: 3/6 runs passed; az 90 seeds 1, 2, 3: recovered "
+                     "(recovered = no)",
+                     "FAIL unlucky: 2/3 runs passed; seed 2: not fell (fell at 2.50 s)",
+                     "PASS stands",
                      "SKIP later: needs cheetah-run --gait-at"]
-    rec = json.loads((work / "stands.json").read_text())
-    assert rec["cmd"][1:] == ["--gait", "stand", "--duration", "1", "--json", "--trace", str(work / "stands.csv")]
-    assert rec["trace"] and rec["rc"] == 0
+    ran = log.read_text().splitlines()
+    # 3 seeds of 4 rows, 2 azimuths x 3 seeds of the push row, the broken row's 3 jobs retried once each.
+    assert len(ran) == 3 * 4 + 6 + 3
+    assert "--gait stand --duration 1 --push 1:5:90 --seed 2 --json" in ran
+    assert "--gait pace --duration 1 --seed 3 --json" in ran
+    # A rerun resumes: the finished jobs are taken from the store; only the failed ones run again (twice).
+    assert ex.main(args + ["--pass-lines", "--no-report"]) == 0
+    capsys.readouterr()
+    again = log.read_text().splitlines()[len(ran):]
+    assert sorted(again) == sorted(2 * [f"--robot x --duration 1 --seed {k} --json" for k in (1, 2, 3)])
     # The stored runs rebuild the report; a missing binary is one clear error.
     out = tmp_path / "r.md"
-    assert ex.main(["--build", str(build), "--config", cfg_path, "--work", str(work), "--report-only",
-                    "--out", str(out), "--plots", str(tmp_path / "p")]) == 0
-    assert "1 PASS, 2 FAIL, 1 SKIP of 4 rows" in out.read_text()
+    assert ex.main(args + ["--report-only", "--out", str(out), "--plots", str(tmp_path / "p")]) == 0
+    md = out.read_text()
+    assert "1 PASS, 4 FAIL, 1 SKIP of 6 rows" in md
+    row = next(line for line in md.splitlines() if line.startswith("| unlucky "))
+    assert "vx rmse 0.020 m/s (worst 0.030 m/s)" in row and "fell 1/3 (first at 2.50 s)" in row
+    assert "**FAIL** 2/3" in row
+    row = next(line for line in md.splitlines() if line.startswith("| pushed "))
+    assert "(az 0 3/3, az 90 0/3)" in row and "recovery 0.20 s (worst never)" in row
     assert ex.main(["--build", str(tmp_path / "none"), "--config", cfg_path, "--work", str(work)]) == 2
     assert "cheetah-run is missing" in capsys.readouterr().err

@@ -2,7 +2,8 @@
 # Short closed-loop runs of the whole stack through cheetah-run (controller, simulator, leg boards, simulated
 # solver latency), judged on simulator truth: stands, trots in place, trots 0.5 m/s within a tracking error
 # bound, switches gait, stands-trots-stands, Cheetah 3 trots.  The runs and their criteria are in
-# config/experiments/closed_loop.yaml; scripts/experiments.py runs them two at a time and prints the lines.
+# config/experiments/closed_loop.yaml; scripts/experiments.py runs them two at a time on the sweep engine, one
+# seed each (make experiments runs 5), and prints the lines.
 set -u
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
@@ -14,7 +15,7 @@ fi
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 python3 scripts/experiments.py --build "$BUILD_DIR" --config config/experiments/closed_loop.yaml \
-    --work "$WORK" --jobs 2 --pass-lines --no-report
+    --work "$WORK" --jobs 2 --seeds 1 --pass-lines --no-report
 
 # Bad input: one clear line, exit 1, and a JSON that says so (not zero metrics that read like a good run).
 out="$("$BUILD_DIR/bin/cheetah-run" --controller "$WORK/none.yaml" --duration 1 --json 2>"$WORK/bad.err")"; rc=$?
