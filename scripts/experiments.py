@@ -1,14 +1,20 @@
 #!/usr/bin/env python3
 """The thesis experiments in simulation: runs every experiment of config/experiments/experiments.yaml through
-cheetah-run (two at a time), checks each against its physical pass criteria and writes docs/results.md (our
-numbers beside the thesis' own, PASS/FAIL per row) and the plots of docs/plots/.
+cheetah-run on the sweep engine (cheetahrpc.sweep: a local Dask cluster of --jobs threads, or --scheduler),
+each over --seeds K seeds (cheetah-run --seed 1..K, default 5) and, for push rows with `azimuths`, over every
+push direction; checks each run against the row's physical pass criteria and writes docs/results.md (per row
+the runs passed k/K, each metric's median and worst run, our numbers beside the thesis' own; PASS only when
+every run passes) and the plots of docs/plots/ (from each row's first run, seed 1).
 
-  experiments.py [--build DIR] [--jobs N] [--only PATTERN ...] [--report-only] [--strict]
-  experiments.py --config FILE --pass-lines --no-report     # PASS/FAIL/SKIP lines (test/scripts)
+  experiments.py [--build DIR] [--jobs N] [--seeds K] [--scheduler tcp://HOST:PORT] [--only PATTERN ...]
+                 [--report-only] [--strict]
+  experiments.py --config FILE --seeds 1 --pass-lines --no-report     # PASS/FAIL/SKIP lines (test/scripts)
 
-Each run's metrics (`cheetah-run --json`), exit status, stderr tail and per-tick trace are kept in
-DIR/experiments/; --report-only rebuilds the report from them.  Exit status: 0 when every run was carried out
-and the report written (even if rows FAIL; --strict: 1 then), 2 on a bad configuration or missing binary.
+The runs are stored by the engine in DIR/experiments/ (jobs/<key>.json, results.csv with provenance), keyed
+by their arguments and the build: a rerun takes the finished runs from there and runs the rest (resume).
+index.json says which runs make up each row, traces/ holds the traces.  --report-only rebuilds the report.
+Exit status: 0 when the runs were carried out and the report written (even if rows FAIL; --strict: 1 then),
+1 when the sweep could not run or was interrupted, 2 on a bad configuration or missing binary.
 Format of the experiment file and the criteria: docs/experiments.md.
 """
 import argparse

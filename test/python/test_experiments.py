@@ -1,6 +1,8 @@
 """scripts/experiments.py on canned data (no simulation): the experiment files load and cover the must-show
 list of issue 6, bad files are refused naming file and key, criteria, verdicts, metrics derived from a trace,
-the report and its plots, and the run plumbing against a stand-in cheetah-run."""
+the statistics over seeds and azimuths (k/K, a row with one failing run fails, median and worst run by the
+row's criteria), the report and its plots from canned runs in the sweep engine's store, and the whole path
+on the engine (a local Dask cluster) against a stand-in cheetah-run, with its resume."""
 import json
 import math
 import os
@@ -382,3 +384,107 @@ experiments:
     assert "(az 0 3/3, az 90 0/3)" in row and "recovery 0.20 s (worst never)" in row
     assert ex.main(["--build", str(tmp_path / "none"), "--config", cfg_path, "--work", str(work)]) == 2
     assert "cheetah-run is missing" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------------------- statistics
+def test_worst_direction_follows_the_criteria(tmp_path):
+    cfg = ex.Config(cfg_file(tmp_path, """
+experiments:
+  - {name: walk, args: --gait trot --vx 0.5, pass: ["distance_m >= 2.5", "est_pos_err_m <= 0.05 * distance_m"]}
+  - {name: stand, args: --gait stand, pass: ["max(max_abs_roll_deg, max_abs_pitch_deg) <= 2", "distance_m <= 0.05"]}
+  - {name: push, args: --gait stand --push 2:13.5:0, pass: ["not fell", "recovered"]}
+  - {name: trot, args: --gait trot --vx 0.5, pass: ["not (vx_rmse > 0.2)", "2 >= -rpc_rate_hz_median + 50"]}
+  - {name: both, args: --gait trot, pass: ["distance_m >= 1", "distance_m <= 3"]}
+"""))
+    walk, stand, push, trot, both = cfg.experiments
+    assert ex.worse_direction(walk, "distance_m") == -1        # walked less is worse
+    assert ex.worse_direction(walk, "est_pos_err_m") == +1
+    assert ex.worse_direction(stand, "distance_m") == +1       # drifted more is worse
+    assert ex.worse_direction(stand, "max_abs_pitch_deg") == +1
+    assert ex.worse_direction(push, "distance_m") == +1        # no criterion: a robot told to stand drifts
+    assert ex.worse_direction(trot, "distance_m") == -1        # no criterion: a trot walks
+    assert ex.worse_direction(trot, "vx_rmse") == +1
+    assert ex.worse_direction(trot, "rpc_rate_hz_median") == -1
+    assert ex.worse_direction(both, "distance_m") == -1        # criteria both ways: the metric's default
+    assert ex.worse_direction(push, "recovery_time_s") == +1
+    assert ex.worse_direction(push, "solve_ms_p99") == +1
+    assert ex.median_and_worst(walk, "distance_m", [4.0, 2.0, 3.0, 5.0]) == (3.5, 2.0)
+    assert ex.median_and_worst(stand, "distance_m", [0.01, 0.04, 0.02]) == (0.02, 0.04)
+    # Not recovered (None) is the worst recovery time; it is left out of the median.
+    assert ex.median_and_worst(push, "recovery_time_s", [0.5, None, 0.7]) == (0.6, None)
+    assert ex.median_and_worst(push, "recovery_time_s", [0.5, 0.9, 0.7]) == (0.7, 0.9)
+    assert ex.median_and_worst(push, "touchdown_s", [None, None]) == (None, None)
+
+
+def test_plan_over_seeds_and_azimuths(tmp_path):
+    cfg = ex.Config(cfg_file(tmp_path, """
+experiments:
+  - {name: p, args: --gait stand --push 2:13.5:0 --duration 8, azimuths: [0, 45, 270], pass: ["not fell"]}
+  - {name: d, args: --drop 0.71, pass: ["settled_s <= 2"]}
+  - {name: f, args: --gait trot, pass: ["not fell"]}
+  - {name: s, args: --gait-at 1:pace, requires: --gait-at}
+plots: {velocity: {experiment: f}, footsteps: {experiment: f}}
+"""))
+    work = str(tmp_path / "w")
+    plan = ex.plan_runs(cfg, cfg.experiments, work, 2, "usage: cheetah-run --plan-trace FILE")
+    p = plan["p"]["runs"]
+    assert [(r["seed"], r["azimuth"]) for r in p] == [(1, 0), (2, 0), (1, 45), (2, 45), (1, 270), (2, 270)]
+    assert p[3]["args"] == ["--gait", "stand", "--push", "2:13.5:45", "--duration", "8", "--seed", "2", "--json"]
+    assert all(r["trace"] is None for r in p)
+    # A criterion on a metric derived from the trace: every run writes one.
+    assert all(r["trace"] and r["args"][-3:-1] == ["--trace", r["trace"]] for r in plan["d"]["runs"])
+    # A plotted row: its first run (seed 1) writes the trace and, for the footsteps, the plans.
+    f1, f2 = plan["f"]["runs"]
+    assert f1["trace"].endswith("f.s1.csv") and f1["plan_trace"].endswith("f.s1.plans.jsonl")
+    assert "--plan-trace" in f1["args"] and f2["trace"] is None and "--trace" not in f2["args"]
+    assert plan["s"] == {"skipped": "needs cheetah-run --gait-at"}
+    assert len({json.dumps(r["args"]) for v in plan.values() for r in v.get("runs", [])}) == 6 + 2 + 2
+
+
+def test_a_row_holds_only_when_every_run_holds(tmp_path):
+    cfg_path = cfg_file(tmp_path, """
+experiments:
+  - {name: ok, args: --gait trot --vx 0.5, pass: ["not fell", "vx_rmse <= 0.1"], show: [vx_rmse, distance_m]}
+  - {name: one_bad, args: --gait trot --vx 0.5, pass: ["not fell", "vx_rmse <= 0.1"], show: [vx_rmse]}
+  - {name: one_error, args: --gait trot, pass: ["not fell"]}
+  - {name: info, args: --rpc-rate-hz 10, pass: [], show: [fell]}
+  - {name: partial, args: --gait trot, pass: ["not fell"]}
+""")
+    cfg = ex.Config(cfg_path)
+    work = tmp_path / "work"
+    work.mkdir()
+    runs = {
+        "ok": [{"metrics": dict(GOOD, vx_rmse=v, distance_m=d)} for v, d in ((0.05, 4.0), (0.08, 3.0), (0.06, 3.5))],
+        "one_bad": [{"metrics": dict(GOOD, vx_rmse=v)} for v in (0.05, 0.3, 0.06)],
+        "one_error": [{"metrics": GOOD}, {"metrics": None, "error": "timed out after 260 s (killed)"},
+                      {"metrics": GOOD}],
+        "info": [{"metrics": dict(GOOD, fell=True, time_to_fall_s=t)} for t in (3.0, 2.2)] + [{"metrics": GOOD}],
+        "partial": [{"metrics": GOOD}, {"metrics": GOOD}],
+    }
+    store_runs(work, runs)
+    os.remove(work / "jobs" / "partial-1.json")   # a sweep interrupted before this run finished
+    index = ex.load_index(str(work))
+    rows = {e.name: ex.evaluate_row(e, ex.load_runs(str(work), index, e.name)) for e in cfg.experiments}
+    assert (rows["ok"]["status"], rows["ok"]["passed"], rows["ok"]["total"]) == ("PASS", 3, 3)
+    assert (rows["one_bad"]["status"], rows["one_bad"]["passed"]) == ("FAIL", 2)
+    assert rows["one_bad"]["reasons"] == ["seed 2: vx_rmse <= 0.1 (vx_rmse = 0.300 m/s)"]
+    assert rows["one_error"]["status"] == "FAIL" and len(rows["one_error"]["carried"]) == 2
+    assert rows["one_error"]["reasons"] == ["seed 2: run error: timed out after 260 s (killed)"]
+    assert rows["info"]["status"] == "INFO"
+    assert rows["partial"]["status"] == "NOT RUN"
+    assert rows["partial"]["reasons"] == ["1 of 2 runs stored, not run: seed 2"]
+    assert ex.evaluate_row(cfg.get("ok"), None)["status"] == "NOT RUN"
+    out = tmp_path / "r.md"
+    assert ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--out", str(out),
+                    "--plots", str(tmp_path / "p")]) == 0
+    md = out.read_text()
+    assert "**1 PASS, 2 FAIL, 1 INFO, 1 NOT RUN of 5 rows.**" in md
+    line = {r.split(" | ")[0][2:]: r for r in md.splitlines() if r.startswith("| ")}
+    assert "vx rmse 0.060 m/s (worst 0.080 m/s), distance 3.50 m (worst 3.00 m)" in line["ok"]
+    assert "**PASS** 3/3" in line["ok"]
+    assert "vx rmse 0.060 m/s (worst 0.300 m/s)" in line["one_bad"] and "**FAIL** 2/3" in line["one_bad"]
+    assert "fell 2/3 (first at 2.20 s)" in line["info"] and "INFO (3 runs)" in line["info"]
+    assert ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--strict", "--no-report",
+                    "--only", "ok"]) == 0
+    assert ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--strict", "--no-report",
+                    "--only", "one_bad"]) == 1
