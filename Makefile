@@ -162,8 +162,9 @@ DEMO_ARGS ?= --lockstep
 demo: all
 	@bash scripts/run_sim.sh --build $(BUILD) --script config/operator/demo.yaml --summary $(DEMO_ARGS)
 
-# The thesis experiments through cheetah-run, two at a time -> docs/results.md, docs/plots/ (EXPERIMENTS_ARGS:
-# e.g. --only 'push_*', --report-only, --jobs 1; see scripts/experiments.py).
+# The thesis experiments through cheetah-run on the sweep engine, two at a time, each row over 5 seeds ->
+# docs/results.md, docs/plots/ (EXPERIMENTS_ARGS: e.g. --only 'push_*', --report-only, --jobs 1, --seeds 1,
+# --scheduler tcp://HOST:PORT; see scripts/experiments.py, docs/experiments.md).
 ## experiments: the thesis experiments -> docs/results.md, docs/plots/ (EXPERIMENTS_ARGS)
 experiments: $(BUILD)/bin/cheetah-run
 	@python3 scripts/experiments.py --build $(BUILD) $(EXPERIMENTS_ARGS)

@@ -624,7 +624,8 @@ def median_metrics(metrics_list):
         vals = [m.get(k) for m in metrics_list]
         nums = [v for v in vals if isinstance(v, (int, float)) and not isinstance(v, bool)]
         if nums:
-            out[k] = statistics.median(nums)
+            med = statistics.median(nums)
+            out[k] = int(med) if all(isinstance(v, int) for v in nums) and med == int(med) else med
     return out
 
 
@@ -1119,7 +1120,8 @@ def main(argv=None):
     work = a.work or os.path.join(build, "experiments")
     work = work if os.path.isabs(work) else os.path.join(os.getcwd(), work)
     os.makedirs(work, exist_ok=True)
-    where = f"on the Dask scheduler {a.scheduler}" if a.scheduler else f"{a.jobs} runs side by side on this machine"
+    where = f"on the Dask scheduler {a.scheduler}" if a.scheduler else (
+        f"{a.jobs} runs side by side on this machine" if a.jobs > 1 else "one run at a time on this machine")
     info = {"date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), "commit": git_describe(),
             "binary": os.path.relpath(binary, ROOT) + (time.strftime(" (built %Y-%m-%d %H:%M)", time.localtime(
                 os.path.getmtime(binary))) if os.path.exists(binary) else ""), "where": where, "seeds": a.seeds}
