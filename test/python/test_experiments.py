@@ -94,6 +94,9 @@ def test_experiment_set_covers_the_issue():
     assert {c.text for c in turn.criteria} >= {"mean_abs_roll_deg < 1", "mean_abs_pitch_deg < 1"}
     assert {"max_abs_roll_deg <= 5", "max_abs_pitch_deg <= 5"} <= {c.text for c in cfg.get("velocity_steps").criteria}
     assert "recovery_time_s <= 2.5" in {c.text for c in cfg.get("push_13.5_hip_lateral").criteria}
+    for name in ("push_13.5_azimuths", "push_13.5_azimuths_10ms"):   # the standing 13.5 N s push, 8 directions
+        assert cfg.get(name).azimuths == [0, 45, 90, 135, 180, 225, 270, 315], name
+        assert "--push 2:13.5:" in " ".join(cfg.get(name).args)
     assert "settled_s <= 2.0" in {c.text for c in cfg.get("drop_1m").criteria}
     tests = ex.Config(os.path.join(ROOT, "config", "experiments", "closed_loop.yaml"))
     assert len(tests.experiments) >= 5
