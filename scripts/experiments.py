@@ -382,12 +382,16 @@ def duration_of(args):
 
 def run_plan(plan, binary, work, jobs=2, scheduler=None, quiet=False):
     """Runs the planned runs through the sweep engine (cheetahrpc.sweep: resumable, keyed, retried once) into
-    the store `work`, and records each run's key in work/index.json; returns the engine's summary."""
+    the store `work`; each run's key is recorded in work/index.json first, so that the rows of an interrupted
+    sweep show their missing runs.  Returns the engine's summary."""
     os.makedirs(os.path.join(work, "traces"), exist_ok=True)
     version = sweep.build_version(binary, ROOT)
     runs = [r for p in plan.values() for r in p.get("runs", [])]
     for r in runs:
         r["key"] = sweep.job_key(r["args"], version, ROOT)
+    index = load_index(work)
+    index.update(plan)
+    sweep.write_json(os.path.join(work, INDEX_NAME), index)
     log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if quiet else None
     summary = {"jobs": 0, "skipped": 0, "executed": 0, "done": 0, "failed": 0}
     if runs:
@@ -398,9 +402,6 @@ def run_plan(plan, binary, work, jobs=2, scheduler=None, quiet=False):
                                       progress=not quiet, **({"log": log} if log else {}))
         finally:
             sweep.close_client(client)
-    index = load_index(work)
-    index.update(plan)
-    sweep.write_json(os.path.join(work, INDEX_NAME), index)
     return summary
 
 
