@@ -499,6 +499,8 @@ def ours_cell(exp, metrics_list):
     if len(metrics_list) == 1:
         return one_run_cell(exp, metrics_list[0])
     n = len(metrics_list)
+    if all(m == metrics_list[0] for m in metrics_list):   # e.g. forced latency, no sensor noise: seeds alike
+        return one_run_cell(exp, metrics_list[0]) + f" (the same in all {n} runs)"
     fell = [m for m in metrics_list if m.get("fell")]
 
     def fell_part():
@@ -1021,8 +1023,10 @@ def write_report(cfg, rows, out_md, plots_dir, info):
         "`config/experiments/experiments.yaml`, format in `docs/experiments.md`); do not edit by hand.", "",
         f"- Generated {info.get('date', '?')}, commit {info.get('commit', '?')}, binary `{info.get('binary', '?')}`; "
         f"run on the sweep engine (`cheetahrpc.sweep`, docs/sweeps.md) {info.get('where', '?')}.",
-        f"- Statistics: every row ran over {seeds} seeds (`cheetah-run --seed 1..{seeds}`: sensor noise and the "
-        "contact solver's random order), push rows with `azimuths` also over each push direction. A row "
+        f"- Statistics: every row ran over {seeds} seeds (`cheetah-run --seed 1..{seeds}`, the sensor-noise "
+        "seed), push rows with `azimuths` also over each push direction. Without sensor noise in its scenario "
+        "and with a forced `--rpc-latency-ms`, a row gives the same run for every seed (*the same in all K "
+        "runs*); free-running rows differ from run to run with the solve times. A row "
         "PASSes only when every run passes; the Result column gives the runs that passed of all (k/K) and names "
         "the failing runs. *Ours* gives each metric's median over the runs and the worst run in brackets (worst "
         "by the row's criterion: the largest error, tilt, recovery time or drift, the smallest distance walked "

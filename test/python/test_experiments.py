@@ -452,6 +452,7 @@ experiments:
   - {name: one_error, args: --gait trot, pass: ["not fell"]}
   - {name: info, args: --rpc-rate-hz 10, pass: [], show: [fell]}
   - {name: partial, args: --gait trot, pass: ["not fell"]}
+  - {name: same, args: --gait trot --rpc-latency-ms 10, pass: ["not fell"], show: [vx_rmse]}
 """)
     cfg = ex.Config(cfg_path)
     work = tmp_path / "work"
@@ -463,6 +464,7 @@ experiments:
                       {"metrics": GOOD}],
         "info": [{"metrics": dict(GOOD, fell=True, time_to_fall_s=t)} for t in (3.0, 2.2)] + [{"metrics": GOOD}],
         "partial": [{"metrics": GOOD}, {"metrics": GOOD}],
+        "same": [{"metrics": GOOD}, {"metrics": GOOD}],
     }
     store_runs(work, runs)
     os.remove(work / "jobs" / "partial-1.json")   # a sweep interrupted before this run finished
@@ -481,7 +483,8 @@ experiments:
     assert ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--out", str(out),
                     "--plots", str(tmp_path / "p")]) == 0
     md = out.read_text()
-    assert "**1 PASS, 2 FAIL, 1 INFO, 1 NOT RUN of 5 rows.**" in md
+    assert "**2 PASS, 2 FAIL, 1 INFO, 1 NOT RUN of 6 rows.**" in md
+    assert "vx rmse 0.050 m/s (the same in all 2 runs)" in next(r for r in md.splitlines() if r.startswith("| same "))
     line = {r.split(" | ")[0][2:]: r for r in md.splitlines() if r.startswith("| ")}
     assert "vx rmse 0.060 m/s (worst 0.080 m/s), distance 3.50 m (worst 3.00 m)" in line["ok"]
     assert "**PASS** 3/3" in line["ok"]
