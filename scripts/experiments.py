@@ -499,7 +499,9 @@ def ours_cell(exp, metrics_list):
     if len(metrics_list) == 1:
         return one_run_cell(exp, metrics_list[0])
     n = len(metrics_list)
-    if all(m == metrics_list[0] for m in metrics_list):   # e.g. forced latency, no sensor noise: seeds alike
+    judged = set(exp.show) | {k for c in exp.criteria for k in c.names}   # solve times vary even then
+    if all(m.get(k) == metrics_list[0].get(k) for m in metrics_list for k in judged):   # e.g. forced latency,
+        # no sensor noise: every seed gives the same run
         return one_run_cell(exp, metrics_list[0]) + f" (the same in all {n} runs)"
     fell = [m for m in metrics_list if m.get("fell")]
 

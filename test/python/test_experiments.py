@@ -464,7 +464,7 @@ experiments:
                       {"metrics": GOOD}],
         "info": [{"metrics": dict(GOOD, fell=True, time_to_fall_s=t)} for t in (3.0, 2.2)] + [{"metrics": GOOD}],
         "partial": [{"metrics": GOOD}, {"metrics": GOOD}],
-        "same": [{"metrics": GOOD}, {"metrics": GOOD}],
+        "same": [{"metrics": GOOD}, {"metrics": dict(GOOD, solve_ms_median=3.0)}],   # solve times vary
     }
     store_runs(work, runs)
     os.remove(work / "jobs" / "partial-1.json")   # a sweep interrupted before this run finished
