@@ -1085,7 +1085,8 @@ def print_rows(exps, rows, pass_lines):
                 why = f"{row['passed']}/{row['total']} runs passed; {why}"
             print(f"{word} {e.name}" + (f": {why}" if why else ""), flush=True)
         else:
-            k = f" {row['passed']}/{row['total']}" if row["total"] else ""
+            k = "" if not row["total"] else (f" {row['passed']}/{row['total']}" if e.criteria
+                                               else f" ({row['total']} runs)")
             print(f"{row['status']:7s} {e.name}{k}" + (f"  {why}" if why else ""), flush=True)
 
 
