@@ -7,7 +7,9 @@
 //    slower); viscous damping is an explicit torque -b qd.
 //  - Contacts: ODE soft constraints with ERP/CFM from a per-material stiffness and damping; friction pyramid
 //    (Approx1) whose first direction is aligned with the slip velocity.
-//  - Only the trunk box and the foot spheres collide (the legs' links do not).
+//  - The trunk box, a capsule around each thigh and shank and the foot spheres collide with the terrain; the
+//    legs also collide with each other and the shanks and feet with the trunk (self-collisions; a leg's own
+//    links, and a thigh and the trunk it hangs from, do not).  Truth reports which bodies touch the ground.
 #include "sim_ode/simulator.h"
 
 #include <ode/ode.h>
@@ -27,6 +29,17 @@ constexpr unsigned long kTerrainCategory = 2;
 constexpr int kMaxContactsPerPair = 8;
 constexpr int kMaxFootContacts = 64;
 constexpr int kMaxPendingForces = 32;
+
+// What a robot geom is (dGeomSetData points at one of these, owned by the World).
+enum class Part { kTrunk, kThigh, kShank, kFoot };
+struct GeomTag {
+  Part part = Part::kTrunk;
+  int leg = -1;
+};
+// Robot-robot contacts: hard aluminium-and-plastic against each other (docs/sim.md).
+constexpr double kSelfMu = 0.3;
+constexpr double kSelfStiffness_N_per_m = 5e4;
+constexpr double kSelfDamping_Ns_per_m = 500.0;
 
 Eigen::Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
@@ -79,6 +92,7 @@ struct Simulator::World {
   dJointID base_weld = nullptr;
   dGeomID trunk_geom = nullptr;
   std::array<dGeomID, 4> feet{};
+  std::vector<GeomTag> tags;  // reserved once: geoms point into it
   std::vector<dGeomID> terrain_geoms;
   dHeightfieldDataID heightfield = nullptr;
   std::vector<double> heights;
@@ -91,6 +105,9 @@ struct Simulator::World {
   std::array<int, kMaxFootContacts> feedback_foot{};
   int num_feedback = 0;
   std::array<bool, 4> foot_contact{};
+  bool trunk_contact = false;
+  std::array<bool, 4> thigh_contact{}, shank_contact{};
+  int self_contacts = 0;
   double max_depth = 0.0;
   std::array<PendingForce, kMaxPendingForces> forces{};
   int num_forces = 0;
@@ -122,9 +139,11 @@ void near_callback(void* data, dGeomID a, dGeomID b) {
   const int n = dCollide(a, b, kMaxContactsPerPair, cg, sizeof(dContactGeom));
   if (n <= 0) return;
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
-  int foot = -1;
-  for (int i = 0; i < w->num_legs; ++i)
-    if (w->feet[i] == a) foot = i;
+  const auto* tag = static_cast<const GeomTag*>(dGeomGetData(a));
+  const int foot = tag && tag->part == Part::kFoot ? tag->leg : -1;
+  if (tag && tag->part == Part::kTrunk) w->trunk_contact = true;
+  if (tag && tag->part == Part::kThigh) w->thigh_contact[tag->leg] = true;
+  if (tag && tag->part == Part::kShank) w->shank_contact[tag->leg] = true;
   const Scenario& s = *w->scenario;
   for (int i = 0; i < n; ++i) {
     dContact c;
@@ -176,6 +195,43 @@ void near_callback(void* data, dGeomID a, dGeomID b) {
       }
     }
   }
+}
+
+// Robot against robot: which pairs collide.  Not a leg's own links (they meet at their joints), nor a thigh
+// and the trunk (it hangs from the trunk's side at the hip); the trunk and other legs' links and feet do.
+bool self_pair_collides(const GeomTag& a, const GeomTag& b) {
+  if (a.part == Part::kTrunk || b.part == Part::kTrunk) {
+    const GeomTag& leg = a.part == Part::kTrunk ? b : a;
+    return leg.part == Part::kShank || leg.part == Part::kFoot;
+  }
+  return a.leg != b.leg;
+}
+
+void self_callback(void* data, dGeomID a, dGeomID b) {
+  auto* w = static_cast<Simulator::World*>(data);
+  const auto* ta = static_cast<const GeomTag*>(dGeomGetData(a));
+  const auto* tb = static_cast<const GeomTag*>(dGeomGetData(b));
+  if (!ta || !tb || !self_pair_collides(*ta, *tb)) return;
+  dContactGeom cg[kMaxContactsPerPair];
+  const int n = dCollide(a, b, kMaxContactsPerPair, cg, sizeof(dContactGeom));
+  if (n <= 0) return;
+  const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  ContactMaterial m;
+  m.stiffness_N_per_m = kSelfStiffness_N_per_m;
+  m.damping_Ns_per_m = kSelfDamping_Ns_per_m;
+  double erp = 0, cfm = 0;
+  soft_params(m, w->dt, &erp, &cfm);
+  for (int i = 0; i < n; ++i) {
+    dContact c;
+    c.geom = cg[i];
+    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    c.surface.mu = kSelfMu;
+    c.surface.soft_erp = erp;
+    c.surface.soft_cfm = cfm;
+    const dJointID j = dJointCreateContact(w->world, w->contact_group, &c);
+    dJointAttach(j, ba, bb);
+  }
+  ++w->self_contacts;
 }
 
 void set_body_mass(dBodyID body, const LinkInertia& li, const Eigen::Vector3d& extra_diag) {
@@ -328,8 +384,15 @@ void Simulator::build() {
   w.trunk_geom = dCreateBox(w.robot_space, model_.trunk_size.x(), model_.trunk_size.y(), model_.trunk_size.z());
   dGeomSetBody(w.trunk_geom, w.trunk);
   dGeomSetOffsetPosition(w.trunk_geom, -model_.trunk.com.x(), -model_.trunk.com.y(), -model_.trunk.com.z());
-  dGeomSetCategoryBits(w.trunk_geom, kRobotCategory);
-  dGeomSetCollideBits(w.trunk_geom, kTerrainCategory);
+  // Tags first, in storage that never moves: every robot geom points at its own.
+  w.tags.reserve(1 + 3 * w.num_legs);
+  auto robot_geom = [&](dGeomID g, Part part, int leg) {
+    w.tags.push_back({part, leg});
+    dGeomSetData(g, &w.tags.back());
+    dGeomSetCategoryBits(g, kRobotCategory);
+    dGeomSetCollideBits(g, kTerrainCategory | kRobotCategory);
+  };
+  robot_geom(w.trunk_geom, Part::kTrunk, -1);
   for (int l = 0; l < w.num_legs; ++l) {
     const LegParams& leg = model_.legs[l];
     const Frame abad{Eigen::Matrix3d::Identity(), leg.hip_B};
@@ -362,10 +425,29 @@ void Simulator::build() {
     dGeomSetBody(foot, w.links[l][2]);
     const Eigen::Vector3d off = Eigen::Vector3d(0, 0, -leg.l_knee) - leg.shank.com;
     dGeomSetOffsetPosition(foot, off.x(), off.y(), off.z());
-    dGeomSetCategoryBits(foot, kRobotCategory);
-    dGeomSetCollideBits(foot, kTerrainCategory);
+    robot_geom(foot, Part::kFoot, l);
     w.feet[l] = foot;
+    // Capsules along the links' z axes (the thigh: hip to knee; the shank: knee to the foot's centre, thinner
+    // than the foot so that the foot is what meets flat ground).  A zero radius: that link does not collide.
+    const double radius[2] = {leg.thigh_radius, leg.shank_radius}, length[2] = {leg.l_hip, leg.l_knee};
+    for (int j = 1; j <= 2; ++j) {
+      if (radius[j - 1] <= 0.0) continue;
+      const dGeomID cap = dCreateCapsule(w.robot_space, radius[j - 1], length[j - 1]);
+      dGeomSetBody(cap, w.links[l][j]);
+      const Eigen::Vector3d c = Eigen::Vector3d(0, 0, -0.5 * length[j - 1]) - link_inertia(leg, j).com;
+      dGeomSetOffsetPosition(cap, c.x(), c.y(), c.z());
+      robot_geom(cap, j == 1 ? Part::kThigh : Part::kShank, l);
+    }
   }
+}
+
+std::string ground_contact_name(const Truth& t, const RobotModel& model) {
+  if (t.trunk_ground_contact) return "trunk";
+  for (int l = 0; l < model.num_legs() && l < 4; ++l) {
+    if (t.thigh_ground_contact[l]) return model.legs[l].name + " thigh";
+    if (t.shank_ground_contact[l]) return model.legs[l].name + " shank";
+  }
+  return {};
 }
 
 double Simulator::terrain_height(double x, double y) const {
@@ -659,9 +741,14 @@ StepStatus Simulator::step(const double tau[12]) {
   // Contacts.
   w.num_feedback = 0;
   w.foot_contact.fill(false);
+  w.trunk_contact = false;
+  w.thigh_contact.fill(false);
+  w.shank_contact.fill(false);
+  w.self_contacts = 0;
   w.max_depth = 0.0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(w.robot_space), reinterpret_cast<dGeomID>(w.terrain_space), &w,
                  &near_callback);
+  if (options_.self_collisions) dSpaceCollide(w.robot_space, &w, &self_callback);
   int ok = 1;
   if (options_.solver == StepSolver::kQuickStep) {
     dRandSetSeed(w.ode_rand_state);
@@ -741,7 +828,11 @@ void Simulator::update_readout(bool with_sensor_noise) {
     t.p_foot_W[l] = vec(dGeomGetPosition(w.feet[l]));
     t.f_foot_W[l].setZero();
     t.contact[l] = w.foot_contact[l];
+    t.thigh_ground_contact[l] = w.thigh_contact[l];
+    t.shank_ground_contact[l] = w.shank_contact[l];
   }
+  t.trunk_ground_contact = w.trunk_contact;
+  t.self_contacts = w.self_contacts;
   t.com_W = mp / m;
   t.v_com_W = mv / m;
   for (int k = 0; k < w.num_feedback; ++k) t.f_foot_W[w.feedback_foot[k]] += vec(w.feedback[k].f1);

@@ -55,6 +55,7 @@ struct SimOptions {
   bool gravity = true;                 // false: zero gravity whatever the scenario says
   double max_speed_m_s = 50.0;         // any body faster than this: the state has diverged
   double max_angular_speed_rad_s = 400.0;
+  bool self_collisions = true;         // legs against legs and against the trunk (false: only against terrain)
 };
 
 // What the robot's sensors report after a step (noise and bias from the scenario).
@@ -82,9 +83,23 @@ struct Truth {
   std::array<Eigen::Vector3d, 4> f_foot_W{};           // contact force on each foot (from joint feedback)
   std::array<bool, 4> contact{};
   double max_penetration_m = 0.0;                      // deepest foot contact this step
+  // Bodies other than the feet touching the terrain this step, and robot-robot contacts (leg-leg, leg-trunk).
+  bool trunk_ground_contact = false;
+  std::array<bool, 4> thigh_ground_contact{}, shank_ground_contact{};
+  int self_contacts = 0;                               // colliding robot geom pairs this step
+  // True when a body other than a foot touches the terrain (the fall criterion's contact half).
+  bool body_ground_contact() const {
+    bool any = trunk_ground_contact;
+    for (int l = 0; l < 4; ++l) any = any || thigh_ground_contact[l] || shank_ground_contact[l];
+    return any;
+  }
   Eigen::Vector3d com_W = Eigen::Vector3d::Zero();     // whole-robot centre of mass
   Eigen::Vector3d v_com_W = Eigen::Vector3d::Zero();   // its velocity
 };
+
+// The first body other than a foot that touches the terrain in `t` ("trunk", "FR thigh", "BL shank"), or ""
+// when only feet do.
+std::string ground_contact_name(const Truth& t, const RobotModel& model);
 
 enum class StepStatus {
   kOk,

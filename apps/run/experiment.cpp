@@ -119,8 +119,13 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     hw::ActuatorPath path(robot, apo);
 
     const double fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
-    auto sched_owned =
-        control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz, o.model_scale);
+    rpc::SolveTimeModel time_model;
+    time_model.base_s = o.solve_model_base_ms * 1e-3;
+    time_model.per_iteration_s = o.solve_model_per_iter_ms >= 0 ? o.solve_model_per_iter_ms * 1e-3 : -1.0;
+    if (time_model.enabled() && !o.record_io.empty())
+      throw std::runtime_error("--record-io with --rpc-solve-model: the C API replay has no solve-time model");
+    auto sched_owned = control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz,
+                                                                 o.model_scale, time_model);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
     // The same safety layer as the robot's controller process and the C API (control/safety_core.h); here
     // the legs always answer and the IMU is fresh every tick, so it never holds.
@@ -146,7 +151,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       if (!plans) throw std::runtime_error("--plan-trace: cannot write " + o.plan_trace);
     }
 
-    RunMetrics metrics(robot.nominal_body_height);
+    RunMetrics metrics;
     std::vector<bool> push_done(o.pushes.size(), false);
     const double dt = sim.dt_s();
     const long n_steps = static_cast<long>(std::llround(o.duration_s / dt));
@@ -234,6 +239,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       ts.fallback = tel.fallback && (tel.mode == control::Mode::kStand || tel.mode == control::Mode::kLocomotion);
       ts.est_valid = tel.mode == control::Mode::kStand || tel.mode == control::Mode::kLocomotion;
       ts.p_est_W = ctrl.estimate().p_W;
+      ts.ground_contact = ground_contact_name(tr, robot);
       ts.v_est_W = ctrl.estimate().v_W;
       metrics.add(ts);
       double solve_ms = 0.0;

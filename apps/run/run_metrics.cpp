@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace cheetah::run {
@@ -25,8 +26,7 @@ Eigen::Vector2d body_xy_velocity(const TickSample& s) {
 
 }  // namespace
 
-RunMetrics::RunMetrics(double nominal_height, const MetricsConfig& cfg)
-    : nominal_height_(nominal_height), cfg_(cfg) {
+RunMetrics::RunMetrics(const MetricsConfig& cfg) : cfg_(cfg) {
   ticks_.reserve(1 << 16);
 }
 
@@ -34,8 +34,16 @@ void RunMetrics::add(const TickSample& s) {
   ticks_.push_back(s);
   if (!fell_) {
     const double tilt = std::max(std::abs(s.rpy[0]), std::abs(s.rpy[1])) * kRadToDeg;
-    if (s.p_W[2] < cfg_.fall_height_fraction * nominal_height_ || tilt > cfg_.fall_tilt_deg ||
-        !s.p_W.allFinite()) {
+    if (!s.p_W.allFinite() || !s.rpy.allFinite()) {
+      fall_cause_ = "non-finite state";
+    } else if (!s.ground_contact.empty()) {
+      fall_cause_ = s.ground_contact + " touched the ground";
+    } else if (tilt > cfg_.fall_tilt_deg) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "tilt %.1f deg", tilt);
+      fall_cause_ = buf;
+    }
+    if (!fall_cause_.empty()) {
       fell_ = true;
       t_fall_ = s.t;
     }
@@ -53,6 +61,7 @@ RunMetrics::Summary RunMetrics::summary() const {
   Summary s;
   s.fell = fell_;
   s.time_to_fall_s = t_fall_;
+  s.fall_cause = fall_cause_;
   s.real_time_factor = rtf_;
   if (ticks_.empty()) return s;
   const double t0 = ticks_.front().t;
@@ -151,6 +160,7 @@ std::string RunMetrics::to_json(const Summary& s) {
   o << "{";
   o << "\"fell\": " << (s.fell ? "true" : "false") << ", ";
   num("time_to_fall_s", s.time_to_fall_s);
+  o << "\"fall_cause\": \"" << s.fall_cause << "\", ";
   num("vx_rmse", s.vx_rmse);
   num("vy_rmse", s.vy_rmse);
   num("yaw_rate_rmse", s.yaw_rate_rmse);

@@ -11,9 +11,10 @@
 
 namespace cheetah::run {
 
+// The one fall criterion (docs/results.md): a body other than a foot touches the ground, or |roll| or |pitch|
+// passes fall_tilt_deg (or the state is no longer finite).
 struct MetricsConfig {
-  double fall_height_fraction = 0.4;   // fell when trunk CoM height < this x nominal height
-  double fall_tilt_deg = 60.0;         // ... or |roll| or |pitch| above this
+  double fall_tilt_deg = 45.0;
   double settle_window_s = 1.0;        // recovered once errors stay small for this long
   double recover_vel_err = 0.25;       // [m/s] |v_xy - v_cmd| bound while settled
   double recover_tilt_deg = 10.0;      // tilt bound while settled
@@ -31,13 +32,14 @@ struct TickSample {
   bool tracking = true;                            // false while standing up / commanded to stand
   bool fallback = false;                           // this tick ran on heuristics, not an RPC solution
   bool est_valid = false;
+  std::string ground_contact;                      // a body other than a foot touching the ground ("" none)
   Eigen::Vector3d p_est_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_est_W = Eigen::Vector3d::Zero();
 };
 
 class RunMetrics {
  public:
-  RunMetrics(double nominal_height, const MetricsConfig& cfg = {});
+  explicit RunMetrics(const MetricsConfig& cfg = {});
   void add(const TickSample& s);
   void mark_disturbance(double t);           // a push / drop / leg hit happened at time t
   void add_solve(double t_request, double solve_ms);
@@ -47,6 +49,7 @@ class RunMetrics {
   struct Summary {
     bool fell = false;
     double time_to_fall_s = -1.0;
+    std::string fall_cause;     // "" or what made it a fall: "tilt 47.2 deg", "trunk touched the ground", ...
     double vx_rmse = 0, vy_rmse = 0, yaw_rate_rmse = 0;
     double max_abs_roll_deg = 0, max_abs_pitch_deg = 0, mean_abs_roll_deg = 0, mean_abs_pitch_deg = 0;
     bool recovered = true;
@@ -65,13 +68,13 @@ class RunMetrics {
   static std::string to_json(const Summary& s);
 
  private:
-  double nominal_height_;
   MetricsConfig cfg_;
   std::vector<TickSample> ticks_;
   std::vector<double> disturbances_;
   std::vector<double> solve_t_, solve_ms_;
   bool fell_ = false;
   double t_fall_ = -1.0;
+  std::string fall_cause_;
   double rtf_ = 0.0;
 };
 

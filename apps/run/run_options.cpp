@@ -61,6 +61,8 @@ std::string run_usage() {
          "  --rpc-latency-ms X     plans apply X ms after their request (default: each solve's measured time)\n"
          "  --rpc-rate-hz F        at most F RPC requests per simulated second (default 100, the thesis' robot\n"
          "                         replanned at ~120 Hz trotting; 0: no limit, a new request as each plan arrives)\n"
+         "  --rpc-solve-model BASE_MS:PER_ITER_MS  a solve takes BASE_MS + iterations x PER_ITER_MS (instead of its\n"
+         "                         measured CPU time): latencies that do not depend on the host's load, for sweeps\n"
          "  --seed N               sensor-noise seed (default 1)\n"
          "  --ideal-actuators      torques applied as commanded (no motor model)\n"
          "  --controller FILE      controller file (default config/controller/<robot>.yaml)\n"
@@ -129,6 +131,17 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   o.rpc_latency_ms = args.number("--rpc-latency-ms", -1.0, -1.0, 10000.0);
   o.rpc_rate_hz = args.number("--rpc-rate-hz", kDefaultRpcRateHz, 0.0, 1000.0);
   o.seed = args.integer("--seed", 1, 0, 1L << 40);
+  if (auto v = args.value("--rpc-solve-model")) {
+    const auto f = split(*v, ':');
+    if (f.size() != 2) throw apps::CliError("--rpc-solve-model: expected BASE_MS:PER_ITER_MS, got '" + *v + "'");
+    o.solve_model_base_ms = number_field(f[0], "--rpc-solve-model");
+    o.solve_model_per_iter_ms = number_field(f[1], "--rpc-solve-model");
+    if (o.solve_model_base_ms < 0 || o.solve_model_per_iter_ms < 0 || o.solve_model_base_ms > 1000 ||
+        o.solve_model_per_iter_ms > 1000)
+      throw apps::CliError("--rpc-solve-model: both times must be in [0, 1000] ms");
+    if (o.rpc_latency_ms >= 0)
+      throw apps::CliError("--rpc-solve-model and --rpc-latency-ms: give one (a forced latency has no solve time)");
+  }
   o.body_height = args.number("--body-height", 0.0, 0.0, 2.0);
   o.ideal_actuators = args.flag("--ideal-actuators");
   o.json = args.flag("--json");

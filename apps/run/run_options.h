@@ -45,6 +45,8 @@ struct RunOptions {
   double model_scale = 1.0;                  // the controller's body length/width relative to the robot
   double rpc_latency_ms = -1.0;              // < 0: measured solve time
   double rpc_rate_hz = kDefaultRpcRateHz;    // > 0: at most this many requests per simulated second
+  double solve_model_base_ms = 0.0;          // --rpc-solve-model BASE_MS:PER_ITER_MS (per_iter < 0: off)
+  double solve_model_per_iter_ms = -1.0;
   long seed = 1;
   bool ideal_actuators = false;
   bool json = false;

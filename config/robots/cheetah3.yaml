@@ -27,6 +27,8 @@ leg_geometry:
   knee_link: 0.345
   knee_y_offset: 0.0
   foot_radius: 0.03
+  thigh_radius: 0.035         # collision capsules around thigh and shank [m]
+  shank_radius: 0.02
 
 links:
   abad:

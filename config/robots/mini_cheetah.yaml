@@ -28,6 +28,8 @@ leg_geometry:
   knee_link: 0.195            # shank length l2 to the foot centre [m]
   knee_y_offset: 0.004        # shank offset along y (times side) [m]
   foot_radius: 0.02           # [m]
+  thigh_radius: 0.022         # collision capsule around the thigh, hip to knee [m]
+  shank_radius: 0.012         # collision capsule around the shank, knee to foot centre (inside the foot) [m]
 
 links:                        # left-leg values; com and inertia in the link frame at its joint
   abad:

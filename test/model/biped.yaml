@@ -21,6 +21,8 @@ leg_geometry:
   knee_link: 0.195
   knee_y_offset: 0.004
   foot_radius: 0.02
+  thigh_radius: 0.022
+  shank_radius: 0.012
 
 links:
   abad:

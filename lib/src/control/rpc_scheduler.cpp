@@ -10,13 +10,15 @@ namespace cheetah::control {
 std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
                                                       const HeuristicParams& heuristics, bool start_thread,
                                                       double body_scale, bool simulated_time,
-                                                      double fixed_latency_s) {
+                                                      double fixed_latency_s,
+                                                      const rpc::SolveTimeModel& time_model) {
   rpc::RpcBuilderContext ctx = rpc::make_builder_context(model, rpc_config, heuristics);
   for (auto& hip : ctx.physics.hip_B) hip.head<2>() *= body_scale;
   rpc::RpcThreadOptions opt = rpc::thread_options_from_config(rpc_config);
   opt.start_thread = start_thread;
   opt.thread_cpu_clock = simulated_time;
   opt.fixed_delay_s = fixed_latency_s;
+  if (simulated_time) opt.time_model = time_model;
   rpc::RpcConfig backend_config = rpc_config;
   // Simulated time: no time limit inside IPOPT (it would make results depend on the host's load); the
   // iteration limit bounds the solve and the scheduler drops plans that come too late in simulated time.
@@ -43,14 +45,14 @@ RpcSchedulerStats ThreadedRpcScheduler::stats() const {
 
 std::unique_ptr<SimulatedLatencyRpcScheduler> make_simulated_latency_scheduler(
     const RobotModel& model, const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
-    double fixed_latency_s, double rate_hz, double body_scale) {
+    double fixed_latency_s, double rate_hz, double body_scale, const rpc::SolveTimeModel& time_model) {
   SimulatedLatencyOptions lat;
   lat.fixed_latency_s = fixed_latency_s >= 0.0 ? fixed_latency_s : -1.0;
   lat.rate_hz = rate_hz;
   lat.max_latency_s = rpc_config.max_solve_time_s;
   return std::make_unique<SimulatedLatencyRpcScheduler>(
       make_rpc_solver(model, rpc_config, heuristics, /*start_thread=*/false, body_scale, /*simulated_time=*/true,
-                      lat.fixed_latency_s),
+                      lat.fixed_latency_s, time_model),
       lat);
 }
 
@@ -72,7 +74,9 @@ void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
   const bool ok = solver_->solve_blocking(r, pending_.get());
   // The solve's own measured time (the solver's clock: CPU time when built for simulated time).
   const double solve_s = ok ? pending_->solve_time_s
-                            : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                       : solver_->options().time_model.enabled()
+                           ? solver_->options().time_model.seconds(0)
+                           : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.last_solve_time_s = solve_s;
   const double latency =
       std::max(opt_.min_latency_s, opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s : solve_s);

@@ -4,8 +4,8 @@
 //    background on the wall clock; the newest request wins.
 //  - SimulatedLatencyRpcScheduler: the in-process runner (DESIGN §3).  A solve runs synchronously when it is
 //    requested, its wall time is measured, and the plan is released only when the SIMULATED clock reaches
-//    t_request + latency, the latency being the solve's CPU time (the solver thread's CPU clock, so that a
-//    loaded host does not change the result) or a fixed value; a forced solve rate spaces the requests.  Stability against solve rate (thesis §5.6) is reproducible this way however fast
+//    t_request + latency, the latency being the solve's CPU time (the solver thread's CPU clock), a modelled
+//    time from its iteration count (rpc::SolveTimeModel: no load dependence at all) or a fixed value; a forced solve rate spaces the requests.  Stability against solve rate (thesis §5.6) is reproducible this way however fast
 //    or slow the host is.
 #pragma once
 
@@ -46,7 +46,8 @@ class RpcScheduler {
 std::unique_ptr<rpc::RpcSolverThread> make_rpc_solver(const RobotModel& model, const rpc::RpcConfig& rpc_config,
                                                       const HeuristicParams& heuristics, bool start_thread,
                                                       double body_scale = 1.0, bool simulated_time = false,
-                                                      double fixed_latency_s = -1.0);
+                                                      double fixed_latency_s = -1.0,
+                                                      const rpc::SolveTimeModel& time_model = {});
 
 class ThreadedRpcScheduler final : public RpcScheduler {
  public:
@@ -78,7 +79,7 @@ class SimulatedLatencyRpcScheduler;
 // time dropped.
 std::unique_ptr<SimulatedLatencyRpcScheduler> make_simulated_latency_scheduler(
     const RobotModel& model, const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
-    double fixed_latency_s, double rate_hz, double body_scale);
+    double fixed_latency_s, double rate_hz, double body_scale, const rpc::SolveTimeModel& time_model = {});
 
 class SimulatedLatencyRpcScheduler final : public RpcScheduler {
  public:

@@ -69,12 +69,15 @@ RobotModel parse_document(const config::Document& doc) {
   m.trunk_size = trunk.vec<3>("size", 1e-3, 10);
 
   const config::Map geo =
-      root.map("leg_geometry", {"abad_link", "hip_link", "knee_link", "knee_y_offset", "foot_radius"});
+      root.map("leg_geometry", {"abad_link", "hip_link", "knee_link", "knee_y_offset", "foot_radius",
+                                "thigh_radius", "shank_radius"});
   const double l_abad = geo.number("abad_link", 0, 5);
   const double l_hip = geo.number("hip_link", 1e-3, 5);
   const double l_knee = geo.number("knee_link", 1e-3, 5);
   const double knee_y = geo.number("knee_y_offset", -1, 1);
   const double foot_r = geo.number("foot_radius", 0, 1);
+  const double thigh_r = geo.number("thigh_radius", 0, 1);
+  const double shank_r = geo.number("shank_radius", 0, 1);
 
   const config::Map links = root.map("links", {"abad", "thigh", "shank"});
   const LinkInertia abad = link(links, "abad");
@@ -109,6 +112,8 @@ RobotModel parse_document(const config::Document& doc) {
     L.l_knee = l_knee;
     L.knee_y_offset = knee_y;
     L.foot_radius = foot_r;
+    L.thigh_radius = thigh_r;
+    L.shank_radius = shank_r;
     L.abad = mirrored(abad, L.side);
     L.thigh = mirrored(thigh, L.side);
     L.shank = mirrored(shank, L.side);
@@ -166,6 +171,8 @@ RobotModel scaled_robot_model(const RobotModel& in, double k) {
     L.l_knee *= k;
     L.knee_y_offset *= k;
     L.foot_radius *= k;
+    L.thigh_radius *= k;
+    L.shank_radius *= k;
     scale_link(L.abad);
     scale_link(L.thigh);
     scale_link(L.shank);

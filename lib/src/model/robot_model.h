@@ -36,6 +36,8 @@ struct LegParams {
   double l_knee = 0.0;        // shank length to foot centre [m]
   double knee_y_offset = 0.0; // shank y offset (times side) [m]
   double foot_radius = 0.0;   // [m]
+  double thigh_radius = 0.0;  // the thigh's collision capsule (hip to knee) [m]
+  double shank_radius = 0.0;  // the shank's collision capsule (knee to foot centre) [m]
   LinkInertia abad, thigh, shank;     // already mirrored for this leg's side
   Eigen::Vector3d q_min, q_max;       // joint limits for this leg [rad]
   Eigen::Vector3d tau_max;            // joint-side torque limit [N m]

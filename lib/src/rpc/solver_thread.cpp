@@ -159,7 +159,8 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
   } catch (const std::exception& e) {
     *error = std::string("solver threw: ") + e.what();
   }
-  const double elapsed = now_s(options_.thread_cpu_clock) - t0;
+  const double elapsed = options_.time_model.enabled() ? options_.time_model.seconds(ok ? solution_.iterations : 0)
+                                                      : now_s(options_.thread_cpu_clock) - t0;
   *solve_time_s = elapsed;
   solve_time_.update(elapsed);
   {

@@ -69,6 +69,17 @@ struct RpcThreadStats {
   std::array<uint64_t, kNumStatusSlots> ipopt_status_counts{};   // by ipopt_status_slot(ipopt_status)
 };
 
+// A solve's time from its IPOPT iteration count instead of a clock: base_s + iterations x per_iteration_s.
+// In simulated time this makes a run's plan latencies independent of what else runs on the host (sweeps run
+// jobs side by side; DESIGN §3); the constants are calibrated once on a quiet machine (docs/rpc.md).
+// Off while per_iteration_s < 0.
+struct SolveTimeModel {
+  double base_s = 0.0;
+  double per_iteration_s = -1.0;
+  bool enabled() const { return per_iteration_s >= 0.0; }
+  double seconds(int iterations) const { return base_s + per_iteration_s * iterations; }
+};
+
 struct RpcThreadOptions {
   double max_solve_time_s = 0.05;
   bool delay_compensation = true;
@@ -81,6 +92,8 @@ struct RpcThreadOptions {
   // >= 0: the delay compensation predicts by this fixed delay instead of the filtered measured solve time
   // (a forced latency in simulated time: the run is then deterministic).
   double fixed_delay_s = -1.0;
+  // A solve-time model instead of the clock (simulated time, sweeps; see SolveTimeModel).
+  SolveTimeModel time_model;
 };
 
 // Options from the RPC config file.
@@ -108,6 +121,7 @@ class RpcSolverThread {
   RpcThreadStats stats() const;  // takes a short lock; not for every control tick
   // The builder context every solve uses (immutable after construction: safe to read from any thread).
   const RpcBuilderContext& context() const { return ctx_; }
+  const RpcThreadOptions& options() const { return options_; }
   const std::string& last_error() const;  // of the last failed solve_blocking (caller's thread only)
   void stop();                   // idempotent; also done by the destructor
   bool running() const { return worker_.joinable(); }
