@@ -240,6 +240,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       ts.est_valid = tel.mode == control::Mode::kStand || tel.mode == control::Mode::kLocomotion;
       ts.p_est_W = ctrl.estimate().p_W;
       ts.ground_contact = ground_contact_name(tr, robot);
+      ts.self_contact = tr.self_contacts > 0;
       ts.v_est_W = ctrl.estimate().v_W;
       metrics.add(ts);
       double solve_ms = 0.0;

@@ -109,6 +109,13 @@ RunMetrics::Summary RunMetrics::summary() const {
     s.est_pos_err_m = max_est_pos;
   }
   s.distance_m = (ticks_.back().p_W - ticks_.front().p_W).head<2>().norm();
+  for (std::size_t i = 1; i < ticks_.size(); ++i) {
+    const TickSample& k = ticks_[i];
+    if (fell_ && k.t >= t_fall_) break;
+    if (!k.self_contact) continue;
+    s.self_contact_s += k.t - ticks_[i - 1].t;
+    if (s.first_self_contact_s < 0) s.first_self_contact_s = k.t - t0;
+  }
 
   // Recovery: after the last disturbance, the first time from which velocity error and tilt stay small for
   // the settle window.
@@ -184,6 +191,8 @@ std::string RunMetrics::to_json(const Summary& s) {
   num("est_vel_rmse", s.est_vel_rmse);
   num("real_time_factor", s.real_time_factor);
   num("distance_m", s.distance_m);
+  num("self_contact_s", s.self_contact_s);
+  num("first_self_contact_s", s.first_self_contact_s);
   num("duration_s", s.duration_s, true);
   o << "}";
   return o.str();

@@ -33,6 +33,7 @@ struct TickSample {
   bool fallback = false;                           // this tick ran on heuristics, not an RPC solution
   bool est_valid = false;
   std::string ground_contact;                      // a body other than a foot touching the ground ("" none)
+  bool self_contact = false;                       // legs touching each other or the trunk
   Eigen::Vector3d p_est_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_est_W = Eigen::Vector3d::Zero();
 };
@@ -62,6 +63,8 @@ class RunMetrics {
     double est_pos_err_m = 0, est_vel_rmse = 0;
     double real_time_factor = 0;
     double distance_m = 0;
+    double self_contact_s = 0;  // time with legs touching each other or the trunk (before a fall)
+    double first_self_contact_s = -1;
     double duration_s = 0;
   };
   Summary summary() const;
