@@ -73,6 +73,7 @@ METRICS = {
 DERIVED = ("settled_s", "touchdown_s")
 CRITERION_FUNCS = {"abs": abs, "max": max, "min": min}
 EXPERIMENT_KEYS = {"name", "title", "group", "args", "pass", "show", "thesis", "requires", "rate_hz", "settle_from_s",
+                   "measured",
                    "azimuths"}
 PLOT_KEYS = {"grf", "footsteps", "velocity", "turn_rate", "solve_time", "solve_rate"}
 # Settled (derived from the trace): velocity error, vertical speed, tilt and height change bounds held for 1 s.
@@ -170,6 +171,9 @@ class Experiment:
         self.thesis = str(d.get("thesis", "-"))
         self.requires = d.get("requires")
         self.rate_hz = d.get("rate_hz")
+        self.measured = d.get("measured", False)
+        if not isinstance(self.measured, bool):
+            raise ConfigError(f"{key('measured')}: expected true or false")
         if self.rate_hz is not None and self.rate_hz != "free" and (
                 isinstance(self.rate_hz, bool) or not isinstance(self.rate_hz, (int, float)) or self.rate_hz <= 0):
             raise ConfigError(f"{key('rate_hz')}: expected a positive rate in Hz or free")
@@ -207,8 +211,17 @@ class Config:
         if not isinstance(data, dict):
             raise ConfigError(f"{path}: key '(top level)': expected a mapping")
         for k in data:
-            if k not in ("groups", "experiments", "plots"):
-                raise ConfigError(f"{path}: key '{k}': expected one of groups, experiments, plots")
+            if k not in ("groups", "experiments", "plots", "solve_model"):
+                raise ConfigError(f"{path}: key '{k}': expected one of groups, experiments, plots, solve_model")
+        # The load-independent solve time of every row that neither forces a latency nor measures its solves
+        # (cheetah-run --rpc-solve-model BASE_MS:PER_ITER_MS; calibrated in docs/rpc.md).
+        self.solve_model = data.get("solve_model")
+        if self.solve_model is not None:
+            sm = self.solve_model
+            if not isinstance(sm, dict) or set(sm) != {"base_ms", "per_iteration_ms"} or any(
+                    isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 for v in sm.values()):
+                raise ConfigError(f"{path}: key 'solve_model': expected {{base_ms: X, per_iteration_ms: Y}}, "
+                                  "both >= 0")
         self.groups = data.get("groups") or {}
         if not isinstance(self.groups, dict):
             raise ConfigError(f"{path}: key 'groups': expected a mapping of group name to title")
@@ -342,6 +355,34 @@ def _rel(path):
     return os.path.relpath(path, ROOT) if os.path.abspath(path).startswith(ROOT + os.sep) else os.path.abspath(path)
 
 
+def solve_time_text(cfg, load):
+    """How the report's runs got their solve times (the provenance of every latency)."""
+    sm = cfg.solve_model
+    measured = ("Rows marked *measured* (`rate_free`) apply each plan its measured solve time after its "
+                "request (the solver thread's CPU time on this machine; the thesis ran on the robot's 2nd-gen "
+                f"Core i7); they ran side by side with other runs (1-minute load average {load} at the runs' "
+                "starts; the RPC column gives each such row's range).")
+    if sm is None:
+        return ("Solver latency is simulated: rows without a forced `--rpc-latency-ms` apply each plan its "
+                "measured solve time after its request. " + measured.replace("Rows marked *measured* "
+                                                                            "(`rate_free`) apply", "They apply"))
+    return (f"Solver latency is simulated and does not depend on the load: a plan is applied after its modelled "
+            f"solve time, {sm['base_ms']:g} ms + {sm['per_iteration_ms']:g} ms per IPOPT iteration "
+            "(`--rpc-solve-model`, calibrated on this machine, docs/rpc.md), or after a row's forced "
+            "`--rpc-latency-ms`; every run is then deterministic for its seed. " + measured)
+
+
+def uses_solve_model(cfg, e):
+    """True when the row's plans arrive after the file's modelled solve time (not forced, not measured)."""
+    return cfg.solve_model is not None and not e.measured and "--rpc-latency-ms" not in e.args
+
+
+def solve_model_args(cfg, e):
+    if not uses_solve_model(cfg, e):
+        return []
+    return ["--rpc-solve-model", f"{cfg.solve_model['base_ms']:g}:{cfg.solve_model['per_iteration_ms']:g}"]
+
+
 def plan_runs(cfg, exps, work, seeds, usage):
     """{name: {"skipped": why} or {"runs": [{seed, azimuth, args, trace, plan_trace}]}}: every experiment over
     seeds 1..seeds (cheetah-run --seed, the sensor-noise and contact-solver seed) and, when it has azimuths,
@@ -360,6 +401,7 @@ def plan_runs(cfg, exps, work, seeds, usage):
         for az in (e.azimuths or [None]):
             for seed in range(1, seeds + 1):
                 args = (push_at_azimuth(e.args, az) if az is not None else list(e.args)) + ["--seed", str(seed)]
+                args += solve_model_args(cfg, e)
                 tag = f"{e.name}.s{seed}" + (f".az{az:g}" if az is not None else "")
                 first = not runs
                 trace = _rel(os.path.join(work, "traces", tag + ".csv")) if needs_trace or (
@@ -999,7 +1041,7 @@ def write_report(cfg, rows, out_md, plots_dir, info):
             rpc = rpc_cell(median_metrics(carried)) if carried else ""
             run_loads = [r[1]["load_1m_start"] for r in row["results"] if r[1] and r[1].get("load_1m_start") is not None]
             loads += run_loads
-            if rpc and run_loads and "--rpc-latency-ms" not in e.args:   # free-running: the load matters
+            if rpc and run_loads and "--rpc-latency-ms" not in e.args and not uses_solve_model(cfg, e):   # free-running: the load matters
                 rpc += f"; load {min(run_loads):.1f}-{max(run_loads):.1f}"
             result = f"**{status}**" if status in ("PASS", "FAIL") else status
             if row["total"] and status in ("PASS", "FAIL", "INFO"):
@@ -1025,10 +1067,9 @@ def write_report(cfg, rows, out_md, plots_dir, info):
         "`config/experiments/experiments.yaml`, format in `docs/experiments.md`); do not edit by hand.", "",
         f"- Generated {info.get('date', '?')}, commit {info.get('commit', '?')}, binary `{info.get('binary', '?')}`; "
         f"run on the sweep engine (`cheetahrpc.sweep`, docs/sweeps.md) {info.get('where', '?')}.",
-        f"- Statistics: every row ran over {seeds} seeds (`cheetah-run --seed 1..{seeds}`, the sensor-noise "
-        "seed), push rows with `azimuths` also over each push direction. Without sensor noise in its scenario "
-        "and with a forced `--rpc-latency-ms`, a row gives the same run for every seed (*the same in all K "
-        "runs*); free-running rows differ from run to run with the solve times. A row "
+        f"- Statistics: every row ran over {seeds} seeds (`cheetah-run --seed 1..{seeds}`: the seed of the "
+        "simulated sensors' noise, which every shipped scenario has at the Mini Cheetah's level, docs/sim.md), "
+        "push rows with `azimuths` also over each push direction. A row "
         "PASSes only when every run passes; the Result column gives the runs that passed of all (k/K) and names "
         "the failing runs. *Ours* gives each metric's median over the runs and the worst run in brackets (worst "
         "by the row's criterion: the largest error, tilt, recovery time or drift, the smallest distance walked "
@@ -1036,14 +1077,14 @@ def write_report(cfg, rows, out_md, plots_dir, info):
         "fell. The RPC column gives the medians. Figures are drawn from the first run of a row (seed 1, its "
         "first azimuth).",
         "- Every number is measured from simulator truth (`cheetah-run --json`, `apps/run/run_metrics.cpp`). "
-        "Solver latency is simulated: a plan is applied its measured solve time after its request (cheetah-run "
-        "measures the solver thread's CPU time), so solve times and rates depend on this machine's CPU; the "
-        "thesis ran on the robot's 2nd-gen Core i7. The RPC column gives the median solve rate, the share of "
-        "control ticks run on heuristics and the solves dropped.",
-        f"- Free-running rows (every row without `--rpc-latency-ms`, `rate_free` among them) ran side by side "
-        f"with other runs, so their solve times include the machine's load (1-minute load average {load} at "
-        "the starts of the runs; the RPC column gives each such row's range). Rows with a forced "
-        "`--rpc-latency-ms` are deterministic for a seed and do not depend on the load.",
+        + solve_time_text(cfg, load) + " Every run replans at most at 100 Hz (cheetah-run's default "
+        "`--rpc-rate-hz`) unless its row says otherwise. The RPC column gives the median solve rate and "
+        "solve time, the share of control ticks run on heuristics and the solves dropped.",
+        "- Fell: a body other than a foot (the trunk, a thigh or a shank) touched the ground, or the trunk's roll "
+        "or pitch passed 45 deg (cheetah-run's one criterion, `apps/run/run_metrics.cpp`; the simulator "
+        "collides the leg links with the ground, each other and the trunk). The bound: at 45 deg of roll a leg "
+        "pointing straight down already needs 45 deg of its abad joint's 57 deg (1 rad) range, so no foot can "
+        "be placed out beyond the low side to catch the body any more.",
         "- *settled_s* / *touchdown_s* are derived from the per-tick trace by the harness: standing again = "
         f"velocity error < {SETTLE['vel_err']} m/s, |vz| < {SETTLE['vz']} m/s, tilt < {SETTLE['tilt_deg']} deg "
         f"and height within {SETTLE['dz']} m, held for {SETTLE['window_s']} s.",

@@ -11,6 +11,12 @@
 #   thesis    the thesis' own number or statement for this row
 #   requires  optional: a cheetah-run flag this run needs; the run is SKIPped while --help does not list it
 #   azimuths  optional, push rows: the one --push T:NS:AZ of args is run at each of these azimuths (x seeds)
+#   measured  optional, true: the run's plans arrive after their measured solve time (CPU time of the solving
+#             thread) instead of the file's solve_model; such rows depend on the host's load
+# solve_model: every row without a forced --rpc-latency-ms and not `measured` runs with
+#   --rpc-solve-model BASE:PER_ITER (a solve takes base_ms + iterations x per_iteration_ms), so that runs side
+#   by side do not change each other's results (DESIGN 3); calibrated on this machine (docs/rpc.md).
+solve_model: {base_ms: 1.9, per_iteration_ms: 0.8}
 groups:
   basic: Basic capabilities (thesis 5.6, Figs. 5-8 to 5-11)
   gaits: Gaits of Table 6.1 at 0.5 m/s, one set of gains (thesis 6.2)
@@ -224,7 +230,7 @@ experiments:
      show: [fell, vx_rmse, fallback_fraction],
      thesis: "good (> 40 Hz); 60-80 Hz typical on the robot", rate_hz: 80}
   - {name: rate_free, title: "Free-running solves (simulated latency = measured solve time), trot 0.5 m/s",
-     group: rate, args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 0, pass: ["not fell", "rpc_rate_hz_median >= 40"],
+     group: rate, measured: true, args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 0, pass: ["not fell", "rpc_rate_hz_median >= 40"],
      show: [fell, rpc_rate_hz_median, solve_ms_median, solve_ms_p99, fallback_fraction],
      thesis: "~120 Hz trotting at speed, spikes to 20 ms (6.4); 60-80 Hz (5.6)", rate_hz: free}
 
@@ -233,12 +239,12 @@ experiments:
   - name: estimator_1mps
     title: "Estimator during a 1 m/s trot, ideal sensors"
     group: estimator
-    args: --gait trot --vx 1.0 --duration 10
+    args: --gait trot --vx 1.0 --duration 10 --scenario config/experiments/scenarios/ideal_sensors.yaml
     pass: ["not fell", "est_vel_rmse <= 0.1", "est_pos_err_m <= 0.05 * distance_m"]
     show: [est_vel_rmse, est_pos_err_m, distance_m]
     thesis: "-"
   - name: estimator_1mps_noisy
-    title: "Estimator during a 1 m/s trot, IMU noise and biases, encoder noise"
+    title: "Estimator during a 1 m/s trot, 2.5-5x the default sensor noise, IMU biases"
     group: estimator
     args: --gait trot --vx 1.0 --duration 10 --scenario config/experiments/scenarios/noisy_sensors.yaml
     pass: ["not fell", "est_vel_rmse <= 0.15", "est_pos_err_m <= 0.05 * distance_m"]

@@ -5,3 +5,8 @@ ground: {mu: 0.6}
 patches:
   - {x_m: [0.4, 1.2], y_m: [-1.0, 1.0], mu: 0.15}
   - {x_m: [1.2, 2.0], y_m: [-1.0, 0.0], mu: 0.05}
+# The robot's sensors, white noise per 1 kHz sample of the order of the Mini Cheetah's (a MEMS IMU of
+# ~100 ug/sqrt(Hz) and ~0.005 deg/s/sqrt(Hz), 14-bit motor encoders through the gear, velocity by
+# differentiation); no biases.  The seed of cheetah-run drives it, so runs over seeds differ (docs/sim.md).
+sensors: {accel_noise_std: 0.03, gyro_noise_std: 0.002, quat_noise_std_rad: 0.001, q_noise_std_rad: 0.0001,
+          qd_noise_std_rad_s: 0.02}

@@ -121,6 +121,9 @@ def test_experiment_set_covers_the_issue():
     ("groups: {g: G}\nexperiments: [{name: a, group: h}]", "experiments[0].group"),
     ("experiments: [{name: a}]\nplots: {grf: {experiment: b}}", "plots.grf.experiment"),
     ("experiments: [{name: a}]\nplots: {gfr: {}}", "plots.gfr"),
+    ("experiments: [{name: a, measured: yes-please}]", "experiments[0].measured"),
+    ("solve_model: {base_ms: 1}\nexperiments: [{name: a}]", "solve_model"),
+    ("solve_model: {base_ms: 1, per_iteration_ms: -2}\nexperiments: [{name: a}]", "solve_model"),
     ("experiment: []", "experiment"),
     ("experiments: []", "experiments"),
 ])
@@ -494,3 +497,19 @@ experiments:
                     "--only", "ok"]) == 0
     assert ex.main(["--config", cfg_path, "--work", str(work), "--report-only", "--strict", "--no-report",
                     "--only", "one_bad"]) == 1
+
+
+def test_solve_model_goes_to_rows_that_neither_force_nor_measure(tmp_path):
+    cfg = ex.Config(cfg_file(tmp_path, """
+solve_model: {base_ms: 1.5, per_iteration_ms: 0.75}
+experiments:
+  - {name: m, args: --gait trot}
+  - {name: f, args: --gait trot --rpc-latency-ms 20}
+  - {name: r, args: --gait trot --rpc-rate-hz 0, measured: true}
+"""))
+    plan = ex.plan_runs(cfg, cfg.experiments, str(tmp_path / "w"), 1, "usage: cheetah-run")
+    args = {k: v["runs"][0]["args"] for k, v in plan.items()}
+    assert args["m"][args["m"].index("--rpc-solve-model") + 1] == "1.5:0.75"
+    assert "--rpc-solve-model" not in args["f"] and "--rpc-solve-model" not in args["r"]
+    text = ex.solve_time_text(cfg, "0.5-1.0")
+    assert "1.5 ms + 0.75 ms per IPOPT iteration" in text and "0.5-1.0" in text

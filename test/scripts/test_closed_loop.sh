@@ -34,3 +34,30 @@ for bad in "1:XX:1:0" "1:FR:50:0" "1:FR:1"; do
         echo "FAIL cheetah_run_hit_refuses_${bad//:/_} (rc $rc)"; sed 's/^/    /' "$WORK/hit.err" | head -3
     fi
 done
+
+# --rpc-solve-model: bad shapes and values, and together with a forced latency, are refused (exit 2) ...
+for bad in "1.9" "-1:0.8" "1.9:x" "1.9:0.8 --rpc-latency-ms 20"; do
+    # shellcheck disable=SC2086
+    "$BUILD_DIR/bin/cheetah-run" --rpc-solve-model $bad --duration 0.1 --json > /dev/null 2>"$WORK/sm.err"; rc=$?
+    name="cheetah_run_solve_model_refuses_$(tr -c 'a-z0-9' _ <<<"$bad")"
+    if [[ $rc == 2 ]] && head -1 "$WORK/sm.err" | grep -q -- '--rpc-solve-model'; then
+        echo "PASS $name"
+    else
+        echo "FAIL $name (rc $rc)"; sed 's/^/    /' "$WORK/sm.err" | head -3
+    fi
+done
+# ... and with it every plan's solve time is the model's (base + iterations x per-iteration, none measured), so
+# the run does not depend on the host's load: two runs give the same metrics.
+a="$("$BUILD_DIR/bin/cheetah-run" --gait trot --vx 0.5 --duration 2.5 --rpc-solve-model 2:1 --seed 3 --json \
+      --plan-trace "$WORK/sm.jsonl" 2>/dev/null)"
+b="$("$BUILD_DIR/bin/cheetah-run" --gait trot --vx 0.5 --duration 2.5 --rpc-solve-model 2:1 --seed 3 --json 2>/dev/null)"
+if python3 - "$a" "$b" "$WORK/sm.jsonl" <<'PY'
+import json, sys
+a, b = (json.loads(x) for x in sys.argv[1:3])
+plans = [json.loads(l) for l in open(sys.argv[3])]
+assert plans and all(abs(p["solve_ms"] - (2 + p["iterations"])) < 1e-6 for p in plans), plans[:2]
+drop = ("real_time_factor",)
+assert {k: v for k, v in a.items() if k not in drop} == {k: v for k, v in b.items() if k not in drop}, (a, b)
+assert not a["fell"]
+PY
+then echo "PASS cheetah_run_solve_model_is_load_independent"; else echo "FAIL cheetah_run_solve_model_is_load_independent"; fi
