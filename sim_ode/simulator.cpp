@@ -427,11 +427,13 @@ void Simulator::build() {
     dGeomSetOffsetPosition(foot, off.x(), off.y(), off.z());
     robot_geom(foot, Part::kFoot, l);
     w.feet[l] = foot;
-    // Capsules along the links' z axes (the thigh: hip to knee; the shank: knee to the foot's centre, thinner
-    // than the foot so that the foot is what meets flat ground).  A zero radius: that link does not collide.
-    const double radius[2] = {leg.thigh_radius, leg.shank_radius}, length[2] = {leg.l_hip, leg.l_knee};
+    // Capsules along the links' z axes: the thigh from hip to knee, the shank from the knee to two foot radii
+    // above the foot's centre (the foot and its mount are the sphere: a contact at the shank's tip is the
+    // foot's).  A zero radius: that link does not collide.
+    const double shank_len = std::max(0.0, leg.l_knee - 2.0 * leg.foot_radius - leg.shank_radius);
+    const double radius[2] = {leg.thigh_radius, leg.shank_radius}, length[2] = {leg.l_hip, shank_len};
     for (int j = 1; j <= 2; ++j) {
-      if (radius[j - 1] <= 0.0) continue;
+      if (radius[j - 1] <= 0.0 || length[j - 1] <= 0.0) continue;
       const dGeomID cap = dCreateCapsule(w.robot_space, radius[j - 1], length[j - 1]);
       dGeomSetBody(cap, w.links[l][j]);
       const Eigen::Vector3d c = Eigen::Vector3d(0, 0, -0.5 * length[j - 1]) - link_inertia(leg, j).com;

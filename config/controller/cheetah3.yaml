@@ -16,6 +16,7 @@ swing:
   zeta: 0.8          # damping ratio of that feedback
   seek_speed: 2.0    # [m/s] late contact: a stance foot not on the ground reaches down at this speed
   seek_depth: 0.12   # [m] at most this far below where it was when its contact was declared late
+  min_foot_gap: 0.09  # [m] a swing footstep stays this far outboard of the foot across the body (two foot radii and 3 cm)
 tracking:            # feedback on the plan's trajectory between RPC solutions (docs/controller.md)
   kp_position: [0.0, 0.0, 0.0]     # [1/s^2]
   kd_velocity: [0.0, 0.0, 0.0]     # [1/s]

@@ -29,7 +29,7 @@ leg_geometry:
   knee_y_offset: 0.004        # shank offset along y (times side) [m]
   foot_radius: 0.02           # [m]
   thigh_radius: 0.022         # collision capsule around the thigh, hip to knee [m]
-  shank_radius: 0.012         # collision capsule around the shank, knee to foot centre (inside the foot) [m]
+  shank_radius: 0.012         # collision capsule around the shank, knee to two foot radii above the foot [m]
 
 links:                        # left-leg values; com and inertia in the link frame at its joint
   abad:

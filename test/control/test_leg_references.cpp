@@ -191,3 +191,29 @@ TEST(LegReferences, EarlyContactHeldAsStance) {
 
 }  // namespace
 }  // namespace cheetah::control
+
+namespace cheetah::control {
+namespace {
+TEST(LegReferences, ASwingFootstepStaysOutboardOfTheFootAcrossTheBody) {
+  RefBench b;
+  b.set_mode(false, false, false);
+  const double gap = b.cfg.ccfg.min_foot_gap_m;
+  ASSERT_GT(gap, 0.0);
+  const Eigen::Vector3d lat_W = Eigen::Vector3d(b.est.R_WB(0, 1), b.est.R_WB(1, 1), 0).normalized();  // left
+  const Eigen::Vector3d fr = b.est.foot_W[0];  // FR, the partner of FL
+  const Eigen::Vector3d fwd_W = Eigen::Vector3d(-lat_W.y(), lat_W.x(), 0);
+  b.ls.subphase = 1.0;
+  // A footstep to the right of the FR foot (the legs would cross): moved left, along the lateral axis only.
+  b.target.footstep_W = fr + 0.05 * fwd_W - 0.03 * lat_W;
+  b.target.footstep_W.z() = 0.0;
+  LegReference r = b.ref();
+  const Eigen::Vector3d end = b.world(r) - Eigen::Vector3d(0, 0, b.radius());
+  EXPECT_NEAR((end - fr).dot(lat_W), gap, 1e-9);
+  EXPECT_NEAR((end - b.target.footstep_W).dot(fwd_W), 0.0, 1e-9);
+  // Already far enough outboard: untouched.
+  b.target.footstep_W = fr + 0.05 * fwd_W + (gap + 0.02) * lat_W;
+  r = b.ref();
+  expect_vec_near(b.world(r), b.target.footstep_W + Eigen::Vector3d(0, 0, b.radius()), 1e-12, "outboard");
+}
+}  // namespace
+}  // namespace cheetah::control

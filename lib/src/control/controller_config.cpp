@@ -23,7 +23,8 @@ ControllerConfig parse_document(const config::Document& doc) {
   c.stand_up_kd = su.number("kd", 0, 500);
   c.damping_kd = root.map("damping", {"kd"}).number("kd", 0, 500);
   c.stance_kd = root.map("stance", {"kd"}).number("kd", 0, 500);
-  const config::Map sw = root.map("swing", {"kp", "kd", "height", "omega", "zeta", "seek_speed", "seek_depth"});
+  const config::Map sw =
+      root.map("swing", {"kp", "kd", "height", "omega", "zeta", "seek_speed", "seek_depth", "min_foot_gap"});
   c.swing_kp = sw.number("kp", 0, 5000);
   c.swing_kd = sw.number("kd", 0, 500);
   c.swing_height_m = sw.number("height", 0.0, 1.0);
@@ -31,6 +32,7 @@ ControllerConfig parse_document(const config::Document& doc) {
   c.swing_zeta = sw.number("zeta", 0.0, 10.0);
   c.seek_speed_mps = sw.number("seek_speed", 0.0, 10.0);
   c.seek_depth_m = sw.number("seek_depth", 0.0, 1.0);
+  c.min_foot_gap_m = sw.number("min_foot_gap", 0.0, 1.0);
   const config::Map tr =
       root.map("tracking", {"kp_position", "kd_velocity", "kp_orientation", "kd_rate", "max_correction"});
   c.tracking.kp_p = tr.vec<3>("kp_position", 0.0, 1e4);

@@ -32,6 +32,9 @@ struct ControllerConfig {
   // Late contact (thesis Fig. 2-9): a foot scheduled in stance that has not found the ground reaches down
   // for it at this speed, at most this far below where it was when the contact was declared late.
   double seek_speed_mps = 2.0, seek_depth_m = 0.12;
+  // A swing footstep stays at least this far outboard of its partner's foot (the leg across the body at the
+  // same hip x), measured along the body's lateral axis: left and right legs never cross (0: no bound).
+  double min_foot_gap_m = 0.0;
   // Feedback on the plan's trajectory between RPC solutions (control/plan_tracking.h).
   PlanTrackingGains tracking = shipped_tracking_gains();
   // Position hold at a zero command (rpc::RpcCommand::hold_position): the anchor follows the body when it is

@@ -1,6 +1,7 @@
 #include "control/leg_references.h"
 
 #include <algorithm>
+#include <cmath>
 
 
 namespace cheetah::control {
@@ -15,6 +16,29 @@ LegReference LegReferenceStage::swing_reference(const StateEstimate& est, const 
   ref.v_ref_B = Rt * (v_W - est.v_W) - est.omega_B.cross(ref.p_ref_B);
   ref.a_ref_B = Rt * a_W;
   return ref;
+}
+
+int LegReferenceStage::partner(int i) const {
+  const LegParams& a = model_.legs[i];
+  for (int j = 0; j < model_.num_legs(); ++j) {
+    const LegParams& b = model_.legs[j];
+    if (j != i && b.side == -a.side && std::abs(b.hip_B.x() - a.hip_B.x()) < 1e-6) return j;
+  }
+  return -1;
+}
+
+Eigen::Vector3d LegReferenceStage::keep_apart(int i, const Eigen::Vector3d& footstep_W,
+                                              const StateEstimate& est) const {
+  const int j = partner(i);
+  if (j < 0 || cfg_.min_foot_gap_m <= 0.0) return footstep_W;
+  // The body's lateral axis in the ground plane (yaw only), pointing to leg i's side.
+  const Eigen::Vector3d y_W = est.R_WB.col(1);
+  Eigen::Vector3d lat(y_W.x(), y_W.y(), 0.0);
+  if (lat.norm() < 1e-6) return footstep_W;
+  lat *= model_.legs[i].side / lat.norm();
+  const double gap = (footstep_W - est.foot_W[j]).dot(lat);
+  if (gap >= cfg_.min_foot_gap_m) return footstep_W;
+  return footstep_W + (cfg_.min_foot_gap_m - gap) * lat;
 }
 
 LegReference LegReferenceStage::reference(int i, const ContactDecision& c, const LegTarget& target,
@@ -42,7 +66,7 @@ LegReference LegReferenceStage::reference(int i, const ContactDecision& c, const
     ref = swing_reference(est, seek_from_W_[i] - Eigen::Vector3d(0, 0, depth), v_W, Eigen::Vector3d::Zero());
     was_stance_[i] = true;
   } else {
-    const Eigen::Vector3d target_W = target.footstep_W + Eigen::Vector3d(0, 0, leg.foot_radius);
+    const Eigen::Vector3d target_W = keep_apart(i, target.footstep_W, est) + Eigen::Vector3d(0, 0, leg.foot_radius);
     if (was_stance_[i]) {
       swing_[i].set(est.foot_W[i], target_W, cfg_.swing_height_m, std::max(0.05, ls.swing_duration_s));
       was_stance_[i] = false;

@@ -6,7 +6,9 @@
 //  - late contact: the foot reaches down for the ground from where it was when the contact was declared
 //    late, with the swing gains and no force;
 //  - swing: a Bezier from the lift-off point to the chosen footstep (world frame), expressed relative to the
-//    moving body.  Footsteps are contact points; the trajectory is the foot sphere centre's.
+//    moving body.  Footsteps are contact points; the trajectory is the foot sphere centre's.  A footstep is
+//    kept min_foot_gap outboard of the foot of the leg across the body (left and right legs do not cross:
+//    the simulator's legs collide, as a robot's do).
 // No allocation.
 #pragma once
 
@@ -36,6 +38,10 @@ class LegReferenceStage {
  private:
   LegReference swing_reference(const StateEstimate& est, const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W,
                                const Eigen::Vector3d& a_W) const;
+
+  // The leg across the body at the same hip x (-1: none): its foot bounds this leg's footsteps.
+  int partner(int i) const;
+  Eigen::Vector3d keep_apart(int i, const Eigen::Vector3d& footstep_W, const StateEstimate& est) const;
 
   const RobotModel& model_;
   const ControllerConfig& cfg_;
