@@ -2,7 +2,9 @@
 // touchdown finds no ground are not given force until they find it.  Judged from simulator truth on every
 // control tick: a leg scheduled in stance that has had no true contact since its stance began, 40 ms or more
 // into that stance (the event FSM's 15 ms grace plus the contact estimate's lag) and with its foot clearly
-// in the air, is commanded no force.
+// in the air (more than the contact estimator's height sigma, sigma_zg = 2 cm, above the ground: a foot
+// closer than that may be judged touching by the fused estimate, and is, 1 ms before it lands), is commanded
+// no force.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -34,7 +36,7 @@ TEST(LateContact, FeetSteppingOffALedgeGetNoForceUntilTheyLand) {
       if (r.stance[i] && contact) touched[i] = true;
       stance_prev[i] = r.stance[i];
       const double foot_height = r.foot_W[i].z() - 0.02;  // the foot sphere's radius
-      if (r.stance[i] && !touched[i] && r.t - t_stance[i] >= 0.04 && foot_height > 0.01) {
+      if (r.stance[i] && !touched[i] && r.t - t_stance[i] >= 0.04 && foot_height > 0.02) {
         ++late_ticks;
         max_force = std::max(max_force, r.f_cmd_W[i].norm());
         if (r.f_cmd_W[i].norm() > 0.5) ++pushed_ticks;

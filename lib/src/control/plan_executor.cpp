@@ -1,5 +1,6 @@
 #include "control/plan_executor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,6 +14,8 @@ PlanExecutor::PlanExecutor(std::unique_ptr<RpcScheduler> scheduler, const rpc::R
       filter_(rpc_config.force_smoothing_tau_s, rpc_config.footstep_smoothing_tau_s),
       tracking_(tracking) {
   if (!scheduler_) throw std::invalid_argument("the plan executor needs an RPC scheduler");
+  ground_ctx_ = scheduler_->context();
+  ground_z_ = ground_ctx_.physics.ground_z;
 }
 
 PlanExecutor::~PlanExecutor() = default;
@@ -32,13 +35,33 @@ void PlanExecutor::request(const PlanStageInput& in) {
     r.f_applied_W[i] = c.stance[i] ? targets_[i].f_W : Eigen::Vector3d::Zero();
   }
   r.command = in.command;
-  r.ground_z = context().physics.ground_z;
+  r.ground_z = ground_z_;
   scheduler_->request(r);
 }
 
 // Heuristic force and footstep per leg: the fallback of the asynchronous filter (thesis 5.5).
+void PlanExecutor::update_ground(const PlanStageInput& in) {
+  constexpr double kTau = 0.1;  // [s] a few steps' worth of smoothing, well under a gait cycle
+  const ContactDecision& c = *in.contacts;
+  double sum = 0.0;
+  int n = 0;
+  for (int i = 0; i < c.num_legs; ++i)
+    if (c.stance[i] && std::isfinite(in.p_contact_W[i].z())) {
+      sum += in.p_contact_W[i].z();
+      ++n;
+    }
+  if (ground_t_ < 0.0) {
+    ground_z_ = n ? sum / n : context().physics.ground_z;
+  } else if (n) {
+    const double a = std::min(1.0, std::max(0.0, in.t - ground_t_) / kTau);
+    ground_z_ += a * (sum / n - ground_z_);
+  }
+  ground_t_ = in.t;
+  ground_ctx_.physics.ground_z = ground_z_;
+}
+
 void PlanExecutor::fallback(const PlanStageInput& in) {
-  const rpc::RpcBuilderContext& ctx = context();
+  const rpc::RpcBuilderContext& ctx = ground_ctx_;
   const ContactDecision& c = *in.contacts;
   const double phi0 = in.gait->is_static() ? 0.0 : in.schedule->overall_phase();
   x_ref_now_ = rpc::reference_state(ctx, in.x, in.command, in.gait, phi0, 0.0);
@@ -50,12 +73,13 @@ void PlanExecutor::fallback(const PlanStageInput& in) {
     const rpc::StateVec x_td =
         c.stance[i] ? x_ref_now_
                     : rpc::reference_state(ctx, in.x, in.command, in.gait, phi0, std::isfinite(t_td) ? t_td : 0.0);
-    step_h_[i] = rpc::heuristic_footstep_W(ctx, i, x_td, in.x, x_ref_now_, ctx.physics.ground_z);
+    step_h_[i] = rpc::heuristic_footstep_W(ctx, i, x_td, in.x, x_ref_now_, ground_z_);
   }
 }
 
 void PlanExecutor::step(const PlanStageInput& in, PlanStageOutput* out) {
   const ContactDecision& c = *in.contacts;
+  update_ground(in);
   if (scheduler_->wants_request(in.t)) request(in);
   bool fresh = false;
   const rpc::RpcPlan* plan = scheduler_->poll(in.t, &fresh);

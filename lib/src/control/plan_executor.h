@@ -47,7 +47,11 @@ class PlanExecutor {
   ~PlanExecutor();
 
   // Forget the filter's state (entering a balancing mode).
-  void reset() { filter_.reset(); }
+  void reset() {
+    filter_.reset();
+    ground_t_ = -1.0;
+  }
+  double ground_z() const { return ground_z_; }
   void step(const PlanStageInput& in, PlanStageOutput* out);
 
   // Per leg: the force and footstep to execute, and where they came from.
@@ -62,6 +66,9 @@ class PlanExecutor {
  private:
   void request(const PlanStageInput& in);
   void fallback(const PlanStageInput& in);
+  // The ground's height under the robot: the stance feet's contact points, low-pass filtered (thesis 3.18's
+  // z_g as one height; the RPC's footsteps and body height follow it up a ramp or a step).
+  void update_ground(const PlanStageInput& in);
 
   std::unique_ptr<RpcScheduler> scheduler_;
   SolutionFilter filter_;
@@ -69,6 +76,8 @@ class PlanExecutor {
   std::array<LegTarget, kControlMaxLegs> targets_{};
   std::array<Eigen::Vector3d, kControlMaxLegs> f_h_{}, step_h_{};
   rpc::StateVec x_ref_now_ = rpc::StateVec::Zero();
+  double ground_z_ = 0.0, ground_t_ = -1.0;
+  rpc::RpcBuilderContext ground_ctx_;  // context() with ground_z_ (the fallback's reference and footsteps)
 };
 
 }  // namespace cheetah::control
