@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace cheetah::run {
@@ -25,8 +26,7 @@ Eigen::Vector2d body_xy_velocity(const TickSample& s) {
 
 }  // namespace
 
-RunMetrics::RunMetrics(double nominal_height, const MetricsConfig& cfg)
-    : nominal_height_(nominal_height), cfg_(cfg) {
+RunMetrics::RunMetrics(const MetricsConfig& cfg) : cfg_(cfg) {
   ticks_.reserve(1 << 16);
 }
 
@@ -34,8 +34,16 @@ void RunMetrics::add(const TickSample& s) {
   ticks_.push_back(s);
   if (!fell_) {
     const double tilt = std::max(std::abs(s.rpy[0]), std::abs(s.rpy[1])) * kRadToDeg;
-    if (s.p_W[2] < cfg_.fall_height_fraction * nominal_height_ || tilt > cfg_.fall_tilt_deg ||
-        !s.p_W.allFinite()) {
+    if (!s.p_W.allFinite() || !s.rpy.allFinite()) {
+      fall_cause_ = "non-finite state";
+    } else if (!s.ground_contact.empty()) {
+      fall_cause_ = s.ground_contact + " touched the ground";
+    } else if (tilt > cfg_.fall_tilt_deg) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "tilt %.1f deg", tilt);
+      fall_cause_ = buf;
+    }
+    if (!fall_cause_.empty()) {
       fell_ = true;
       t_fall_ = s.t;
     }
@@ -53,6 +61,7 @@ RunMetrics::Summary RunMetrics::summary() const {
   Summary s;
   s.fell = fell_;
   s.time_to_fall_s = t_fall_;
+  s.fall_cause = fall_cause_;
   s.real_time_factor = rtf_;
   if (ticks_.empty()) return s;
   const double t0 = ticks_.front().t;
@@ -100,6 +109,13 @@ RunMetrics::Summary RunMetrics::summary() const {
     s.est_pos_err_m = max_est_pos;
   }
   s.distance_m = (ticks_.back().p_W - ticks_.front().p_W).head<2>().norm();
+  for (std::size_t i = 1; i < ticks_.size(); ++i) {
+    const TickSample& k = ticks_[i];
+    if (fell_ && k.t >= t_fall_) break;
+    if (!k.self_contact) continue;
+    s.self_contact_s += k.t - ticks_[i - 1].t;
+    if (s.first_self_contact_s < 0) s.first_self_contact_s = k.t - t0;
+  }
 
   // Recovery: after the last disturbance, the first time from which velocity error and tilt stay small for
   // the settle window.
@@ -151,6 +167,7 @@ std::string RunMetrics::to_json(const Summary& s) {
   o << "{";
   o << "\"fell\": " << (s.fell ? "true" : "false") << ", ";
   num("time_to_fall_s", s.time_to_fall_s);
+  o << "\"fall_cause\": \"" << s.fall_cause << "\", ";
   num("vx_rmse", s.vx_rmse);
   num("vy_rmse", s.vy_rmse);
   num("yaw_rate_rmse", s.yaw_rate_rmse);
@@ -174,6 +191,8 @@ std::string RunMetrics::to_json(const Summary& s) {
   num("est_vel_rmse", s.est_vel_rmse);
   num("real_time_factor", s.real_time_factor);
   num("distance_m", s.distance_m);
+  num("self_contact_s", s.self_contact_s);
+  num("first_self_contact_s", s.first_self_contact_s);
   num("duration_s", s.duration_s, true);
   o << "}";
   return o.str();
