@@ -901,7 +901,8 @@ def plot_footsteps(plans, trace, path, at_vx):
                 if not seg["contact"][leg]:
                     continue
                 shade = 1.0 - 0.8 * k / max(1, n - 1)
-                rx, ry = seg["r_W"][leg][:2]
+                # The planned foot position in the world (p_W); r_W is the CoM-relative lever arm.
+                rx, ry = seg["p_W"][leg][:2]
                 ax.plot(rx, ry, "o", mfc="none", mec=f"C{leg}", ms=14, alpha=shade)
         for k, c in enumerate(p["com_W"]):
             g = 0.1 + 0.8 * k / max(1, len(p["com_W"]) - 1)
@@ -909,10 +910,12 @@ def plot_footsteps(plans, trace, path, at_vx):
         ax.set_title(f"({tag}) t = {p['t']:.2f} s", fontsize=9)
         ax.set_aspect("equal")
         ax.grid(alpha=0.3)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+        ax.set_xlabel("world x [m]")
+        ax.set_ylabel("world y [m]")
     for leg, name in enumerate(LEGS):
-        axes[0][0].plot([], [], "o", color=f"C{leg}", label=name)
+        axes[0][0].plot([], [], "o", color=f"C{leg}", label=f"{name} in contact")
+    axes[0][0].plot([], [], "o", mfc="none", mec="k", ms=10, label="predicted footsteps (darker: sooner)")
+    axes[0][0].plot([], [], "o", color=(0.3, 0.3, 0.3), ms=5, label="predicted CoM (darker: sooner)")
     axes[0][0].legend(fontsize=8)
     fig.suptitle(f"Predicted footsteps and CoM at {at_vx} m/s (thesis Fig. 5-9)", fontsize=10)
     fig.savefig(path, dpi=90)

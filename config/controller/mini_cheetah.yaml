@@ -25,8 +25,8 @@ tracking:            # feedback on the plan's trajectory between RPC solutions (
 command:
   max_accel: 1.0     # [m/s^2] ramp of the velocity command
   max_yaw_accel: 4.0 # [rad/s^2]
-  max_speed: 3.0     # [m/s]
-  max_yaw_rate: 3.0  # [rad/s]
+  max_speed: 3.5     # [m/s] the thesis validation range (4.17)
+  max_yaw_rate: 4.5  # [rad/s] the thesis validation range (4.19)
   hold_radius: 0.1   # [m] at a zero command the CoM is held within this of where it stopped (0: no hold) ...
   hold_leak: 2.0     # [s] ... and that point creeps after the CoM with this time constant (0: it does not)
   hold_max_speed: 0.3  # [m/s] no hold while the CoM is faster (the catching steps of a push go with it)

@@ -26,6 +26,7 @@ groups:
   rate: Stability against forced solve rate (thesis 5.6) and solve time (thesis 6.4)
   estimator: State estimation error against simulator truth
   cheetah3: Cheetah 3, its own parameter files, no code change
+  limits: "Validation ranges of the commands (thesis 4.17-4.19, the extraction's targets) and high-speed turning"
 
 experiments:
   # --- basic -------------------------------------------------------------------------------------------------
@@ -259,6 +260,31 @@ experiments:
   - {name: cheetah3_trot_1mps, title: "Cheetah 3 trots 1 m/s", group: cheetah3,
      args: --robot cheetah3 --gait trot --vx 1.0 --duration 10, pass: ["not fell", "vx_rmse <= 0.2"],
      show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg], thesis: "RPC runs on Cheetah 3 (5.6)"}
+
+  # --- validation ranges (thesis 4.17-4.19) ---------------------------------------------------------------------
+  # The thesis validates its extracted heuristics over vx, vy in [-3.5, 3.5] m/s and yaw rate in [-4.5, 4.5]
+  # rad/s, judged only by "trots with the given commands for several steps without falling" (4.3).  Commands
+  # step up through the range (the controller ramps them at 1 m/s^2, 4 rad/s^2).
+  - {name: range_vx_3p5, title: "Trot forwards, command up to 3.5 m/s", group: limits,
+     args: "--gait trot --duration 9 --timeline 0:1:0:0,1.5:2:0:0,3:2.5:0:0,4.5:3:0:0,6:3.5:0:0",
+     pass: ["not fell"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "viable up to 3.5 m/s (4.17, Fig. 4-13)"}
+  - {name: range_vx_back_3p5, title: "Trot backwards, command down to -3.5 m/s", group: limits,
+     args: "--gait trot --duration 9 --timeline 0:-1:0:0,1.5:-2:0:0,3:-2.5:0:0,4.5:-3:0:0,6:-3.5:0:0",
+     pass: ["not fell"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "viable down to -3.5 m/s (4.17)"}
+  - {name: range_vy_3p5, title: "Trot sideways, command up to 3.5 m/s", group: limits,
+     args: "--gait trot --duration 9 --timeline 0:0:1:0,1.5:0:1.5:0,3:0:2:0,4.5:0:2.5:0,6:0:3.5:0",
+     pass: ["not fell"], show: [vy_rmse, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "validated over [-3.5, 3.5] m/s (4.18)"}
+  - {name: range_yaw_4p5, title: "Turn in place, command up to 4.5 rad/s", group: limits,
+     args: "--gait trot --duration 8 --timeline 0:0:0:2,2:0:0:3,4:0:0:4.5",
+     pass: ["not fell"], show: [yaw_rate_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "validated over [-4.5, 4.5] rad/s (4.19)"}
+  - {name: high_speed_turn, title: "High-speed turning: 2 m/s, yaw rate switched from -2 to +2 rad/s", group: limits,
+     args: "--gait trot --duration 10 --timeline 0:1:0:0,1.5:2:0:0,3.5:2:0:-2,6:2:0:2,8.5:2:0:0",
+     pass: ["not fell", "yaw_rate_rmse <= 0.5"], show: [vx_rmse, yaw_rate_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "high-speed turning heuristic (4.2, Fig. 4-9); the robot turns at speed"}
 
 # Figures (docs/plots/*.png) and the runs they are drawn from.
 plots:
