@@ -98,6 +98,97 @@ TEST(DelayCompensation, WeightSupportedBodyCoastsAtConstantVelocity) {
   EXPECT_NEAR(y.segment<3>(3).norm() + y.segment<3>(9).norm(), 0.0, 1e-12);
 }
 
+namespace {
+// Trot, legs 0 and 3 (FR, BL: offset 0) in stance 10 ms before lift-off, legs 1 and 2 in swing 10 ms before
+// touchdown; FR and BL push with 0.75 m g each (the body accelerates up at g / 2 while they do).
+struct Switching {
+  RpcPhysics ph = physics();
+  const GaitDef& trot = *find_gait("trot");
+  double phase[4];
+  Eigen::Vector3d f[4], feet[4];
+  uint8_t stance[4] = {1, 0, 0, 1};
+  StateVec x = StateVec::Zero();
+  Switching() {
+    const double lead = 0.01 / trot.period_s;
+    phase[0] = phase[3] = trot.switching_phase - lead;
+    phase[1] = phase[2] = 1.0 - lead;
+    for (int i = 0; i < 4; ++i) {
+      f[i] = stance[i] ? Eigen::Vector3d(0, 0, 0.75 * ph.mass * ph.gravity) : Eigen::Vector3d::Zero();
+      feet[i] = Eigen::Vector3d(ph.hip_B[i].x(), ph.hip_B[i].y(), 0.0);
+    }
+    x[2] = 0.29;
+  }
+  AppliedInputs inputs() const { return AppliedInputs{4, f, feet, stance}; }
+};
+}  // namespace
+
+TEST(DelayCompensation, ScheduledPredictionFollowsTheContactChanges) {
+  Switching s;
+  // No plan: the held forces until the pair lifts off at 10 ms, then the landing pair carries m g / 2 each.
+  const StateVec y = predict_state_scheduled(s.x, s.inputs(), nullptr, 0.0, s.trot, s.phase, s.ph, 0.02);
+  EXPECT_NEAR(y[8], 0.5 * s.ph.gravity * 0.01, 1e-9);
+  // Holding the forces over the whole delay (the thesis' 5.1) predicts twice the vertical speed.
+  EXPECT_NEAR(predict_state(s.x, s.inputs(), s.ph, 0.02)[8], 0.5 * s.ph.gravity * 0.02, 1e-9);
+  // Within one contact mode it is the held-input prediction (symmetric feet: no torque, exact in steps).
+  const StateVec y1 = predict_state_scheduled(s.x, s.inputs(), nullptr, 0.0, s.trot, s.phase, s.ph, 0.008);
+  EXPECT_LT((y1 - predict_state(s.x, s.inputs(), s.ph, 0.008)).norm(), 1e-12);
+}
+
+namespace {
+// A previous solve from t = 0: one 0.1 s segment with legs 1 and 2 in contact (the pair that lands at
+// 10 ms) pushing with fz each, flat knots at roll `roll`.
+PreviousSolve landing_plan(double fz, double roll) {
+  PreviousSolve prev;
+  prev.valid = true;
+  prev.t_start = 0.0;
+  prev.dt = {0.1};
+  prev.contact = {{0, 1, 1, 0}};
+  prev.solution.x.assign(2, StateVec::Zero());
+  for (auto& k : prev.solution.x) {
+    k[2] = 0.29;
+    k[3] = roll;
+  }
+  prev.solution.f_W = {std::vector<Eigen::Vector3d>(4, Eigen::Vector3d(0, 0, fz))};
+  prev.solution.r_W = {std::vector<Eigen::Vector3d>(4, Eigen::Vector3d::Zero())};
+  const RpcPhysics ph = physics();
+  for (int i = 0; i < 4; ++i) prev.solution.r_W[0][i] = Eigen::Vector3d(ph.hip_B[i].x(), ph.hip_B[i].y(), -0.29);
+  return prev;
+}
+}  // namespace
+
+TEST(DelayCompensation, ScheduledPredictionUsesThePreviousPlansForces) {
+  Switching s;
+  // The landing pair carries the plan's 0.6 m g each from 10 ms (not m g / 2): +0.2 g for the second 10 ms.
+  const PreviousSolve prev = landing_plan(0.6 * s.ph.mass * s.ph.gravity, 0.0);
+  const StateVec y = predict_state_scheduled(s.x, s.inputs(), &prev, 0.0, s.trot, s.phase, s.ph, 0.02);
+  EXPECT_NEAR(y[8], 0.5 * s.ph.gravity * 0.01 + 0.2 * s.ph.gravity * 0.01, 1e-9);
+  // Outside the plan's horizon the fallback of no plan.
+  const StateVec late = predict_state_scheduled(s.x, s.inputs(), &prev, 5.0, s.trot, s.phase, s.ph, 0.02);
+  EXPECT_NEAR(late[8], 0.5 * s.ph.gravity * 0.01, 1e-9);
+}
+
+TEST(DelayCompensation, ScheduledPredictionModelsTheTrackersFeedback) {
+  Switching s;
+  const PreviousSolve prev = landing_plan(0.5 * s.ph.mass * s.ph.gravity, 0.1);  // the plan is rolled 0.1 rad
+  PredictionFeedback fb;
+  fb.kp_theta = Eigen::Vector3d(400, 400, 0);
+  fb.kd_rate = Eigen::Vector3d(40, 40, 5);
+  // Without feedback the symmetric forces do not roll the body; with it, the body turns towards the plan's
+  // roll, less than the error (critically damped at 20 rad/s: 1 - (1 + 20 t) e^(-20 t) of it after t).
+  const StateVec open = predict_state_scheduled(s.x, s.inputs(), &prev, 0.0, s.trot, s.phase, s.ph, 0.05);
+  EXPECT_NEAR(open[3], 0.0, 1e-12);
+  fb.enabled = true;
+  const StateVec closed = predict_state_scheduled(s.x, s.inputs(), &prev, 0.0, s.trot, s.phase, s.ph, 0.05, fb);
+  const double expect = 0.1 * (1.0 - (1.0 + 20 * 0.05) * std::exp(-20 * 0.05));
+  EXPECT_NEAR(closed[3], expect, 0.1 * expect);  // explicit 2 ms steps of a 20 rad/s loop
+  EXPECT_GT(closed[9], 0.0);
+  // The plan's state between its knots; none outside its horizon.
+  StateVec xp;
+  ASSERT_TRUE(planned_state_at(prev, 0.05, &xp));
+  EXPECT_NEAR(xp[3], 0.1, 1e-15);
+  EXPECT_FALSE(planned_state_at(prev, 0.2, &xp));
+}
+
 TEST(DelayCompensation, PhasesAdvanceByDtOverPeriod) {
   const GaitDef& trot = *find_gait("trot");
   double ph[4] = {0.45, 0.95, 0.0, 0.5};

@@ -188,9 +188,10 @@ TEST(SolverThread, PredictsStateAndPhasesForwardByTheFilteredSolveTime) {
   EXPECT_DOUBLE_EQ(p->predicted_delay_s, 0.02);
   std::lock_guard<std::mutex> lk(rig.s->mu);
   const RpcProblem& prob = rig.s->last_problem;
-  // The same prediction computed here.
+  // The same prediction computed here (no plan yet: the held inputs, through the schedule's contact changes).
   AppliedInputs u{4, r.f_applied_W.data(), r.p_foot_W.data(), r.foot_in_contact.data()};
-  const StateVec x0 = predict_state(r.x_hat, u, rig.ctx.physics, 0.02);
+  const StateVec x0 =
+      predict_state_scheduled(r.x_hat, u, nullptr, r.t, r.gait, r.leg_phase.data(), rig.ctx.physics, 0.02);
   EXPECT_LT((prob.x0 - x0).norm(), 1e-12);
   EXPECT_NEAR(prob.x0[0], 0.02, 1e-3);
   // Phases 0.1 + 0.02 / 0.5 = 0.14 into the trot: the first mode lasts (0.5 - 0.14) * 0.5 = 0.18 s.

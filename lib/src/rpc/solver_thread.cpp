@@ -71,6 +71,9 @@ bool RpcSolverThread::valid(const RpcRequest& r, int num_legs) {
       !std::isfinite(r.command.yaw_rate_des) || !std::isfinite(r.command.height_des) || !(r.command.height_des > 0.0) ||
       !std::isfinite(r.ground_z))
     return false;
+  const PredictionFeedback& fb = r.feedback;
+  if (fb.enabled && !(fb.kp_p.allFinite() && fb.kd_v.allFinite() && fb.kp_theta.allFinite() && fb.kd_rate.allFinite()))
+    return false;
   for (int i = 0; i < num_legs; ++i)
     if (!std::isfinite(r.leg_phase[i]) || !r.p_foot_W[i].allFinite() || !r.f_applied_W[i].allFinite()) return false;
   return true;
@@ -116,7 +119,9 @@ const RpcPlan* RpcSolverThread::poll(bool* is_new) {
 int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_time_s, std::string* error) {
   std::lock_guard<std::mutex> core(core_mu_);
   const int F = r.num_legs;
-  // (5.1-5.3): predict state and phases forward by the filtered solve time.
+  // (5.1-5.3): predict state and phases forward by the filtered solve time (or the forced latency), with the
+  // inputs the loop will apply meanwhile: the previous plan's forces through the contact changes of the
+  // schedule and the loop's feedback on that plan (delay_compensation.h).
   const double delay = !options_.delay_compensation ? 0.0
                       : options_.fixed_delay_s >= 0.0 ? options_.fixed_delay_s
                                                       : solve_time_.value();
@@ -128,7 +133,8 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
     u.f_W = r.f_applied_W.data();
     u.p_foot_W = r.p_foot_W.data();
     u.stance = r.foot_in_contact.data();
-    x0 = predict_state(r.x_hat, u, ctx_.physics, delay);
+    x0 = predict_state_scheduled(r.x_hat, u, &previous_, r.t, r.gait, r.leg_phase.data(), ctx_.physics, delay,
+                                 r.feedback);
     predict_phases(r.gait, delay, local_.leg_phase.data(), F);
   }
   RpcBuildInput in;
@@ -137,7 +143,6 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
   in.leg_phase.assign(local_.leg_phase.begin(), local_.leg_phase.begin() + F);
   in.p_foot_W.assign(r.p_foot_W.begin(), r.p_foot_W.begin() + F);
   in.foot_in_contact.assign(r.foot_in_contact.begin(), r.foot_in_contact.begin() + F);
-  in.foot_late.assign(r.foot_late.begin(), r.foot_late.begin() + F);
   in.command = r.command;
   in.ground_z = r.ground_z;
   try {
