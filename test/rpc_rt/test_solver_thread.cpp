@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "control/rpc_scheduler.h"
 #include "control/solution_filter.h"
 #include "rpc/solver_thread.h"
 
@@ -389,4 +390,82 @@ TEST(SolveStatus, MappingFromIpoptAndUsability) {
   RpcPlan fresh;
   EXPECT_EQ(fresh.status, SolveStatus::kNotSolved);
   EXPECT_EQ(fresh.ipopt_status, kNoIpoptStatus);
+}
+
+namespace {
+// The in-process runner's scheduler on the scripted backend, ticked at 1 kHz for `seconds`: request when it
+// wants one, poll every tick; returns the request times and the arrival times of new plans.
+struct LatencyRun {
+  std::vector<double> requests, arrivals;
+  RpcSchedulerStats stats;
+};
+LatencyRun run_latency(const SimulatedLatencyOptions& lat, double seconds) {
+  auto s = std::make_shared<ScriptedBackend::Shared>();
+  const RpcBuilderContext ctx = context();
+  RpcThreadOptions o;
+  o.start_thread = false;
+  o.fixed_delay_s = lat.fixed_latency_s;
+  SimulatedLatencyRpcScheduler sched(
+      std::make_unique<RpcSolverThread>(ctx, std::make_unique<ScriptedBackend>(s), o), lat);
+  LatencyRun run;
+  for (int k = 0; k <= static_cast<int>(std::lround(seconds * 1000)); ++k) {
+    const double t = k * 1e-3;
+    if (sched.wants_request(t)) {
+      run.requests.push_back(t);
+      sched.request(request_at(ctx, t));
+    }
+    bool fresh = false;
+    const RpcPlan* p = sched.poll(t, &fresh);
+    if (fresh) {
+      EXPECT_NE(p, nullptr);
+      run.arrivals.push_back(t);
+    }
+  }
+  run.stats = sched.stats();
+  return run;
+}
+}  // namespace
+
+TEST(SimulatedLatencyScheduler, APlanOnePeriodLateGivesThatRateAndIsKeptAtTheLimit) {
+  SimulatedLatencyOptions lat;
+  lat.fixed_latency_s = 1.0 / 20.0;  // 50 ms: the thesis' maximum solve time, which it keeps
+  lat.rate_hz = 20.0;
+  lat.max_latency_s = 0.05;
+  const LatencyRun run = run_latency(lat, 1.0);
+  // A request on the tick each plan arrives: exactly 20 a second, each plan 50 ms after its request.
+  ASSERT_EQ(run.requests.size(), 21u);
+  for (size_t i = 0; i < run.requests.size(); ++i) EXPECT_NEAR(run.requests[i], 0.05 * i, 1e-9);
+  ASSERT_EQ(run.arrivals.size(), 20u);
+  for (size_t i = 0; i < run.arrivals.size(); ++i) EXPECT_NEAR(run.arrivals[i], run.requests[i] + 0.05, 1e-9);
+  EXPECT_EQ(run.stats.failures, 0u);
+}
+
+TEST(SimulatedLatencyScheduler, PlansLaterThanTheLimitAreDropped) {
+  SimulatedLatencyOptions lat;
+  lat.fixed_latency_s = 1.0 / 15.0;  // 67 ms > 50 ms
+  lat.rate_hz = 15.0;
+  lat.max_latency_s = 0.05;
+  const LatencyRun run = run_latency(lat, 1.0);
+  EXPECT_TRUE(run.arrivals.empty());
+  EXPECT_EQ(run.stats.failures, run.stats.requests);
+  // Lifting the limit keeps them.
+  lat.max_latency_s = 0.1;
+  const LatencyRun lifted = run_latency(lat, 1.0);
+  EXPECT_EQ(lifted.arrivals.size() + 1, lifted.requests.size());  // all but the one still in flight
+  EXPECT_EQ(lifted.stats.failures, 0u);
+}
+
+TEST(SimulatedLatencyScheduler, EveryNthSolveSpikes) {
+  SimulatedLatencyOptions lat;
+  lat.fixed_latency_s = 0.008;
+  lat.rate_hz = 100.0;
+  lat.spike_latency_s = 0.02;
+  lat.spike_every = 4;
+  const LatencyRun run = run_latency(lat, 0.2);
+  ASSERT_GE(run.arrivals.size(), 8u);
+  // Requests 4, 8, ... (counted from 1) apply 20 ms after their request, the others 8 ms.
+  for (size_t i = 0; i < run.arrivals.size(); ++i)
+    EXPECT_NEAR(run.arrivals[i] - run.requests[i], (i + 1) % 4 == 0 ? 0.02 : 0.008, 1e-9) << i;
+  // A spike holds the solver: the next request waits for its plan.
+  EXPECT_NEAR(run.requests[4] - run.requests[3], 0.02, 1e-9);
 }

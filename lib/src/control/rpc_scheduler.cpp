@@ -43,11 +43,12 @@ RpcSchedulerStats ThreadedRpcScheduler::stats() const {
 
 std::unique_ptr<SimulatedLatencyRpcScheduler> make_simulated_latency_scheduler(
     const RobotModel& model, const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
-    double fixed_latency_s, double rate_hz, double body_scale) {
+    double fixed_latency_s, double rate_hz, double body_scale, const SimulatedLatencyOptions* extra) {
   SimulatedLatencyOptions lat;
+  if (extra) lat = *extra;
   lat.fixed_latency_s = fixed_latency_s >= 0.0 ? fixed_latency_s : -1.0;
   lat.rate_hz = rate_hz;
-  lat.max_latency_s = rpc_config.max_solve_time_s;
+  if (!extra || extra->max_latency_s < 0.0) lat.max_latency_s = rpc_config.max_solve_time_s;
   return std::make_unique<SimulatedLatencyRpcScheduler>(
       make_rpc_solver(model, rpc_config, heuristics, /*start_thread=*/false, body_scale, /*simulated_time=*/true,
                       lat.fixed_latency_s),
@@ -58,28 +59,38 @@ SimulatedLatencyRpcScheduler::SimulatedLatencyRpcScheduler(std::unique_ptr<rpc::
                                                            const SimulatedLatencyOptions& opt)
     : solver_(std::move(solver)), opt_(opt), pending_(new rpc::RpcPlan), visible_(new rpc::RpcPlan) {}
 
+namespace {
+constexpr double kTimeEps = 1e-9;  // [s] a latency of exactly 1/rate or the limit is not later than it
+}  // namespace
+
 bool SimulatedLatencyRpcScheduler::wants_request(double t) const {
-  if (has_pending_) return false;  // one solve in flight at a time, as with the real solver thread
+  // One solve in flight at a time, as with the real solver thread; the solver is free again from the tick its
+  // plan is released on (request() releases it first), so that 1/rate latency gives exactly that rate.
+  if (has_pending_ && t + kTimeEps < release_t_) return false;
   if (opt_.rate_hz > 0.0 && t - last_request_t_ < 1.0 / opt_.rate_hz - 1e-9) return false;
   return true;
 }
 
 void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
   if (!wants_request(r.t)) return;
+  release(r.t);
   last_request_t_ = r.t;
   ++stats_.requests;
+  ++n_requests_;
   const auto t0 = std::chrono::steady_clock::now();
   const bool ok = solver_->solve_blocking(r, pending_.get());
   // The solve's own measured time (the solver's clock: CPU time when built for simulated time).
   const double solve_s = ok ? pending_->solve_time_s
                             : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.last_solve_time_s = solve_s;
-  const double latency =
-      std::max(opt_.min_latency_s, opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s : solve_s);
+  const bool spike = opt_.spike_every > 0 && n_requests_ % static_cast<uint64_t>(opt_.spike_every) == 0;
+  const double latency = std::max(opt_.min_latency_s, spike                         ? opt_.spike_latency_s
+                                                      : opt_.fixed_latency_s >= 0.0 ? opt_.fixed_latency_s
+                                                                                    : solve_s);
   // A failed or late solve still occupies the solver for its duration: the next request waits as long.
   release_t_ = r.t + std::min(latency, opt_.max_latency_s);
   has_pending_ = true;
-  if (!ok || !cheetah::rpc::solve_usable(pending_->status) || latency > opt_.max_latency_s) {
+  if (!ok || !cheetah::rpc::solve_usable(pending_->status) || latency > opt_.max_latency_s + kTimeEps) {
     ++stats_.failures;
     pending_ok_ = false;
     return;
@@ -88,16 +99,19 @@ void SimulatedLatencyRpcScheduler::request(const rpc::RpcRequest& r) {
   pending_ok_ = true;
 }
 
-const rpc::RpcPlan* SimulatedLatencyRpcScheduler::poll(double t, bool* is_new) {
-  if (has_pending_ && t + 1e-12 >= release_t_) {
-    has_pending_ = false;
-    if (pending_ok_) {
-      std::swap(pending_, visible_);
-      has_visible_ = true;
-      fresh_ = true;
-      ++stats_.solves;
-    }
+void SimulatedLatencyRpcScheduler::release(double t) {
+  if (!has_pending_ || t + kTimeEps < release_t_) return;
+  has_pending_ = false;
+  if (pending_ok_) {
+    std::swap(pending_, visible_);
+    has_visible_ = true;
+    fresh_ = true;
+    ++stats_.solves;
   }
+}
+
+const rpc::RpcPlan* SimulatedLatencyRpcScheduler::poll(double t, bool* is_new) {
+  release(t);
   if (is_new) *is_new = fresh_;
   fresh_ = false;
   return has_visible_ ? visible_.get() : nullptr;

@@ -67,7 +67,12 @@ struct SimulatedLatencyOptions {
   double fixed_latency_s = -1.0;  // < 0: use each solve's measured wall time
   double rate_hz = 0.0;           // > 0: at most this many requests per simulated second
   double min_latency_s = 0.001;   // never faster than one control tick
-  double max_latency_s = 0.05;    // a solve slower than this is dropped (the heuristics carry on), thesis 5.3
+  double max_latency_s = 0.05;    // a solve slower than this is dropped (the heuristics carry on), thesis 5.3;
+                                  // one exactly this slow is kept (the thesis' 50 ms: the lowest stable rate)
+  // Solve-time spikes (thesis 6.4): every spike_every-th solve (> 0) takes spike_latency_s instead.  The delay
+  // compensation still predicts the usual latency: a spike is not known in advance.
+  double spike_latency_s = 0.0;
+  int spike_every = 0;
 };
 
 class SimulatedLatencyRpcScheduler;
@@ -75,10 +80,10 @@ class SimulatedLatencyRpcScheduler;
 // place, so that a run through either reproduces the other tick for tick): the solver without a thread on the
 // thread's CPU clock, plans released fixed_latency_s (>= 0) or their solve's CPU time (< 0) after their
 // request, at most rate_hz requests a second (0: no limit), solves slower than the RPC file's maximum solve
-// time dropped.
+// time dropped.  extra: max_latency_s < 0 takes the RPC file's maximum solve time; the spike fields as given.
 std::unique_ptr<SimulatedLatencyRpcScheduler> make_simulated_latency_scheduler(
     const RobotModel& model, const rpc::RpcConfig& rpc_config, const HeuristicParams& heuristics,
-    double fixed_latency_s, double rate_hz, double body_scale);
+    double fixed_latency_s, double rate_hz, double body_scale, const SimulatedLatencyOptions* extra = nullptr);
 
 class SimulatedLatencyRpcScheduler final : public RpcScheduler {
  public:
@@ -91,11 +96,13 @@ class SimulatedLatencyRpcScheduler final : public RpcScheduler {
   const rpc::RpcSolverThread& solver() const { return *solver_; }
 
  private:
+  void release(double t);  // the pending plan becomes visible once t reaches its release time
+
   std::unique_ptr<rpc::RpcSolverThread> solver_;
   SimulatedLatencyOptions opt_;
   std::unique_ptr<rpc::RpcPlan> pending_, visible_;
   bool has_pending_ = false, pending_ok_ = false, has_visible_ = false, fresh_ = false;
-  uint64_t next_id_ = 0;
+  uint64_t next_id_ = 0, n_requests_ = 0;
   double release_t_ = 0.0;
   double last_request_t_ = -1e9;
   RpcSchedulerStats stats_;
