@@ -100,7 +100,8 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     const RobotModel robot = load_robot_model(robot_file);
     const std::string ctrl_file =
         config_path(o.controller_config.empty() ? robot.name : o.controller_config, "controller");
-    const control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
+    control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
+    if (!o.plan_tracking) ccfg.tracking = control::PlanTrackingGains{};  // all zero: off
     const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
     const HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
     sim::Scenario scenario = sim::load_scenario(config_path(o.scenario.empty() ? o.terrain : o.scenario, "scenarios"));
@@ -119,8 +120,15 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     hw::ActuatorPath path(robot, apo);
 
     const double fixed_latency_s = o.rpc_latency_ms >= 0 ? o.rpc_latency_ms * 1e-3 : -1.0;
-    auto sched_owned =
-        control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz, o.model_scale);
+    control::SimulatedLatencyOptions lat;
+    lat.max_latency_s = o.rpc_max_solve_ms >= 0 ? o.rpc_max_solve_ms * 1e-3 : -1.0;
+    lat.spike_latency_s = o.rpc_spike_ms * 1e-3;
+    lat.spike_every = o.rpc_spike_every;
+    if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking))
+      throw std::runtime_error("--record-io: the record's header does not carry --rpc-max-solve-ms, "
+                               "--rpc-spike-ms or --no-plan-tracking");
+    auto sched_owned = control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz,
+                                                                 o.model_scale, &lat);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
     // The same safety layer as the robot's controller process and the C API (control/safety_core.h); here
     // the legs always answer and the IMU is fresh every tick, so it never holds.

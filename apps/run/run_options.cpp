@@ -61,6 +61,11 @@ std::string run_usage() {
          "  --rpc-latency-ms X     plans apply X ms after their request (default: each solve's measured time)\n"
          "  --rpc-rate-hz F        at most F RPC requests per simulated second (default 100, the thesis' robot\n"
          "                         replanned at ~120 Hz trotting; 0: no limit, a new request as each plan arrives)\n"
+         "  --rpc-max-solve-ms X   drop plans that apply more than X ms after their request (default: the RPC\n"
+         "                         file's solver.max_solve_time, 50 ms; a plan exactly that late is kept)\n"
+         "  --rpc-spike-ms X:N     solve-time spikes (thesis 6.4): every N-th solve applies X ms after its request\n"
+         "                         (the delay compensation still predicts the usual latency)\n"
+         "  --no-plan-tracking     no feedback on the plan's trajectory between solutions (tracking off)\n"
          "  --seed N               sensor-noise seed (default 1)\n"
          "  --ideal-actuators      torques applied as commanded (no motor model)\n"
          "  --controller FILE      controller file (default config/controller/<robot>.yaml)\n"
@@ -128,6 +133,17 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
   o.model_scale = args.number("--model-scale", 1.0, 0.01, 10.0);
   o.rpc_latency_ms = args.number("--rpc-latency-ms", -1.0, -1.0, 10000.0);
   o.rpc_rate_hz = args.number("--rpc-rate-hz", kDefaultRpcRateHz, 0.0, 1000.0);
+  o.rpc_max_solve_ms = args.number("--rpc-max-solve-ms", -1.0, -1.0, 10000.0);
+  if (auto v = args.value("--rpc-spike-ms")) {
+    const auto f = split(*v, ':');
+    if (f.size() != 2) throw apps::CliError("--rpc-spike-ms: expected X:N, got '" + *v + "'");
+    o.rpc_spike_ms = number_field(f[0], "--rpc-spike-ms");
+    const double n = number_field(f[1], "--rpc-spike-ms");
+    if (o.rpc_spike_ms < 0 || o.rpc_spike_ms > 10000 || n < 1 || n > 1e6 || n != static_cast<int>(n))
+      throw apps::CliError("--rpc-spike-ms: X in [0, 10000] ms and N a whole number >= 1");
+    o.rpc_spike_every = static_cast<int>(n);
+  }
+  o.plan_tracking = !args.flag("--no-plan-tracking");
   o.seed = args.integer("--seed", 1, 0, 1L << 40);
   o.body_height = args.number("--body-height", 0.0, 0.0, 2.0);
   o.ideal_actuators = args.flag("--ideal-actuators");

@@ -45,6 +45,10 @@ struct RunOptions {
   double model_scale = 1.0;                  // the controller's body length/width relative to the robot
   double rpc_latency_ms = -1.0;              // < 0: measured solve time
   double rpc_rate_hz = kDefaultRpcRateHz;    // > 0: at most this many requests per simulated second
+  double rpc_max_solve_ms = -1.0;            // >= 0: plans later than this are dropped (< 0: the RPC file's)
+  double rpc_spike_ms = 0.0;                 // with rpc_spike_every > 0: every N-th solve takes this long
+  int rpc_spike_every = 0;
+  bool plan_tracking = true;                 // false: the controller file's tracking off (max_correction 0)
   long seed = 1;
   bool ideal_actuators = false;
   bool json = false;
