@@ -799,23 +799,38 @@ def plot_solve_time(traces, path):
 
 
 def plot_solve_rate(points, path):
-    """points: [(label, rate_hz, survived_s, duration_s, fell)]."""
+    """points: [(label, rate_hz, survived_s, duration_s, fell, latency_ms, fallback_fraction, tracking)];
+    latency_ms None when free-running (each solve's own time)."""
     plt = _plt()
     if not points:
         return "no solve-rate runs"
-    fig, ax = plt.subplots(figsize=(7, 4))
-    ax.axvspan(0, 20, color="r", alpha=0.08, label="thesis: unstable < 20 Hz")
-    ax.axvspan(20, 40, color="y", alpha=0.1, label="thesis: decent 20-40 Hz")
-    ax.axvspan(40, max(120, max(p[1] for p in points) + 10), color="g", alpha=0.06, label="thesis: good > 40 Hz")
-    for label, rate, survived, duration, fell in points:
-        ax.plot([rate], [survived], "x" if fell else "o", color="r" if fell else "g", ms=8)
-        ax.annotate(label, (rate, survived), textcoords="offset points", xytext=(4, 4), fontsize=7)
-    ax.set_xlabel("RPC solve rate reached [Hz] (median)")
-    ax.set_ylabel("time upright [s]  (o upright at the end, x fell)")
-    ax.set_title("Stability against solve rate, trot 0.5 m/s")
+    fig, (ax, axf) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    top = max(120, max(p[1] for p in points) + 10)
+    for a in (ax, axf):
+        a.axvspan(0, 20, color="r", alpha=0.08, label="thesis: unstable < 20 Hz")
+        a.axvspan(20, 40, color="y", alpha=0.1, label="thesis: decent 20-40 Hz")
+        a.axvspan(40, top, color="g", alpha=0.06, label="thesis: good > 40 Hz")
+        a.grid(alpha=0.3)
+    for label, rate, survived, duration, fell, latency, fb, tracking in points:
+        color = ("r" if fell else "g") if tracking else ("m" if fell else "b")
+        ax.plot([rate], [survived], "x" if fell else "o", color=color, ms=8)
+        text = label if latency is None else f"{label}, {latency:.0f} ms"
+        ax.annotate(text, (rate, survived), textcoords="offset points", xytext=(4, 4 if tracking else -10),
+                    fontsize=6)
+        axf.plot([rate], [100 * fb], "o" if tracking else "s", color="k" if tracking else "0.6", ms=5)
+    for mark, color, text in (("o", "g", "tracker on, upright"), ("x", "r", "tracker on, fell"),
+                              ("o", "b", "no tracker, upright"), ("x", "m", "no tracker, fell")):
+        ax.plot([], [], mark, color=color, label=text)
+    axf.plot([], [], "o", color="k", label="tracker on")
+    axf.plot([], [], "s", color="0.6", label="no tracker")
+    axf.set_xlabel("RPC solve rate reached [Hz] (median); plan applied 1/rate after its request")
+    axf.set_ylabel("ticks on heuristics [%]")
+    ax.set_ylabel("time upright [s]")
+    ax.set_title("Stability against solve rate, trot 0.5 m/s (label: latency)")
     ax.set_ylim(0, max(p[3] for p in points) * 1.1)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=6, loc="lower right", ncol=2)
+    axf.legend(fontsize=6, loc="upper right")
+    fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return None
@@ -939,8 +954,10 @@ def make_plots(cfg, records, plots_dir):
             dur = float(e.args[e.args.index("--duration") + 1]) if "--duration" in e.args else m["duration_s"]
             rate = m.get("rpc_rate_hz_median") or 0.0   # what was reached (a forced rate is an upper bound)
             survived = m["time_to_fall_s"] if m.get("fell") else dur
-            pts.append((f"forced {e.rate_hz} Hz" if e.rate_hz != "free" else "free", rate, survived, dur,
-                        bool(m.get("fell"))))
+            lat = float(e.args[e.args.index("--rpc-latency-ms") + 1]) if "--rpc-latency-ms" in e.args else None
+            pts.append((f"{e.rate_hz} Hz" if e.rate_hz != "free" else "free", rate, survived, dur,
+                        bool(m.get("fell")), lat, float(m.get("fallback_fraction") or 0.0),
+                        "--no-plan-tracking" not in e.args))
         return plot_solve_rate(pts, out)
 
     attempt("grf", "grf_trot.png", "Ground reaction forces over three trot cycles (Fig. 5-8)", grf)

@@ -199,30 +199,89 @@ experiments:
      show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg], thesis: "stabilises and steps (Fig. 6-5b)"}
 
   # --- solve rate ---------------------------------------------------------------------------------------------
-  # Thesis 5.6: good stability over 40 Hz, decent 20-40 Hz, unstable under 20 Hz.  Below 20 Hz the thesis
-  # expects a fall, so those rows carry no verdict (INFO): they show where our controller stops stepping.
-  - {name: rate_10hz, title: "Forced 10 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 10, pass: [],
-     show: [fell, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 10}
-  - {name: rate_15hz, title: "Forced 15 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 15, pass: [],
-     show: [fell, vx_rmse, fallback_fraction], thesis: "unstable (< 20 Hz)", rate_hz: 15}
-  - {name: rate_20hz, title: "Forced 20 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 20, pass: ["not fell"],
-     show: [fell, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 20}
-  - {name: rate_30hz, title: "Forced 30 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 30, pass: ["not fell"],
-     show: [fell, vx_rmse, fallback_fraction], thesis: "decent (20-40 Hz)", rate_hz: 30}
-  - {name: rate_40hz, title: "Forced 40 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 40, pass: ["not fell", "vx_rmse <= 0.25"],
-     show: [fell, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 40}
-  - {name: rate_60hz, title: "Forced 60 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 60, pass: ["not fell", "vx_rmse <= 0.25"],
-     show: [fell, vx_rmse, fallback_fraction], thesis: "good (> 40 Hz)", rate_hz: 60}
-  - {name: rate_80hz, title: "Forced 80 Hz solves, trot 0.5 m/s", group: rate,
-     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 80, pass: ["not fell", "vx_rmse <= 0.25"],
-     show: [fell, vx_rmse, fallback_fraction],
+  # Thesis 5.6: good stability over 40 Hz, decent 20-40 Hz, unstable under 20 Hz, solve time limited to 50 ms.
+  # As on the thesis' robot, each plan applies one period after its request (--rpc-latency-ms 1000/rate; the
+  # delay compensation predicts by that much).  Under 20 Hz that latency is over the 50 ms limit, which would
+  # drop every plan (the heuristics alone, 90% of the ticks): those rows lift it (--rpc-max-solve-ms) so that
+  # they measure the plans at that rate, and carry no verdict (INFO).  The _notrack rows are the same runs
+  # without our 1 kHz plan tracker (docs/controller.md), the thesis' controller: INFO, they show what it does.
+  - {name: rate_10hz, title: "10 Hz, plan 100 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 10 --rpc-latency-ms 100 --rpc-max-solve-ms 100,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "unstable (< 20 Hz)", rate_hz: 10}
+  - {name: rate_15hz, title: "15 Hz, plan 66.7 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 15 --rpc-latency-ms 66.667 --rpc-max-solve-ms 66.667,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "unstable (< 20 Hz)", rate_hz: 15}
+  - {name: rate_20hz, title: "20 Hz, plan 50 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 20 --rpc-latency-ms 50,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "decent (20-40 Hz); 50 ms is the thesis' solve-time limit", rate_hz: 20}
+  - {name: rate_25hz, title: "25 Hz, plan 40 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 25 --rpc-latency-ms 40,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "decent (20-40 Hz)", rate_hz: 25}
+  - {name: rate_30hz, title: "30 Hz, plan 33.333 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 30 --rpc-latency-ms 33.333,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "decent (20-40 Hz)", rate_hz: 30}
+  - {name: rate_40hz, title: "40 Hz, plan 25 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 40 --rpc-latency-ms 25,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "good (> 40 Hz)", rate_hz: 40}
+  - {name: rate_60hz, title: "60 Hz, plan 16.667 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 60 --rpc-latency-ms 16.667,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "good (> 40 Hz)", rate_hz: 60}
+  - {name: rate_80hz, title: "80 Hz, plan 12.5 ms after its request, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 80 --rpc-latency-ms 12.5,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
      thesis: "good (> 40 Hz); 60-80 Hz typical on the robot", rate_hz: 80}
+  - {name: rate_10hz_notrack, title: "10 Hz, plan 100 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 10 --rpc-latency-ms 100 --rpc-max-solve-ms 100 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "unstable (< 20 Hz)", rate_hz: 10}
+  - {name: rate_15hz_notrack, title: "15 Hz, plan 66.667 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 15 --rpc-latency-ms 66.667 --rpc-max-solve-ms 66.667 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "unstable (< 20 Hz)", rate_hz: 15}
+  - {name: rate_20hz_notrack, title: "20 Hz, plan 50 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 20 --rpc-latency-ms 50 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "decent (20-40 Hz)", rate_hz: 20}
+  - {name: rate_25hz_notrack, title: "25 Hz, plan 40 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 25 --rpc-latency-ms 40 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "decent (20-40 Hz)", rate_hz: 25}
+  - {name: rate_30hz_notrack, title: "30 Hz, plan 33.333 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 30 --rpc-latency-ms 33.333 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "decent (20-40 Hz)", rate_hz: 30}
+  - {name: rate_40hz_notrack, title: "40 Hz, plan 25 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 40 --rpc-latency-ms 25 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "good (> 40 Hz)", rate_hz: 40}
+  - {name: rate_60hz_notrack, title: "60 Hz, plan 16.667 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 60 --rpc-latency-ms 16.667 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "good (> 40 Hz)", rate_hz: 60}
+  - {name: rate_80hz_notrack, title: "80 Hz, plan 12.5 ms after its request, no plan tracker", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 80 --rpc-latency-ms 12.5 --no-plan-tracking,
+     pass: [], show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "good (> 40 Hz)", rate_hz: 80}
+  # Solve-time spikes (thesis 6.4: ~120 Hz trotting at speed, transient spikes to 20 ms): 120 Hz with every
+  # tenth plan 20 ms after its request instead of 8.3 ms (the prediction does not know which).
+  - {name: rate_spikes, title: "120 Hz with every 10th solve spiking to 20 ms, trot 0.5 m/s", group: rate,
+     args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 120 --rpc-latency-ms 8.333 --rpc-spike-ms 20:10,
+     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"],
+     show: [fell, vx_rmse, fallback_fraction, max_abs_roll_deg, max_abs_pitch_deg, rpc_rate_hz_median],
+     thesis: "~120 Hz at speed, spikes to 20 ms (6.4, Fig. 6-13b)", rate_hz: 120}
   - {name: rate_free, title: "Free-running solves (simulated latency = measured solve time), trot 0.5 m/s",
      group: rate, args: --gait trot --vx 0.5 --duration 10 --rpc-rate-hz 0, pass: ["not fell", "rpc_rate_hz_median >= 40"],
      show: [fell, rpc_rate_hz_median, solve_ms_median, solve_ms_p99, fallback_fraction],
