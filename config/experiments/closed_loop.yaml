@@ -60,3 +60,9 @@ experiments:
   - name: closed_loop_shank_hit
     args: --gait trot --duration 5 --rpc-latency-ms 10 --hit 2.5:FR:1.5:90
     pass: ["not fell", "recovered", "max_abs_roll_deg >= 3"]
+  # The thesis' slowest stable solve rate as on its robot: replanning at 20 Hz, each plan applied 50 ms (one
+  # period) after its request.  Before the delay compensation predicted with the inputs applied over the delay
+  # (docs/rpc.md) this trot rolled over at 2.2 s.
+  - name: closed_loop_trot_20hz_50ms
+    args: --gait trot --vx 0.5 --duration 6 --rpc-rate-hz 20 --rpc-latency-ms 50
+    pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"]
