@@ -168,20 +168,44 @@ TEST(DelayCompensation, ScheduledPredictionUsesThePreviousPlansForces) {
 }
 
 TEST(DelayCompensation, ScheduledPredictionModelsTheTrackersFeedback) {
-  Switching s;
-  const PreviousSolve prev = landing_plan(0.5 * s.ph.mass * s.ph.gravity, 0.1);  // the plan is rolled 0.1 rad
-  PredictionFeedback fb;
+  // Standing on four feet, each carrying m g / 4 (no net wrench); the plan is rolled 0.1 rad.
+  const RpcPhysics ph = physics();
+  const GaitDef& stand = *find_gait("stand");
+  const double phase[4] = {0.5, 0.5, 0.5, 0.5};
+  Eigen::Vector3d f[4], feet[4];
+  uint8_t stance[4] = {1, 1, 1, 1};
+  for (int i = 0; i < 4; ++i) {
+    f[i] = Eigen::Vector3d(0, 0, ph.mass * ph.gravity / 4);
+    feet[i] = Eigen::Vector3d(ph.hip_B[i].x(), ph.hip_B[i].y(), 0.0);
+  }
+  const AppliedInputs u{4, f, feet, stance};
+  StateVec x = StateVec::Zero();
+  x[2] = 0.29;
+  PreviousSolve prev = landing_plan(ph.mass * ph.gravity / 4, 0.1);
+  prev.contact = {{1, 1, 1, 1}};
+  TrackingGains fb;
   fb.kp_theta = Eigen::Vector3d(400, 400, 0);
   fb.kd_rate = Eigen::Vector3d(40, 40, 5);
-  // Without feedback the symmetric forces do not roll the body; with it, the body turns towards the plan's
-  // roll, less than the error (critically damped at 20 rad/s: 1 - (1 + 20 t) e^(-20 t) of it after t).
-  const StateVec open = predict_state_scheduled(s.x, s.inputs(), &prev, 0.0, s.trot, s.phase, s.ph, 0.05);
+  // Without feedback the balanced forces do not roll the body.
+  const StateVec open = predict_state_scheduled(x, u, &prev, 0.0, stand, phase, ph, 0.05);
   EXPECT_NEAR(open[3], 0.0, 1e-12);
-  fb.enabled = true;
-  const StateVec closed = predict_state_scheduled(s.x, s.inputs(), &prev, 0.0, s.trot, s.phase, s.ph, 0.05, fb);
-  const double expect = 0.1 * (1.0 - (1.0 + 20 * 0.05) * std::exp(-20 * 0.05));
-  EXPECT_NEAR(closed[3], expect, 0.1 * expect);  // explicit 2 ms steps of a 20 rad/s loop
+  // With it, the body turns towards the plan's roll, not past it.
+  fb.max_correction_N = 100.0;
+  const StateVec closed = predict_state_scheduled(x, u, &prev, 0.0, stand, phase, ph, 0.05, fb);
+  EXPECT_GT(closed[3], 0.01);
+  EXPECT_LT(closed[3], 0.1);
   EXPECT_GT(closed[9], 0.0);
+  // The loop caps each foot's correction: so does the prediction.
+  fb.max_correction_N = 2.0;
+  const StateVec capped = predict_state_scheduled(x, u, &prev, 0.0, stand, phase, ph, 0.05, fb);
+  EXPECT_GT(capped[3], 0.0);
+  EXPECT_LT(capped[3], 0.5 * closed[3]);
+  // A trot pair alone cannot roll the body about its diagonal: far less than four feet.
+  Switching sw;
+  const PreviousSolve pair = landing_plan(0.5 * sw.ph.mass * sw.ph.gravity, 0.1);
+  fb.max_correction_N = 100.0;
+  const StateVec trot = predict_state_scheduled(sw.x, sw.inputs(), &pair, 0.0, sw.trot, sw.phase, sw.ph, 0.05, fb);
+  EXPECT_LT(trot[3], 0.5 * closed[3]);
   // The plan's state between its knots; none outside its horizon.
   StateVec xp;
   ASSERT_TRUE(planned_state_at(prev, 0.05, &xp));

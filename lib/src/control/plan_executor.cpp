@@ -33,11 +33,7 @@ void PlanExecutor::request(const PlanStageInput& in) {
   }
   r.command = in.command;
   r.ground_z = context().physics.ground_z;
-  r.feedback.enabled = tracking_.enabled();
-  r.feedback.kp_p = tracking_.kp_p;
-  r.feedback.kd_v = tracking_.kd_v;
-  r.feedback.kp_theta = tracking_.kp_theta;
-  r.feedback.kd_rate = tracking_.kd_rate;
+  r.feedback = tracking_;
   scheduler_->request(r);
 }
 

@@ -15,20 +15,16 @@
 
 #include <Eigen/Dense>
 
-#include <array>
-
 #include "rpc/rpc_plan.h"
 #include "rpc/rpc_problem.h"
+#include "rpc/tracking_feedback.h"
 
 namespace cheetah::control {
 
-struct PlanTrackingGains {
-  Eigen::Vector3d kp_p = Eigen::Vector3d::Zero(), kd_v = Eigen::Vector3d::Zero();          // [1/s^2], [1/s]
-  Eigen::Vector3d kp_theta = Eigen::Vector3d::Zero(), kd_rate = Eigen::Vector3d::Zero();   // [1/s^2], [1/s]
-  double max_correction_N = 0.0;  // per foot, on the norm of df; 0 disables the tracker
-  double damping = 1e-3;          // least-squares regularization (relative to the wrench map's scale)
-  bool enabled() const { return max_correction_N > 0.0; }
-};
+// The gains and the wrench distribution live in rpc/tracking_feedback.h: the solver's delay compensation
+// predicts the same correction over the delay.
+using PlanTrackingGains = rpc::TrackingGains;
+using rpc::project_to_pyramid;
 
 // Corrects f_W[i] of the feet with stance[i] set (foot contact points p_foot_W, the state x_hat in the NLP's
 // coordinates: p, roll-pitch-yaw, v, heading-frame rates).  Returns false, leaving f_W untouched, when the
@@ -41,8 +37,5 @@ bool track_plan(const rpc::RpcPlan& plan, double t, const rpc::StateVec& x_hat, 
 bool track_state(const rpc::StateVec& x_target, const rpc::StateVec& x_hat, const rpc::RpcPhysics& physics,
                  const PlanTrackingGains& gains, int num_legs, const uint8_t* stance,
                  const Eigen::Vector3d* p_foot_W, Eigen::Vector3d* f_W);
-
-// Clamps a ground force into the friction pyramid |fx|,|fy| <= mu fz and f_z_min <= fz <= f_z_max.
-Eigen::Vector3d project_to_pyramid(const Eigen::Vector3d& f, double mu, double f_z_min, double f_z_max);
 
 }  // namespace cheetah::control

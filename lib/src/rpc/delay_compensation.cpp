@@ -65,7 +65,7 @@ bool planned_state_at(const PreviousSolve& prev, double t, StateVec* x) {
 
 StateVec predict_state_scheduled(const StateVec& x, const AppliedInputs& now, const PreviousSolve* prev,
                                  double t_now, const GaitDef& gait, const double* leg_phase,
-                                 const RpcPhysics& physics, double dt, const PredictionFeedback& fb) {
+                                 const RpcPhysics& physics, double dt, const TrackingGains& fb) {
   if (!(dt > 0.0)) return x;
   const int F = std::min(now.num_legs, static_cast<int>(kPlanMaxLegs));
   const int n_steps = std::max(1, static_cast<int>(std::ceil(dt / kPredictionStep_s - 1e-9)));
@@ -103,23 +103,9 @@ StateVec predict_state_scheduled(const StateVec& x, const AppliedInputs& now, co
     u.p_foot_W = foot;
     u.stance = stance;
     StateVec xp;
-    if (fb.enabled && n_stance > 0 && k >= 0 && planned_state_at(*prev, t_now + tau, &xp)) {
-      // The tracker's correction on the body model: a constant extra acceleration over the step.
-      Eigen::Vector3d e_th = xp.segment<3>(3) - y.segment<3>(3);
-      for (int j = 0; j < 3; ++j) e_th[j] = std::atan2(std::sin(e_th[j]), std::cos(e_th[j]));
-      const Eigen::Vector3d a = fb.kp_p.cwiseProduct(xp.head<3>() - y.head<3>()) +
-                                fb.kd_v.cwiseProduct(xp.segment<3>(6) - y.segment<3>(6));
-      const Eigen::Vector3d alpha =
-          fb.kp_theta.cwiseProduct(e_th) + fb.kd_rate.cwiseProduct(xp.segment<3>(9) - y.segment<3>(9));
-      StateVec z = predict_state(y, u, physics, h);
-      z.segment<3>(0) += 0.5 * a * h * h;
-      z.segment<3>(3) += 0.5 * alpha * h * h;
-      z.segment<3>(6) += a * h;
-      z.segment<3>(9) += alpha * h;
-      y = z;
-    } else {
-      y = predict_state(y, u, physics, h);
-    }
+    if (fb.enabled() && k >= 0 && planned_state_at(*prev, t_now + tau, &xp))
+      add_tracking_feedback(xp, y, physics, fb, F, stance, foot, f);
+    y = predict_state(y, u, physics, h);
   }
   return y;
 }

@@ -13,6 +13,7 @@
 
 #include "gait/gait_table.h"
 #include "rpc/rpc_problem.h"
+#include "rpc/tracking_feedback.h"
 #include "rpc/warm_start.h"
 
 namespace cheetah::rpc {
@@ -48,30 +49,21 @@ StateVec predict_state(const StateVec& x, const AppliedInputs& u, const RpcPhysi
 // outside its horizon or without a plan.
 bool planned_state_at(const PreviousSolve& prev, double t, StateVec* x);
 
-// The loop's feedback towards the executing plan between solutions (the controller's plan tracking,
-// control/plan_tracking.h), as the prediction models it: on the NLP's body model the tracker's wrench adds
-// the accelerations Kp_p e_p + Kd_v e_v and Kp_th e_th + Kd_w e_w, e = x_plan(t) - x (where the stance feet
-// can deliver it; the per-foot cap and the friction pyramid are not modelled).
-struct PredictionFeedback {
-  Eigen::Vector3d kp_p = Eigen::Vector3d::Zero(), kd_v = Eigen::Vector3d::Zero();        // [1/s^2], [1/s]
-  Eigen::Vector3d kp_theta = Eigen::Vector3d::Zero(), kd_rate = Eigen::Vector3d::Zero(); // [1/s^2], [1/s]
-  bool enabled = false;
-};
-
 // (5.1) over a delay that may span contact changes and is long against the body's dynamics (a plan applied
 // 1/rate after its request, 50 ms at 20 Hz): the body model integrated in steps of at most kPredictionStep_s
 // with the inputs the control loop will apply until the new plan arrives, instead of those applied now.
 // Per leg and step: no force where the gait schedule (leg_phase advanced with time) says swing; in stance
 // the previous plan's force where that plan covers the step and has the leg in contact (what the solution
 // filter executes), at its planned foot position for a foot that lands during the delay; else the force
-// applied now (a leg in stance now) or an equal share of the weight (a leg that lands).  With feedback
-// enabled, plus the tracker's accelerations towards the previous plan's trajectory.  prev may be nullptr or
+// applied now (a leg in stance now) or an equal share of the weight (a leg that lands).  With the loop's
+// plan tracking enabled (feedback, the controller's gains), plus its correction towards the previous plan's
+// trajectory, computed as the loop computes it (rpc/tracking_feedback.h: capped per foot, in the pyramid).  prev may be nullptr or
 // invalid (no plan yet): the held inputs of predict_state with the schedule's contact changes.  t_now is
 // the controller time of x (prev's clock).
 constexpr double kPredictionStep_s = 0.002;
 StateVec predict_state_scheduled(const StateVec& x, const AppliedInputs& now, const PreviousSolve* prev,
                                  double t_now, const GaitDef& gait, const double* leg_phase,
-                                 const RpcPhysics& physics, double dt, const PredictionFeedback& feedback = {});
+                                 const RpcPhysics& physics, double dt, const TrackingGains& feedback = {});
 
 // (5.2-5.3): Phi_i <- mod(Phi_i + dt / T_P, 1) for num_legs phases in place; a static gait is unchanged.
 void predict_phases(const GaitDef& gait, double dt, double* leg_phase, int num_legs);

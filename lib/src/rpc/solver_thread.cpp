@@ -71,9 +71,7 @@ bool RpcSolverThread::valid(const RpcRequest& r, int num_legs) {
       !std::isfinite(r.command.yaw_rate_des) || !std::isfinite(r.command.height_des) || !(r.command.height_des > 0.0) ||
       !std::isfinite(r.ground_z))
     return false;
-  const PredictionFeedback& fb = r.feedback;
-  if (fb.enabled && !(fb.kp_p.allFinite() && fb.kd_v.allFinite() && fb.kp_theta.allFinite() && fb.kd_rate.allFinite()))
-    return false;
+  if (!r.feedback.finite()) return false;
   for (int i = 0; i < num_legs; ++i)
     if (!std::isfinite(r.leg_phase[i]) || !r.p_foot_W[i].allFinite() || !r.f_applied_W[i].allFinite()) return false;
   return true;

@@ -39,7 +39,7 @@ struct RpcRequest {
   std::array<Eigen::Vector3d, kPlanMaxLegs> f_applied_W{};  // forces being applied now (for the prediction)
   RpcCommand command;
   double ground_z = 0.0;
-  PredictionFeedback feedback;  // the loop's feedback on the plan between solutions (for the prediction)
+  TrackingGains feedback;  // the loop's plan tracking between solutions (the prediction models it)
 };
 
 enum class RequestResult { kAccepted, kBusy, kInvalid, kStopped };
