@@ -27,7 +27,8 @@ SRCS="lib/src/rpc/solver_thread.cpp lib/src/rpc/problem_builder.cpp lib/src/rpc/
       lib/src/heuristics/heuristics.cpp lib/src/heuristics/heuristic_params.cpp
       lib/src/gait/gait_table.cpp lib/src/model/robot_model.cpp lib/src/model/kinematics.cpp
       lib/src/rpc/rpc_instance_json.cpp lib/src/config/config_reader.cpp lib/src/config/data_files.cpp
-      lib/src/capi/common_capi.cpp lib/src/capi/rpc_capi.cpp"
+      lib/src/capi/common_capi.cpp lib/src/capi/rpc_capi.cpp lib/src/rpc/tracking_feedback.cpp
+      lib/src/control/rpc_scheduler.cpp"
 TESTS="test/rpc_rt/test_solver_thread.cpp test/rpc_rt/test_rpc_capi.cpp"
 LOG="$OUT/build.log"
 mkdir -p "$OUT"
