@@ -47,6 +47,10 @@ struct RunOptions {
   double rpc_rate_hz = kDefaultRpcRateHz;    // > 0: at most this many requests per simulated second
   double solve_model_base_ms = 0.0;          // --rpc-solve-model BASE_MS:PER_ITER_MS (per_iter < 0: off)
   double solve_model_per_iter_ms = -1.0;
+  double rpc_max_solve_ms = -1.0;            // >= 0: plans later than this are dropped (< 0: the RPC file's)
+  double rpc_spike_ms = 0.0;                 // with rpc_spike_every > 0: every N-th solve takes this long
+  int rpc_spike_every = 0;
+  bool plan_tracking = true;                 // false: the controller file's tracking off (max_correction 0)
   long seed = 1;
   bool ideal_actuators = false;
   bool json = false;

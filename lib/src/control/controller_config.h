@@ -45,8 +45,8 @@ struct ControllerConfig {
   // Command handling.
   double max_accel_mps2 = 1.0;        // ramp of the commanded velocity
   double max_yaw_accel_rps2 = 4.0;
-  double max_speed_mps = 3.0;         // commands beyond are clamped
-  double max_yaw_rate_rps = 3.0;
+  double max_speed_mps = 3.5;         // commands beyond are clamped
+  double max_yaw_rate_rps = 4.5;
   // Safety.
   double leg_timeout_s = 0.02;        // a leg without fresh data this long -> damping
   double max_tilt_rad = 1.0;          // beyond: damping (fallen)

@@ -36,6 +36,7 @@ void PlanExecutor::request(const PlanStageInput& in) {
   }
   r.command = in.command;
   r.ground_z = ground_z_;
+  r.feedback = tracking_;
   scheduler_->request(r);
 }
 
