@@ -1,5 +1,5 @@
 // Late contact in the closed loop (thesis Fig. 2-9): trotting off a 0.12 m ledge, the feet whose scheduled
-// touchdown finds no ground should not be given force until they find it (see the known defect below).  Judged from simulator truth on every
+// touchdown finds no ground are not given force until they find it.  Judged from simulator truth on every
 // control tick: a leg scheduled in stance that has had no true contact since its stance began, 40 ms or more
 // into that stance (the event FSM's 15 ms grace plus the contact estimate's lag) and with its foot clearly
 // in the air (more than the contact estimator's height sigma, sigma_zg = 2 cm, above the ground: a foot
@@ -60,12 +60,9 @@ TEST(LateContact, TrottingOffALedgeFeetStepIntoTheAirAndTheRobotGoesOn) {
   EXPECT_GE(run.late_ticks, 10);
 }
 
-// KNOWN DEFECT (docs/controller.md, "Late contact"): a foot late for its touchdown off the ledge is given force
-// while it is still 2-3 cm above the ground for up to ~7-20 ms before it lands, at most forced latencies
-// (8 and 11 ms on the code before the solve-rate work as well; 10 ms happened to be clean there).  The fused
-// contact estimate (phase prior and the force observer, which reads the seek motion's torques as ground force)
-// declares the contact early.  Disabled, so that it is visible in every run of the suite, until fixed.
-TEST(LateContact, DISABLED_LateFeetGetNoForceUntilTheyLandAtEveryLatency) {
+// Late feet get no force before they land, at several forced latencies (one latency alone passed by luck while
+// the late flags did not reach the RPC problem).
+TEST(LateContact, LateFeetGetNoForceUntilTheyLandAtEveryLatency) {
   for (const double latency_ms : {8.0, 10.0, 11.0}) {
     const LedgeRun run = trot_off_the_ledge(latency_ms);
     ASSERT_TRUE(run.res.error.empty()) << run.res.error;

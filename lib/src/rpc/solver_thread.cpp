@@ -141,6 +141,7 @@ int RpcSolverThread::solve_one(const RpcRequest& r, RpcPlan* out, double* solve_
   in.leg_phase.assign(local_.leg_phase.begin(), local_.leg_phase.begin() + F);
   in.p_foot_W.assign(r.p_foot_W.begin(), r.p_foot_W.begin() + F);
   in.foot_in_contact.assign(r.foot_in_contact.begin(), r.foot_in_contact.begin() + F);
+  in.foot_late.assign(r.foot_late.begin(), r.foot_late.begin() + F);
   in.command = r.command;
   in.ground_z = r.ground_z;
   try {
