@@ -358,18 +358,20 @@ def _rel(path):
 def solve_time_text(cfg, load):
     """How the report's runs got their solve times (the provenance of every latency)."""
     sm = cfg.solve_model
-    measured = ("Rows marked *measured* (`rate_free`) apply each plan its measured solve time after its "
-                "request (the solver thread's CPU time on this machine; the thesis ran on the robot's 2nd-gen "
-                f"Core i7); they ran side by side with other runs (1-minute load average {load} at the runs' "
-                "starts; the RPC column gives each such row's range).")
+
+    def measured(who):
+        return (f"{who} apply each plan its measured solve time after its request (the solver thread's CPU time "
+                "on this machine; the thesis ran on the robot's 2nd-gen Core i7); they ran side by side with "
+                f"other runs (1-minute load average {load} at the runs' starts; the RPC column gives each such "
+                "row's range).")
     if sm is None:
         return ("Solver latency is simulated: rows without a forced `--rpc-latency-ms` apply each plan its "
-                "measured solve time after its request. " + measured.replace("Rows marked *measured* "
-                                                                            "(`rate_free`) apply", "They apply"))
+                "measured solve time after its request. " + measured("They"))
     return (f"Solver latency is simulated and does not depend on the load: a plan is applied after its modelled "
             f"solve time, {sm['base_ms']:g} ms + {sm['per_iteration_ms']:g} ms per IPOPT iteration "
             "(`--rpc-solve-model`, calibrated on this machine, docs/rpc.md), or after a row's forced "
-            "`--rpc-latency-ms`; every run is then deterministic for its seed. " + measured)
+            "`--rpc-latency-ms`; every run is then deterministic for its seed. "
+            + measured("Rows marked *measured* (`rate_free`)"))
 
 
 def uses_solve_model(cfg, e):
