@@ -4,7 +4,7 @@
  *
  * Addresses:
  *   socketcan:<ifname>        raw CAN socket on an interface (can0, vcan1, ...)
- *   udp:<bus>                 loopback multicast bus named <bus>; group 239.255.67.1, port from the name
+ *   udp:<bus>                 loopback multicast bus named <bus>; acceptance lanes 239.255.67.16-32, port from the name
  *                             (a trailing number N gives port 17600 + N, e.g. udp:can2 -> 17602)
  *   udp:<bus>@<port>          the same with an explicit port
  *   mem:<bus>                 in-process bus <bus> of the hub given in the options */

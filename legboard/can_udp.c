@@ -1,8 +1,13 @@
 /* Loopback UDP-multicast CAN bus for kernels without AF_CAN.
- * Every endpoint of bus <name> joins one multicast group/port on the loopback interface with TTL 0, so
- * each datagram (one struct can_frame, 16 bytes, exactly as SocketCAN carries it) reaches every other
- * endpoint on this host, like a frame on a shared bus.  An endpoint sends from its own socket and drops
- * datagrams from that socket's port, as a CAN node does not see its own frames. */
+ * Bus <name> is one UDP port on the loopback interface with TTL 0, and on it 17 multicast groups, the
+ * bus's acceptance lanes: a standard frame with id N goes to lane N % 16, extended and error frames to
+ * lane 16.  Each datagram is one struct can_frame (16 bytes, exactly as SocketCAN carries it).  An endpoint
+ * joins lane 16 and the lanes of its id filter (all lanes without one), with IP_MULTICAST_ALL off so that
+ * it hears only the groups it joined: like a CAN controller's acceptance filter, the kernel then keeps
+ * frames the endpoint would drop from waking it (a leg board does not wake for the other boards' replies,
+ * the host not for its own commands; at 1 kHz x 12 motors that halves the datagrams delivered).  Ids that
+ * share a lane are filtered here and counted (rx_filtered).  An endpoint sends from its own socket and
+ * drops datagrams from that socket's port, as a CAN node does not see its own frames. */
 #define _DEFAULT_SOURCE
 #include "legboard/can_transport_impl.h"
 
@@ -17,14 +22,20 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#define CAN_UDP_GROUP "239.255.67.1"
+#define CAN_UDP_GROUP_BASE "239.255.67.16" /* lane k is this address + k */
 enum { CAN_UDP_PORT_BASE = 17600, CAN_UDP_PORT_HASHED = 18000, CAN_UDP_PORT_SPAN = 2000 };
+enum { CAN_UDP_LANES = 16, CAN_UDP_LANE_ALL = 16 }; /* lanes by id % 16, and the lane every endpoint hears */
 
 typedef struct can_udp {
   int tx_fd;
   uint16_t tx_port; /* host order: our own datagrams come from here */
-  struct sockaddr_in group;
+  struct sockaddr_in group; /* lane 0; a frame's lane is added to the address */
 } can_udp;
+
+static int frame_lane(canid_t id) {
+  if (id & (CAN_EFF_FLAG | CAN_ERR_FLAG)) return CAN_UDP_LANE_ALL;
+  return (int)((id & CAN_SFF_MASK) % CAN_UDP_LANES);
+}
 
 /* Port of a bus name: a trailing number N gives BASE + N (can0..3 -> 17600..17603), any other name an
  * FNV-1a hash into [HASHED, HASHED + SPAN). */
@@ -56,8 +67,10 @@ static int bus_port(const char* bus, char* err, size_t err_len) {
 
 static int udp_send(can_transport* t, const struct can_frame* f) {
   can_udp* u = (can_udp*)t->impl;
+  struct sockaddr_in to = u->group;
+  to.sin_addr.s_addr = htonl(ntohl(u->group.sin_addr.s_addr) + (uint32_t)frame_lane(f->can_id));
   for (;;) {
-    ssize_t n = sendto(u->tx_fd, f, sizeof *f, 0, (const struct sockaddr*)&u->group, sizeof u->group);
+    ssize_t n = sendto(u->tx_fd, f, sizeof *f, 0, (const struct sockaddr*)&to, sizeof to);
     if (n == (ssize_t)sizeof *f) return 0;
     if (n < 0 && errno == EINTR) continue;
     can_transport_set_error(t, "%s: sendto: %s", t->address, n < 0 ? strerror(errno) : "short write");
@@ -123,7 +136,8 @@ static const can_transport_ops k_udp_ops = {udp_send, udp_recv, udp_close};
 
 int can_udp_open(can_transport* t, const char* bus, char* err, size_t err_len) {
   int port = bus_port(bus, err, err_len);
-  int one = 1, ttl = 0;
+  int one = 1, ttl = 0, zero = 0, lane, i;
+  int joined[CAN_UDP_LANES + 1] = {0};
   unsigned char loop = 1;
   struct sockaddr_in addr;
   struct ip_mreq mreq;
@@ -150,19 +164,31 @@ int can_udp_open(can_transport* t, const char* bus, char* err, size_t err_len) {
   memset(&u->group, 0, sizeof u->group);
   u->group.sin_family = AF_INET;
   u->group.sin_port = htons((uint16_t)port);
-  inet_pton(AF_INET, CAN_UDP_GROUP, &u->group.sin_addr);
+  inet_pton(AF_INET, CAN_UDP_GROUP_BASE, &u->group.sin_addr);
   memset(&addr, 0, sizeof addr);
   addr.sin_family = AF_INET;
   addr.sin_port = htons((uint16_t)port);
   addr.sin_addr.s_addr = htonl(INADDR_ANY);
-  mreq.imr_multiaddr = u->group.sin_addr;
-  mreq.imr_interface = lo;
   if (setsockopt(t->fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) < 0 ||
-      bind(t->fd, (struct sockaddr*)&addr, sizeof addr) < 0 ||
-      setsockopt(t->fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) < 0) {
-    snprintf(err, err_len, "udp:%s: joining %s:%d on loopback: %s", bus, CAN_UDP_GROUP, port, strerror(errno));
+      setsockopt(t->fd, IPPROTO_IP, IP_MULTICAST_ALL, &zero, sizeof zero) < 0 ||
+      bind(t->fd, (struct sockaddr*)&addr, sizeof addr) < 0) {
+    snprintf(err, err_len, "udp:%s: binding port %d on loopback: %s", bus, port, strerror(errno));
     udp_close(t);
     return -1;
+  }
+  joined[CAN_UDP_LANE_ALL] = 1;
+  for (lane = 0; lane < CAN_UDP_LANES; ++lane) joined[lane] = t->opt.num_filter_ids <= 0;
+  for (i = 0; i < t->opt.num_filter_ids && i < CAN_TRANSPORT_MAX_FILTERS; ++i)
+    joined[frame_lane(t->opt.filter_ids[i] & CAN_SFF_MASK)] = 1;
+  mreq.imr_interface = lo;
+  for (lane = 0; lane <= CAN_UDP_LANES; ++lane) {
+    if (!joined[lane]) continue;
+    mreq.imr_multiaddr.s_addr = htonl(ntohl(u->group.sin_addr.s_addr) + (uint32_t)lane);
+    if (setsockopt(t->fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) < 0) {
+      snprintf(err, err_len, "udp:%s: joining lane %d of port %d on loopback: %s", bus, lane, port, strerror(errno));
+      udp_close(t);
+      return -1;
+    }
   }
   if (t->opt.rcvbuf_bytes > 0) {
     int size = t->opt.rcvbuf_bytes;

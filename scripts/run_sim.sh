@@ -10,8 +10,13 @@
 #   --lockstep           the simulator waits for the leg boards every step, the boards wait for the
 #                        controller's commands, the controller ticks on the simulator clock; the script
 #                        follows sim time
-#   --log                record every channel with lcm-logger into the run folder (run.lcmlog)
+#   --log                record every channel with lcm-logger into the run folder (run.lcmlog; the
+#                        motors' link, when it has its own URL, into plant.lcmlog)
 #   --lcm-url URL        default udpm://239.255.76.67:7667?ttl=0 (this host only)
+#   --plant-url URL|same the simulator <-> leg board link (SIM_LEG_*, LEG_TORQUE_*, 8 messages per
+#                        step): default the --lcm-url's port + 1, so that the controller, the operator and
+#                        the tools do not receive it (on the robot these are the motors' wires); same: one
+#                        URL for everything, as before
 #   --can MODE           the CAN transport between the controller and the leg boards: fallback (default:
 #                        UDP loopback buses udp:can0..can3, works on any kernel), socketcan (vcan0..vcan3,
 #                        see docs/vcan.md), or a first-bus address such as socketcan:can0 or udp:can4@17610
@@ -23,9 +28,9 @@
 #   --sim-priority N     cheetah-sim (default 85)
 #   --legboard-priority N  the leg boards (default 80)
 #   --tools-priority N   the operator, the summary listener and lcm-logger (default 2)
-#   --solver-priority N  cheetah-ctrl's RPC solver thread (default 1: below all of them, so a solver busy
-#                        all the time delays none; above ordinary jobs, so a shared machine does not take
-#                        its CPU)
+#   --solver-priority N  cheetah-ctrl's RPC solver thread (default 0: normal priority; a solver busy all
+#                        the time at any SCHED_FIFO priority sets off the kernel's real-time throttling,
+#                        which stops every real-time thread for up to 50 ms: see the doc)
 #   --sim-cpu LIST, --legboard-cpu LIST, --ctrl-cpu LIST, --solver-cpu LIST
 #                        CPU lists (taskset syntax: 1, 0-1, 0,2); default: none pinned (on two cores
 #                        pinning did worse: see the doc)
@@ -59,6 +64,7 @@ KEYBOARD=0
 DURATION=""
 LOCKSTEP=0
 LOG=0
+PLANT_URL=""
 CAN="fallback"
 LEGBOARDS=1
 JSON=0
@@ -66,7 +72,7 @@ RT=1
 RUN_DIR=""
 READY_TIMEOUT=30
 STOP_TIMEOUT="${RUN_SIM_STOP_TIMEOUT:-5}"   # seconds a process gets between SIGTERM and SIGKILL
-CTRL_PRIO=90 SIM_PRIO=85 BOARD_PRIO=80 TOOLS_PRIO=2 SOLVER_PRIO=1
+CTRL_PRIO=90 SIM_PRIO=85 BOARD_PRIO=80 TOOLS_PRIO=2 SOLVER_PRIO=0
 SIM_CPU="" BOARD_CPU="" CTRL_CPU="" SOLVER_CPU=""
 SIM_ARGS=""
 LEGBOARD_ARGS=""
@@ -86,6 +92,7 @@ while [[ $# -gt 0 ]]; do
         --lockstep) LOCKSTEP=1; shift ;;
         --log) LOG=1; shift ;;
         --lcm-url) need_value "$@"; LCM_URL="$2"; shift 2 ;;
+        --plant-url) need_value "$@"; PLANT_URL="$2"; shift 2 ;;
         --can) need_value "$@"; CAN="$2"; shift 2 ;;
         --legboards) need_value "$@"; LEGBOARDS="$2"; shift 2 ;;
         --json) JSON=1; shift ;;
@@ -139,6 +146,18 @@ for kv in "sim-cpu=$SIM_CPU" "legboard-cpu=$BOARD_CPU" "ctrl-cpu=$CTRL_CPU" "sol
     [[ -z "${kv#*=}" || "${kv#*=}" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] || usage_error "--${kv%%=*}: '${kv#*=}' is not a CPU list (e.g. 1, 0-1, 0,2)"
 done
 case "$LCM_URL" in udpm://*|memq://*|tcpq://*) ;; *) usage_error "--lcm-url: '$LCM_URL' is not an LCM URL (udpm://...)" ;; esac
+# The motors' link: its own UDP port next to the bus's (a multicast socket bound to a port receives every
+# group joined on that port, so another group on the same port would not keep the traffic apart).
+if [[ -z "$PLANT_URL" ]]; then
+    if [[ "$LCM_URL" =~ ^(udpm://[^:/?]+:)([0-9]+)(.*)$ ]] && (( BASH_REMATCH[2] < 65535 )); then
+        PLANT_URL="${BASH_REMATCH[1]}$(( BASH_REMATCH[2] + 1 ))${BASH_REMATCH[3]}"
+    else
+        PLANT_URL="$LCM_URL"
+    fi
+elif [[ "$PLANT_URL" == "same" ]]; then
+    PLANT_URL="$LCM_URL"
+fi
+case "$PLANT_URL" in udpm://*|memq://*|tcpq://*) ;; *) usage_error "--plant-url: '$PLANT_URL' is not an LCM URL (udpm://...) or same" ;; esac
 if [[ $KEYBOARD -eq 1 && ! -t 0 ]]; then usage_error "--keyboard needs a terminal on stdin"; fi
 
 BIN="$BUILD_DIR/bin"
@@ -190,12 +209,12 @@ stop_one() {
     [[ -n "${RC[$name]+x}" ]] && return
     if running "$pid"; then
         # The logger runs in a process group of its own (it may be a wrapper around the real binary).
-        if [[ "$name" == "lcm-logger" ]]; then kill -TERM -- "-$pid" 2>/dev/null; fi
+        if [[ "$name" == lcm-logger* ]]; then kill -TERM -- "-$pid" 2>/dev/null; fi
         kill -TERM "$pid" 2>/dev/null
         while running "$pid" && (( waited < STOP_TIMEOUT * 20 )); do sleep 0.05; waited=$((waited + 1)); done
         if running "$pid"; then
             say "$name did not exit within ${STOP_TIMEOUT} s of SIGTERM; killing it"
-            [[ "$name" == "lcm-logger" ]] && kill -KILL -- "-$pid" 2>/dev/null
+            [[ "$name" == lcm-logger* ]] && kill -KILL -- "-$pid" 2>/dev/null
             kill -KILL "$pid" 2>/dev/null
         fi
     fi
@@ -273,10 +292,16 @@ SIM_RT+=($(pin "$SIM_CPU")) BOARD_RT+=($(pin "$BOARD_CPU"))
 
 # --- start ---------------------------------------------------------------------------------------------
 say "run folder $RUN_DIR"
+[[ "$PLANT_URL" != "$LCM_URL" ]] && say "bus $LCM_URL, motors' link $PLANT_URL"
 if [[ $LOG -eq 1 ]]; then
     start lcm-logger "${TOOLS_RT[@]}" setsid lcm-logger -q -f --lcm-url="$LCM_URL" "$RUN_DIR/run.lcmlog"
     sleep 0.3
     running "${PID[lcm-logger]}" || { reap lcm-logger; say "lcm-logger failed to start (see $RUN_DIR/lcm-logger.log)"; exit 1; }
+    if [[ "$PLANT_URL" != "$LCM_URL" ]]; then
+        start lcm-logger-plant "${TOOLS_RT[@]}" setsid lcm-logger -q -f --lcm-url="$PLANT_URL" "$RUN_DIR/plant.lcmlog"
+        sleep 0.3
+        running "${PID[lcm-logger-plant]}" || { reap lcm-logger-plant; say "lcm-logger on the plant link failed to start (see $RUN_DIR/lcm-logger-plant.log)"; exit 1; }
+    fi
 else
     start run_summary "${TOOLS_RT[@]}" "$PYTHON" "$ROOT/scripts/run_summary.py" listen --lcm-url "$LCM_URL" --build "$BUILD_DIR" \
         --out "$RUN_DIR/metrics.json"
@@ -286,17 +311,17 @@ fi
 LOCKSTEP_ARG=()
 [[ $LOCKSTEP -eq 1 ]] && LOCKSTEP_ARG=(--lockstep)
 # shellcheck disable=SC2086  # the *_ARGS strings are word-split on purpose
-start cheetah-sim "${SIM_RT[@]}" "$SIM" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
+start cheetah-sim "${SIM_RT[@]}" "$SIM" --lcm-url "$LCM_URL" --plant-url "$PLANT_URL" "${LOCKSTEP_ARG[@]}" $SIM_ARGS
 wait_ready cheetah-sim
 if [[ "$LEGBOARDS" == "1" ]]; then
     # the four buses listed (cheetah-legboard --leg all takes a list; it does not count up "@port" addresses)
     ALL_BUSES="$(leg_can_addr 0),$(leg_can_addr 1),$(leg_can_addr 2),$(leg_can_addr 3)"
-    start cheetah-legboard "${BOARD_RT[@]}" "$LEGBOARD" --leg all --can "$ALL_BUSES" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
+    start cheetah-legboard "${BOARD_RT[@]}" "$LEGBOARD" --leg all --can "$ALL_BUSES" --lcm-url "$LCM_URL" --plant-url "$PLANT_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
     wait_ready cheetah-legboard
 else
     i=0
     for leg in FR FL BR BL; do
-        start "cheetah-legboard-$leg" "${BOARD_RT[@]}" "$LEGBOARD" --leg "$leg" --can "$(leg_can_addr $i)" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
+        start "cheetah-legboard-$leg" "${BOARD_RT[@]}" "$LEGBOARD" --leg "$leg" --can "$(leg_can_addr $i)" --lcm-url "$LCM_URL" --plant-url "$PLANT_URL" "${LOCKSTEP_ARG[@]}" $LEGBOARD_ARGS
         i=$((i + 1))
     done
     for leg in FR FL BR BL; do wait_ready "cheetah-legboard-$leg"; done
@@ -372,7 +397,7 @@ fi
 
 REPORT_ARGS=()
 for name in "${NAMES[@]}"; do
-    [[ "$name" == "run_summary" || "$name" == "lcm-logger" ]] && continue
+    [[ "$name" == "run_summary" || "$name" == lcm-logger* ]] && continue
     rc="${RC[$name]:-255}"
     # A process that left early failed the run even if it said 0.
     [[ -n "${EARLY[$name]+x}" && "$rc" == "0" ]] && rc=254

@@ -22,6 +22,7 @@ const char* const kUsage =
     "  --solver NAME          dantzig (dWorldStep, default) or quickstep (dWorldQuickStep)\n"
     "  --fixed-base           weld the trunk in the air (leg tests)\n"
     "  --lcm-url URL          LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --plant-url URL        the motors' link, SIM_LEG_* and LEG_TORQUE_* (default: the --lcm-url)\n"
     "  --realtime             pace to the wall clock (default)\n"
     "  --lockstep             advance step k only when all four legs answered k\n"
     "  --lockstep-timeout-ms N  hold the last torques after N ms without an answer (default 100)\n"
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
     robot_path = args.value("--robot").value_or("mini_cheetah");
     scenario_path = args.value("--scenario").value_or("flat");
     po.lcm_url = args.lcm_url();
+    po.plant_url = args.plant_url(po.lcm_url);
     so.solver = args.choice("--solver", "dantzig", {"dantzig", "quickstep"}) == "quickstep" ? StepSolver::kQuickStep
                                                                                               : StepSolver::kDantzig;
     seed = args.integer("--seed", 1, 0, 9000000000000000L);

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 
 #include "apps/common/lateness_histogram.h"
@@ -34,7 +35,9 @@ struct SimProcess::Impl {
   Simulator& sim;
   ProcessOptions opt;
   ProcessStats stats;
-  lcm::LCM lcm;
+  lcm::LCM lcm;                      // the robot's bus: SIM_IMU, SIM_TRUTH, SIM_CONTROL
+  std::unique_ptr<lcm::LCM> plant_own;  // the motors' link when it has its own URL
+  lcm::LCM* plant = &lcm;               // SIM_LEG_<leg>, LEG_TORQUE_<leg>
   std::string leg_state_channel[4], leg_torque_channel[4];
   double tau[12] = {0};
   bool answered[4] = {false, false, false, false};
@@ -47,10 +50,15 @@ struct SimProcess::Impl {
 
   Impl(Simulator& s, const ProcessOptions& o) : sim(s), opt(o), lcm(o.lcm_url) {
     if (!lcm.good()) throw SimError("cannot start LCM on '" + o.lcm_url + "'");
+    if (!o.plant_url.empty() && o.plant_url != o.lcm_url) {
+      plant_own = std::make_unique<lcm::LCM>(o.plant_url);
+      if (!plant_own->good()) throw SimError("cannot start LCM on '" + o.plant_url + "' (--plant-url)");
+      plant = plant_own.get();
+    }
     for (int l = 0; l < 4; ++l) {
       leg_state_channel[l] = std::string("SIM_LEG_") + kLegNames[l];
       leg_torque_channel[l] = std::string("LEG_TORQUE_") + kLegNames[l];
-      lcm.subscribe(leg_torque_channel[l], &Impl::on_torque, this);
+      plant->subscribe(leg_torque_channel[l], &Impl::on_torque, this);
     }
     lcm.subscribe("SIM_CONTROL", &Impl::on_control, this);
     truth_every = std::max<int64_t>(1, std::llround(1.0 / (opt.truth_rate_hz * sim.dt_s())));
@@ -112,6 +120,22 @@ struct SimProcess::Impl {
     }
   }
 
+  // The descriptors to wait on: the bus, the plant link when it has its own URL, then stop_fd (if any).
+  int poll_set(pollfd* fds, int stop_fd) {
+    int n = 0;
+    fds[n++] = {lcm.getFileno(), POLLIN, 0};
+    if (plant_own) fds[n++] = {plant_own->getFileno(), POLLIN, 0};
+    if (stop_fd >= 0) fds[n++] = {stop_fd, POLLIN, 0};
+    return n;
+  }
+  // Handles one message on each descriptor of poll_set() that is readable; true when any was.
+  bool handle_ready(const pollfd* fds) {
+    bool any = false;
+    if (fds[0].revents & POLLIN) any = lcm.handle() == 0 || any;
+    if (plant_own && (fds[1].revents & POLLIN)) any = plant_own->handle() == 0 || any;
+    return any;
+  }
+
   // Handles LCM traffic until `timeout_s` passes or `done()` holds; false when stop_fd fired.
   template <class Done>
   bool serve(double timeout_s, int stop_fd, Done done) {
@@ -120,36 +144,35 @@ struct SimProcess::Impl {
       if (done() || quit) return true;
       const double left = timeout_s - seconds_since(t0);
       if (left <= 0) return true;
-      pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {stop_fd, POLLIN, 0}};
-      const int n = poll(fds, stop_fd >= 0 ? 2 : 1, static_cast<int>(std::ceil(left * 1000.0)));
+      pollfd fds[3];
+      const int nfds = poll_set(fds, stop_fd);
+      const int n = poll(fds, nfds, static_cast<int>(std::ceil(left * 1000.0)));
       if (n < 0) continue;  // EINTR
-      if (stop_fd >= 0 && (fds[1].revents & POLLIN)) return false;
-      if (fds[0].revents & POLLIN) lcm.handle();
+      if (stop_fd >= 0 && (fds[nfds - 1].revents & POLLIN)) return false;
+      handle_ready(fds);
     }
   }
 
-  // Realtime: handles LCM traffic until `due` (nanosecond timeouts: the step starts on time, not on the next
-  // millisecond), and what is already waiting when `due` has passed.  False when stop_fd fired.
+  // Realtime: sleeps until `due` (an absolute clock_nanosleep: the step starts on time, not on the next
+  // millisecond), then handles what arrived meanwhile, at most kMaxMessagesWhenDue messages.  Torques are
+  // only read when a step starts, so waking for each of the 8 or so messages of a millisecond as it
+  // arrives (as this loop once did) bought nothing and cost most of the process's CPU on a virtual machine.
+  // False when stop_fd fired.
   bool serve_until(Clock::time_point due, int stop_fd) {
-    for (int handled = 0;;) {
-      if (quit) return true;
-      const auto left = due - Clock::now();
-      timespec ts{0, 0};
-      if (left.count() > 0) {
-        const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
-        ts.tv_sec = static_cast<time_t>(ns / 1000000000);
-        ts.tv_nsec = static_cast<long>(ns % 1000000000);
-      }
-      pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {stop_fd, POLLIN, 0}};
-      const int n = ppoll(fds, stop_fd >= 0 ? 2 : 1, &ts, nullptr);
-      if (n < 0 && errno == EINTR) continue;
-      if (n > 0 && stop_fd >= 0 && (fds[1].revents & POLLIN)) return false;
-      if (n > 0 && (fds[0].revents & POLLIN)) {
-        lcm.handle();
-        if (left.count() > 0 || ++handled < kMaxMessagesWhenDue) continue;
-      }
-      if (Clock::now() >= due) return true;
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
+    const timespec at{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
     }
+    for (int handled = 0; handled < kMaxMessagesWhenDue && !quit;) {
+      pollfd fds[3];
+      const int nfds = poll_set(fds, stop_fd);
+      const int n = poll(fds, nfds, 0);
+      if (n < 0 && errno == EINTR) continue;
+      if (n > 0 && stop_fd >= 0 && (fds[nfds - 1].revents & POLLIN)) return false;
+      if (n <= 0 || !handle_ready(fds)) break;
+      ++handled;
+    }
+    return true;
   }
 
   void publish_state() {
@@ -171,7 +194,7 @@ struct SimProcess::Impl {
         m.q[j] = s.q[3 * l + j];
         m.qd[j] = s.qd[3 * l + j];
       }
-      lcm.publish(leg_state_channel[l], &m);
+      plant->publish(leg_state_channel[l], &m);
     }
     if (s.step % truth_every == 0) publish_truth(utime);
   }
@@ -212,8 +235,8 @@ struct SimProcess::Impl {
   bool ever_all() const { return ever_answered[0] && ever_answered[1] && ever_answered[2] && ever_answered[3]; }
 
   int run(int stop_fd) {
-    std::printf("READY cheetah-sim %s dt %g s, %s\n", opt.lockstep ? "lockstep" : "realtime", sim.dt_s(),
-                opt.lcm_url.c_str());
+    std::printf("READY cheetah-sim %s dt %g s, %s%s%s\n", opt.lockstep ? "lockstep" : "realtime", sim.dt_s(),
+                opt.lcm_url.c_str(), plant_own ? ", plant " : "", plant_own ? opt.plant_url.c_str() : "");
     std::fflush(stdout);
     const double dt = sim.dt_s();
     Clock::time_point pace0 = Clock::now();

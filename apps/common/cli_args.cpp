@@ -172,6 +172,13 @@ std::string CliArgs::lcm_url() {
     return url;
 }
 
+std::string CliArgs::plant_url(const std::string& bus) {
+    const std::string url = value("--plant-url").value_or(bus);
+    const std::string problem = lcm_url_problem(url);
+    if (!problem.empty()) throw CliError("--plant-url '" + url + "': " + problem);
+    return url;
+}
+
 void CliArgs::finish() const {
     for (size_t i = 0; i < args_.size(); ++i) {
         if (!used_[i]) throw CliError("unknown argument '" + args_[i] + "' (see --help)");

@@ -56,6 +56,9 @@ public:
     std::optional<std::string> last_flag_of(const std::vector<std::string>& names);
     // `--lcm-url URL`, default kDefaultLcmUrl, validated with lcm_url_problem().
     std::string lcm_url();
+    // `--plant-url URL`: the LCM URL of the simulated motors' link (SIM_LEG_*, LEG_TORQUE_*), validated the
+    // same way; `bus` (the --lcm-url) when absent, so that by hand one URL carries everything.
+    std::string plant_url(const std::string& bus);
     // Throws CliError naming the first argument that no call above consumed.
     void finish() const;
 

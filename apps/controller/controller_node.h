@@ -36,7 +36,7 @@ struct NodeOptions {
   double estimate_rate_hz = 250.0;
   double status_rate_hz = 10.0;
   int rt_priority = 90;                  // 0: do not ask for SCHED_FIFO
-  int solver_priority = 1;               // SCHED_FIFO of the RPC solver thread (0: normal; needs rt_priority)
+  int solver_priority = 0;               // SCHED_FIFO of the RPC solver thread (0: normal; needs rt_priority)
   std::string loop_cpus;                 // CPU list of the loop thread (and LCM's receive thread); "": any
   std::string solver_cpus;               // CPU list of the RPC solver thread; "": any
   double duration_s = 0.0;               // > 0: stop after this much controller time (tests)

@@ -25,10 +25,11 @@ const char* const kCtrlUsage =
     "  --rt-priority N        SCHED_FIFO priority asked for the loop (default 90, with --lockstep 0: a\n"
     "                         lockstep run does not depend on timing, and real-time processes spinning\n"
     "                         through the simulation would starve the operator; 0: do not ask)\n"
-    "  --solver-priority N    SCHED_FIFO priority of the RPC solver thread (default 1: below the loop and\n"
-    "                         every other 1 kHz process, which a solver busy all the time must not delay,\n"
-    "                         above ordinary jobs; a solve slowed past max_solve_time is dropped and the\n"
-    "                         heuristics carry on; 0: normal priority, the default with --lockstep)\n"
+    "  --solver-priority N    SCHED_FIFO priority of the RPC solver thread (default 0: normal priority.  A\n"
+    "                         solver busy all the time at any SCHED_FIFO priority keeps the real-time\n"
+    "                         threads' share of both CPUs near 100 %, and the kernel's real-time throttling\n"
+    "                         (sched_rt_runtime_us, 95 %) then stops every one of them for up to 50 ms\n"
+    "                         (docs/multiprocess.md); with --rt-priority only)\n"
     "  --cpu LIST             CPUs of the loop thread, e.g. 1 or 0-1 (default: any)\n"
     "  --solver-cpu LIST      CPUs of the RPC solver thread (default: any)\n"
     "  --estimate-rate-hz F   STATE_ESTIMATE / CONTACT_ESTIMATE rate (default 250)\n"
@@ -57,7 +58,7 @@ NodeOptions parse_ctrl_options(int argc, const char* const* argv) {
   o.controller_file = args.value("--controller").value_or("");
   o.rate_hz = args.number("--rate-hz", 1000.0, 50.0, 10000.0);
   o.rt_priority = static_cast<int>(args.integer("--rt-priority", o.lockstep ? 0 : 90, 0, 99));
-  o.solver_priority = static_cast<int>(args.integer("--solver-priority", o.lockstep ? 0 : 1, 0, 99));
+  o.solver_priority = static_cast<int>(args.integer("--solver-priority", 0, 0, 99));
   for (auto [flag, field] : {std::pair{"--cpu", &o.loop_cpus}, std::pair{"--solver-cpu", &o.solver_cpus}}) {
     *field = args.value(flag).value_or("");
     try {

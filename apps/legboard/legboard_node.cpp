@@ -68,7 +68,9 @@ struct Board {
 struct Node::Impl {
   NodeOptions opt;
   std::vector<Board> boards;
-  std::unique_ptr<lcm::LCM> lcm;
+  std::unique_ptr<lcm::LCM> lcm;        // LEGBOARD_STATUS_<leg>, and the simulator link without a plant URL
+  std::unique_ptr<lcm::LCM> plant_own;  // the simulator link on its own URL
+  lcm::LCM* plant = nullptr;            // where SIM_LEG_<leg> arrive and LEG_TORQUE_<leg> go
   struct SimHandler {
     Impl* impl;
     Board* board;
@@ -113,7 +115,7 @@ struct Node::Impl {
     out.utime = utime;
     out.step = step_no;
     legboard_joint_torque(b.board, out.tau);
-    lcm->publish("LEG_TORQUE_" + std::string(hw::leg_name(b.leg)), &out);
+    plant->publish("LEG_TORQUE_" + std::string(hw::leg_name(b.leg)), &out);
   }
 
   // Lockstep: answers the pending step once three frames came since the last answer, after the wait, or at
@@ -201,18 +203,26 @@ Node::Node(const NodeOptions& opt) : impl_(std::make_unique<Impl>()) {
   }
   if (!opt.lcm_url.empty()) {
     auto l = std::make_unique<lcm::LCM>(opt.lcm_url);
+    std::unique_ptr<lcm::LCM> p;
+    const bool own_plant = !opt.plant_url.empty() && opt.plant_url != opt.lcm_url;
+    if (l->good() && own_plant) {
+      p = std::make_unique<lcm::LCM>(opt.plant_url);
+      if (!p->good()) throw std::runtime_error("--plant-url " + opt.plant_url + ": LCM could not be opened");
+    }
     if (!l->good()) {
       if (!opt.lcm_optional) throw std::runtime_error("--lcm-url " + opt.lcm_url + ": LCM could not be opened");
       std::fprintf(stderr, "cheetah-legboard: LCM %s unavailable; running without the simulator link\n",
                    opt.lcm_url.c_str());
     } else {
       I.lcm = std::move(l);
+      I.plant_own = std::move(p);
+      I.plant = I.plant_own ? I.plant_own.get() : I.lcm.get();
     }
   }
-  if (I.lcm) {
+  if (I.plant) {
     for (Board& b : I.boards) {
       I.handlers.push_back(std::make_unique<Impl::SimHandler>(Impl::SimHandler{&I, &b}));
-      I.lcm->subscribe("SIM_LEG_" + std::string(hw::leg_name(b.leg)), &Impl::SimHandler::handle, I.handlers.back().get());
+      I.plant->subscribe("SIM_LEG_" + std::string(hw::leg_name(b.leg)), &Impl::SimHandler::handle, I.handlers.back().get());
     }
   }
 }
@@ -224,6 +234,7 @@ std::string Node::describe() const {
   for (const Board& b : impl_->boards)
     s += std::string(" ") + hw::leg_name(b.leg) + "=" + can_transport_address(b.bus);
   s += impl_->lcm ? " lcm=" + impl_->opt.lcm_url : std::string(" lcm=off");
+  if (impl_->plant_own) s += " plant=" + impl_->opt.plant_url;
   return s;
 }
 
@@ -235,6 +246,8 @@ int Node::run(int stop_fd) {
   for (const Board& b : I.boards) fds.push_back({can_transport_fd(b.bus), POLLIN, 0});
   const size_t lcm_index = fds.size();
   if (I.lcm) fds.push_back({I.lcm->getFileno(), POLLIN, 0});
+  const size_t plant_index = fds.size();
+  if (I.plant_own) fds.push_back({I.plant_own->getFileno(), POLLIN, 0});
   double next_status = Impl::now_s() + I.opt.status_period_s;
   while (!I.bus_failed) {
     // wake for the next free-running tick of any board without a simulator
@@ -254,6 +267,7 @@ int Node::run(int stop_fd) {
     }
     if (fds[0].revents & POLLIN) return 0;
     if (I.lcm && (fds[lcm_index].revents & POLLIN)) I.lcm->handleTimeout(0);
+    if (I.plant_own && (fds[plant_index].revents & POLLIN)) I.plant_own->handleTimeout(0);
     now = Impl::now_s();
     for (size_t k = 0; k < I.boards.size(); ++k) {
       Board& b = I.boards[k];

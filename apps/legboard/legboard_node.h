@@ -1,5 +1,5 @@
 // The leg-board process: one or four boards, each on its own CAN bus, fed shaft state by the simulator
-// over LCM (SIM_LEG_<leg>, cheetah::motor_state_t) and answering every physics step with its joint
+// over LCM (SIM_LEG_<leg>, cheetah::motor_state_t, on the plant URL when one is given) and answering every physics step with its joint
 // torques (LEG_TORQUE_<leg>, cheetah::motor_torque_t, same step number), plus diagnostics at 10 Hz
 // (LEGBOARD_STATUS_<leg>).  With lockstep_wait_s the answer waits for the controller's commands, so a
 // lockstep simulator advances with the controller in the loop.  Without simulator messages the boards keep ticking at 1 kHz on the wall clock,
@@ -19,6 +19,9 @@ struct NodeOptions {
   std::vector<std::string> can;        // one address per leg
   std::string robot_file = "mini_cheetah";  // a name (config search path) or a file
   std::string lcm_url;                 // empty: no LCM
+  // The simulator's link (SIM_LEG_<leg> in, LEG_TORQUE_<leg> out) when not empty and not lcm_url, which then
+  // carries only LEGBOARD_STATUS_<leg>: on the robot the motors' wires are not its network.
+  std::string plant_url;
   bool lcm_optional = false;           // the default URL: run on without LCM when it cannot open
   hw::ActuatorOptions actuators;
   double free_run_dt_s = 0.001;        // tick without a simulator

@@ -18,6 +18,8 @@ const char* const kUsage =
     "  --robot FILE           robot parameter file (default config/robots/mini_cheetah.yaml)\n"
     "  --lcm-url URL|none     the simulator's LCM (default udpm://239.255.76.67:7667?ttl=0, optional;\n"
     "                         none: no simulator, the motors hold their state)\n"
+    "  --plant-url URL        the simulator's link, SIM_LEG_* and LEG_TORQUE_*, when it is not the --lcm-url\n"
+    "                         (which then carries only LEGBOARD_STATUS_*; default: the --lcm-url)\n"
     "  --firmware v1|v2       motor-controller firmware ranges (default v2)\n"
     "  --reply-dlc 6|7        reply frame length (default 6; 7 adds the voltage headroom byte)\n"
     "  --lockstep             answer each simulator step after the controller's commands for it\n"
@@ -50,6 +52,12 @@ cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
   } else {
     o.lcm_url = cheetah::apps::kDefaultLcmUrl;
     o.lcm_optional = true;
+  }
+  if (const auto plant = args.value("--plant-url")) {
+    const std::string problem = cheetah::apps::lcm_url_problem(*plant);
+    if (!problem.empty()) throw CliError("--plant-url " + *plant + ": " + problem);
+    if (o.lcm_url.empty()) throw CliError("--plant-url needs an --lcm-url (not none)");
+    o.plant_url = *plant;
   }
   args.finish();  // a stray argument first: it may be a misspelt --leg or --can
   if (!leg) throw CliError("--leg FR|FL|BR|BL|all is required");

@@ -57,9 +57,10 @@ TEST(CtrlOptions, DefaultsAndValues) {
   EXPECT_FALSE(d.lockstep);
   EXPECT_DOUBLE_EQ(d.core.heartbeat_timeout_s, 0.5);
   EXPECT_LE(d.core.leg_silent_s, 0.05);
-  // Real time: the loop at the top, the solver at the bottom of SCHED_FIFO; no CPU pinned.
+  // Real time: the loop at the top of SCHED_FIFO, the solver at normal priority (a busy SCHED_FIFO solver
+  // sets off the kernel's real-time throttling); no CPU pinned.
   EXPECT_EQ(d.rt_priority, 90);
-  EXPECT_EQ(d.solver_priority, 1);
+  EXPECT_EQ(d.solver_priority, 0);
   EXPECT_EQ(d.loop_cpus, "");
   EXPECT_EQ(d.solver_cpus, "");
   const NodeOptions o = parse({"--can", "socketcan:can0", "--lockstep", "--leg-silent-ms", "30", "--rt-priority", "0"});

@@ -2,6 +2,7 @@
 // filters ids, hides a node's own frames; SocketCAN fails with one clear line where AF_CAN is missing.
 #include <gtest/gtest.h>
 
+#include <linux/can/error.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -95,7 +96,8 @@ TEST(CanUdp, IdFiltersAndMalformedDatagrams) {
   can_transport* a = open_or_die("udp:filt@17952", &all);
   can_transport* b = open_or_die("udp:filt@17952", &only2);
   ASSERT_TRUE(a && b);
-  for (int id = 1; id <= 3; ++id) {
+  // ids 1 and 3 travel on other lanes (the kernel keeps them from b); 18 shares id 2's lane (18 % 16).
+  for (int id : {1, 2, 3, 18}) {
     struct can_frame f = pattern_frame(id);
     f.can_id = static_cast<canid_t>(id);
     ASSERT_EQ(can_transport_send(a, &f), 0);
@@ -107,7 +109,15 @@ TEST(CanUdp, IdFiltersAndMalformedDatagrams) {
   EXPECT_EQ(can_transport_recv(a, &in, 50), 0) << "a node does not hear its own frames";
   can_transport_stats st;
   can_transport_get_stats(b, &st);
-  EXPECT_EQ(st.rx_filtered, 2u);
+  EXPECT_EQ(st.rx_filtered, 1u) << "only the id sharing the lane reaches the user-space filter";
+  // An error frame reaches every endpoint, whatever its filter.
+  struct can_frame e = pattern_frame(9);
+  e.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+  e.can_dlc = 8;
+  ASSERT_EQ(can_transport_send(a, &e), 0);
+  EXPECT_EQ(can_transport_recv(b, &in, 200), 0);
+  can_transport_get_stats(b, &st);
+  EXPECT_EQ(st.error_frames, 1u);
   can_transport_close(a);
   can_transport_close(b);
 }

@@ -52,7 +52,7 @@ check ok_tracking_and_status 'awk -v r=$(json $TMP/ok.out "[\"vx_rmse_steady\"]"
 check ok_loop_timing_from_stats '[[ $(json $TMP/ok.out "[\"ticks\"]") == 1000 && $(json $TMP/ok.out "[\"deadline_misses\"]") == 3 && $(json $TMP/ok.out "[\"deadline_miss_fraction\"]") == 0.003 && $(json $TMP/ok.out "[\"lateness_us_p99\"]") == 45.0 ]]' "$TMP/ok.out"
 check ok_sim_timing_from_stats '[[ $(json $TMP/ok.out "[\"sim_lateness_us_p99\"]") == 33.0 && $(json $TMP/ok.out "[\"sim_steps\"]") -gt 50 ]]' "$TMP/ok.out"
 check ok_host_steal_reported 'json $TMP/ok.out "[\"host_steal_ms\"]" | grep -qE "^[0-9]+$"' "$TMP/ok.out"
-check ok_realtime_priorities_passed 'grep -q "^ctrl --can udp:can0 .*--rt-priority 90 --solver-priority 1" $TMP/args.log || ! chrt -f 1 true 2>/dev/null' "$TMP/args.log"
+check ok_realtime_priorities_passed 'grep -q "^ctrl --can udp:can0 .*--rt-priority 90 --solver-priority 0" $TMP/args.log || ! chrt -f 1 true 2>/dev/null' "$TMP/args.log"
 check ok_start_order 'sed -n "s/^run_sim.sh: \([a-z_-]*\) ready.*/\1 ready/p" $TMP/ok.err | tr "\n" " " | grep -q "run_summary ready cheetah-sim ready cheetah-legboard ready cheetah-ctrl ready cheetah-operator ready"' "$TMP/ok.err"
 check ok_logs_kept 'for f in cheetah-sim cheetah-legboard cheetah-ctrl cheetah-operator; do grep -q "^READY" $TMP/run_ok/$f.log || exit 1; done'
 check ok_operator_sent_final_stand 'grep -q "sent stop-and-stand" $TMP/run_ok/cheetah-operator.log'
