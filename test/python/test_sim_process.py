@@ -272,3 +272,32 @@ def test_stand_test_holds_height():
     assert r["force_balance_error"] < 0.02
     # Real-time factor: measured in `make bench` and printed here, not asserted (shared, loaded machines).
     assert r["real_time_factor"] > 0 and r["cpu_real_time_factor"] > 0
+
+
+def test_plant_url_carries_the_leg_channels_and_the_bus_the_rest():
+    """With --plant-url the leg states and torques travel there (the motors' link), SIM_IMU, SIM_TRUTH and
+    SIM_CONTROL on --lcm-url; a client on the bus alone hears no leg state, and lockstep advances on torques
+    answered on the plant URL."""
+    port = random.randint(20000, 59000)
+    bus, plant = "udpm://239.255.76.67:%d?ttl=0" % port, "udpm://239.255.76.67:%d?ttl=0" % (port + 1)
+    on_bus = Client(bus)
+    heard = set()
+    on_bus.lc.subscribe(".*", lambda channel, data: heard.add(channel))
+    c = Client(plant)  # both listening before the first state goes out
+    proc = start_sim(bus, "--plant-url", plant, "--lockstep", "--lockstep-timeout-ms", "5000")
+    try:
+        for k in range(5):
+            assert c.wait_step(k), "no state for step %d on the plant URL" % k
+            c.answer(k)
+        assert c.wait_step(5)
+        on_bus.pump(0.3)
+        assert "SIM_IMU" in heard and "SIM_TRUTH" in heard, heard
+        assert not any(ch.startswith(("SIM_LEG_", "LEG_TORQUE_")) for ch in heard), heard
+        assert not on_bus.states, "leg states reached the bus"
+        on_bus.control(sim_control_t.CMD_QUIT)
+        rc, stats, err = finish(proc)
+        assert rc == 0, err
+        assert stats["steps"] == 5 and stats["timeouts"] == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()

@@ -20,7 +20,8 @@ mkdir -p "$FAKE/bin"
 for p in sim legboard ctrl; do ln -s "$ROOT/test/scripts/standin_process.py" "$FAKE/bin/cheetah-$p"; done
 ln -s "$OPERATOR" "$FAKE/bin/cheetah-operator"
 ln -s "$ROOT/$BUILD/lcmtypes" "$FAKE/lcmtypes"
-URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0"   # a port of its own: other tests may run
+PORT=$((20000 + RANDOM % 20000))
+URL="udpm://239.255.76.67:$PORT?ttl=0"   # a port of its own: other tests may run
 cat > "$TMP/short.yaml" <<'YAML'
 duration: 1.6
 timeline:
@@ -57,6 +58,9 @@ check ok_start_order 'sed -n "s/^run_sim.sh: \([a-z_-]*\) ready.*/\1 ready/p" $T
 check ok_logs_kept 'for f in cheetah-sim cheetah-legboard cheetah-ctrl cheetah-operator; do grep -q "^READY" $TMP/run_ok/$f.log || exit 1; done'
 check ok_operator_sent_final_stand 'grep -q "sent stop-and-stand" $TMP/run_ok/cheetah-operator.log'
 check ok_flags_passed 'grep -q "^legboard --leg all --can udp:can0,udp:can1,udp:can2,udp:can3 --lcm-url" $TMP/args.log && grep -q "^ctrl --can udp:can0" $TMP/args.log'
+# The motors' link on the bus's port + 1, for the simulator and the boards only.
+PLANT="${URL/:$PORT/:$((PORT + 1))}"
+check ok_plant_url_own_port 'grep -q -- "^sim .*--plant-url $PLANT" $TMP/args.log && grep -q -- "^legboard .*--plant-url $PLANT" $TMP/args.log && ! grep -q -- "^ctrl .*--plant-url" $TMP/args.log' "$TMP/args.log"
 check ok_nothing_left nothing_left
 
 # 2. A missing binary is named before anything starts.
