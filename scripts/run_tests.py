@@ -111,18 +111,21 @@ def run_scripts(tally, timeout, build):
             out, rc = proc.stdout.decode(errors="replace"), proc.returncode
         except subprocess.TimeoutExpired as e:
             out, rc = (e.stdout or b"").decode(errors="replace") + "\n(timed out)", -1
-        counted = 0
+        counted, failed = 0, False
         for line in out.splitlines():
             line = line.strip().replace("\r", "")
             for word, status in (("PASS ", "pass"), ("FAIL ", "fail"), ("SKIP ", "skip")):
                 if line.startswith(word):
                     tally.add(f"{name}:{line[len(word):]}", status)
                     counted += 1
+                    failed = failed or status == "fail"
         if counted == 0 or rc != 0:
             tally.add(f"{name}: exit status {rc}", "fail")
-        print(f"{'FAIL' if rc else 'ok  '} {name} ({counted} tests, {time.time() - t0:.1f} s)")
+        bad = rc != 0 or failed
+        print(f"{'FAIL' if bad else 'ok  '} {name} ({counted} tests, {time.time() - t0:.1f} s)")
+        # A FAIL line is followed by its condition and the log lines the script printed: show them all.
         for line in out.splitlines():
-            if line.startswith("SKIP ") or rc:
+            if line.startswith("SKIP ") or bad:
                 print("    " + line)
 
 
