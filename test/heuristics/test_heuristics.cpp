@@ -207,3 +207,101 @@ TEST(HeuristicParams, ErrorsNameTheKey) {
     EXPECT_NE(std::string(e.what()).find("no_such_robot.yaml"), std::string::npos);
   }
 }
+
+// ---- which heuristics are on: the file's `enabled` list and the one parser of a list given elsewhere ----
+
+TEST(HeuristicSet, ShippedFilesHaveEveryHeuristicOn) {
+  // No `enabled` key in the shipped files: they behave as before the switches existed.
+  for (const char* f : {"config/heuristics/mini_cheetah.yaml", "config/heuristics/cheetah3.yaml"})
+    EXPECT_EQ(load_heuristic_params(f).enabled, HeuristicSet::all()) << f;
+  EXPECT_EQ(HeuristicParams().enabled, HeuristicSet::all());
+  EXPECT_EQ(HeuristicSet(), HeuristicSet::all());
+  EXPECT_EQ(HeuristicSet::all().names(),
+            (std::vector<std::string>{"translational_stepping", "in_place_turning", "high_speed_turning",
+                                      "capture_point", "orientation_compensation", "periodic_orientation",
+                                      "height_compensation"}));
+  EXPECT_TRUE(HeuristicSet::none().names().empty());
+  for (int i = 0; i < kNumHeuristics; ++i) {
+    const Heuristic h = static_cast<Heuristic>(i);
+    EXPECT_TRUE(HeuristicSet::all().has(h));
+    EXPECT_FALSE(HeuristicSet::none().has(h));
+    EXPECT_FALSE(HeuristicSet::all().with(h, false).has(h));
+    EXPECT_EQ(HeuristicSet::none().with(h, true).names(), std::vector<std::string>{heuristic_name(h)});
+  }
+}
+
+namespace {
+std::string with_enabled(const std::string& line) {
+  std::string text = read_file("config/heuristics/mini_cheetah.yaml");
+  const std::size_t at = text.find("robot: mini_cheetah\n");
+  text.insert(at + std::string("robot: mini_cheetah\n").size(), line + "\n");
+  return text;
+}
+}  // namespace
+
+TEST(HeuristicSet, FileListSwitchesHeuristics) {
+  const HeuristicParams p =
+      parse_heuristic_params(with_enabled("enabled: [height_compensation, translational_stepping]"), "test.yaml");
+  EXPECT_EQ(p.enabled.names(), (std::vector<std::string>{"translational_stepping", "height_compensation"}));
+  // The parameters of a heuristic that is off are read all the same.
+  EXPECT_DOUBLE_EQ(p.step_turn_gain, 0.125);
+  EXPECT_DOUBLE_EQ(p.height_a2, -0.004);
+  EXPECT_EQ(parse_heuristic_params(with_enabled("enabled: []"), "test.yaml").enabled, HeuristicSet::none());
+  const HeuristicParams block = parse_heuristic_params(with_enabled("enabled:\n  - capture_point\n"), "test.yaml");
+  EXPECT_EQ(block.enabled, HeuristicSet::none().with(Heuristic::kCapturePoint, true));
+}
+
+TEST(HeuristicSet, FileListErrorsNameTheLineAndTheValidNames) {
+  const std::string unknown = load_error(with_enabled("enabled: [translational_steping]"));
+  EXPECT_NE(unknown.find("test.yaml:5: key 'enabled': unknown heuristic 'translational_steping' (valid: "
+                         "translational_stepping, in_place_turning, high_speed_turning, capture_point, "
+                         "orientation_compensation, periodic_orientation, height_compensation; [] for none"),
+            std::string::npos)
+      << unknown;
+  EXPECT_NE(load_error(with_enabled("enabled: [all]")).find("unknown heuristic 'all'"), std::string::npos);
+  EXPECT_NE(load_error(with_enabled("enabled: [capture_point, capture_point]")).find("'capture_point' listed twice"),
+            std::string::npos);
+  const std::string scalar = load_error(with_enabled("enabled: capture_point"));
+  EXPECT_NE(scalar.find("key 'enabled': expected a list of heuristic names"), std::string::npos) << scalar;
+  EXPECT_NE(load_error(with_enabled("enabled: [{capture_point: true}]")).find("expected a list of heuristic names"),
+            std::string::npos);
+  EXPECT_NE(load_error(with_enabled("enabled: {capture_point: true}")).find("expected a list of heuristic names"),
+            std::string::npos);
+  // A misspelt key is still refused (the strictness the switches must not loosen).
+  EXPECT_NE(load_error(with_enabled("enable: []")).find("key 'enable': unknown key (known: robot, enabled, "),
+            std::string::npos);
+}
+
+TEST(HeuristicSet, ParsesAllNoneAndNameLists) {
+  EXPECT_EQ(parse_heuristic_set("all"), HeuristicSet::all());
+  EXPECT_EQ(parse_heuristic_set("none"), HeuristicSet::none());
+  EXPECT_EQ(parse_heuristic_set("periodic_orientation"),
+            HeuristicSet::none().with(Heuristic::kPeriodicOrientation, true));
+  EXPECT_EQ(parse_heuristic_set("height_compensation,in_place_turning").names(),
+            (std::vector<std::string>{"in_place_turning", "height_compensation"}));
+  std::string every;
+  for (const std::string& n : HeuristicSet::all().names()) every += (every.empty() ? "" : ",") + n;
+  EXPECT_EQ(parse_heuristic_set(every), HeuristicSet::all());
+}
+
+TEST(HeuristicSet, BadListsAreRefusedNamingTheValidNames) {
+  const std::string valid =
+      "(valid: none, all, translational_stepping, in_place_turning, high_speed_turning, capture_point, "
+      "orientation_compensation, periodic_orientation, height_compensation)";
+  auto error = [](const std::string& spec) {
+    try {
+      parse_heuristic_set(spec);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("translational"), "unknown heuristic 'translational' " + valid);
+  EXPECT_EQ(error("None"), "unknown heuristic 'None' " + valid);
+  EXPECT_EQ(error(""), "empty heuristic name in '' " + valid);
+  EXPECT_EQ(error("capture_point,"), "empty heuristic name in 'capture_point,' " + valid);
+  EXPECT_EQ(error("capture_point,,in_place_turning"), "empty heuristic name in 'capture_point,,in_place_turning' " + valid);
+  EXPECT_EQ(error("capture_point, in_place_turning"), "unknown heuristic ' in_place_turning' " + valid);
+  EXPECT_EQ(error("capture_point,capture_point"), "heuristic 'capture_point' listed twice");
+  EXPECT_EQ(error("none,capture_point"), "'none' stands alone, not in a list of names " + valid);
+}

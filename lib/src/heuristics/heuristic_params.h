@@ -9,11 +9,65 @@
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 namespace cheetah {
 
+// The heuristics that can be switched off, in the parameter file's order: the footstep heuristics of thesis
+// Table 4.1 (translational stepping 4.23, in-place turning 4.26, high-speed turning 4.30), the capture point
+// (Table C.1: an analytic heuristic of its own, on the velocity ERROR pdot - pdot_des, where translational
+// stepping is the extracted fit on the velocity itself), and the body-state heuristics of Table 4.1
+// (orientation compensation 4.11-4.12, periodic orientation 4.13, height compensation).  With none of them
+// the references are the thesis' base case (4.20): feet under the hips, level body at the commanded height.
+// Hip-centred stepping (4.20) and the force heuristics (impulse scaling, centripetal force, Table C.1) are
+// not switchable: they are that base case.
+enum class Heuristic : int {
+  kTranslationalStepping,
+  kInPlaceTurning,
+  kHighSpeedTurning,
+  kCapturePoint,
+  kOrientationCompensation,
+  kPeriodicOrientation,
+  kHeightCompensation,
+  kCount
+};
+constexpr int kNumHeuristics = static_cast<int>(Heuristic::kCount);
+
+// "translational_stepping", ... (the parameter file's block names).
+const char* heuristic_name(Heuristic h);
+
+// Which heuristics contribute to the references.  Default: all.
+class HeuristicSet {
+ public:
+  HeuristicSet() = default;  // all
+  static HeuristicSet all() { return HeuristicSet((1u << kNumHeuristics) - 1u); }
+  static HeuristicSet none() { return HeuristicSet(0u); }
+  bool has(Heuristic h) const { return (bits_ >> static_cast<int>(h)) & 1u; }
+  HeuristicSet with(Heuristic h, bool on) const {
+    const unsigned b = 1u << static_cast<int>(h);
+    return HeuristicSet(on ? bits_ | b : bits_ & ~b);
+  }
+  bool operator==(const HeuristicSet& o) const { return bits_ == o.bits_; }
+  bool operator!=(const HeuristicSet& o) const { return bits_ != o.bits_; }
+  // The names of the heuristics on, in Heuristic order.
+  std::vector<std::string> names() const;
+
+ private:
+  explicit HeuristicSet(unsigned bits) : bits_(bits) {}
+  unsigned bits_ = (1u << kNumHeuristics) - 1u;
+};
+
+// The one parser of a heuristic list given outside the file (cheetah-run --heuristics, the C API's and the
+// Python package's `heuristics` option): "all", "none", or NAME[,NAME...].  Throws std::invalid_argument
+// naming the bad item and the valid names ("unknown heuristic 'x' (valid: none, all, translational_stepping,
+// ...)"); an empty item or a name given twice is refused too.
+HeuristicSet parse_heuristic_set(const std::string& spec);
+
 struct HeuristicParams {
   std::string robot;
+  // The file's optional `enabled: [NAME, ...]` list ([] = none; absent = all).  The parameters of a heuristic
+  // that is off are still required and read.
+  HeuristicSet enabled = HeuristicSet::all();
   // Translational stepping (4.21-4.23): r += a1 .* pdot_H + a0 [s], [m].  Raibert's choice a1 = T_stance / 2
   // puts the foot under the hip at mid-stance.
   Eigen::Vector3d step_trans_a1 = Eigen::Vector3d(0.125, 0.125, 0.0);

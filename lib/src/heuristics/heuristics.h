@@ -1,6 +1,7 @@
 // Locomotion heuristics of thesis Appendix C.  Each is a small pure function: the regularization reference
 // and the initial guess of the RPC, and the fallback command when no synchronized solution is available
-// (thesis 5.5).  No allocation; usable in the 1 kHz loop.
+// (thesis 5.5).  No allocation; usable in the 1 kHz loop.  The functions are the forms only: which of them
+// shape the references is HeuristicParams::enabled, applied by the problem builder (rpc/problem_builder.cpp).
 //
 // Footstep heuristics return a vector from the CoM to the foot, projected on the ground plane (P^T P zeroes
 // the z component); the caller adds the CoM position and the ground height.

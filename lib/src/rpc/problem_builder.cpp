@@ -71,12 +71,19 @@ StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const
   StateVec x;
   x.segment<2>(0) = x0.segment<2>(0) + dp;
   if (cmd.hold_position && v_H.squaredNorm() == 0.0 && w == 0.0) x.segment<2>(0) = cmd.p_hold_W;
-  x[2] = ctx.physics.ground_z + cmd.height_des + h::height_compensation(hp, v_H.x());
+  // A heuristic that is off adds nothing (hp.enabled); with none on, the nominal height and a level body
+  // (the base case of 4.20).  Adding an exact 0.0 or starting a sum from zero leaves the result bit for bit
+  // what it was before the switches existed.
+  const double dz = hp.enabled.has(Heuristic::kHeightCompensation) ? h::height_compensation(hp, v_H.x()) : 0.0;
+  x[2] = ctx.physics.ground_z + cmd.height_des + dz;
   // The orientation heuristics (4.11)-(4.13) were extracted from stepping gaits: a standing robot is levelled.
   // (Cheetah 3's pitch fit has a -2.7 deg offset at rest, which a stand would otherwise track.)
   Eigen::Vector2d rp = Eigen::Vector2d::Zero();
-  if (gait && !gait->is_static())
-    rp = h::orientation_compensation(hp, v_H) + h::periodic_orientation(hp, wrap01(phi0_start + t / gait->period_s));
+  if (gait && !gait->is_static()) {
+    if (hp.enabled.has(Heuristic::kOrientationCompensation)) rp += h::orientation_compensation(hp, v_H);
+    if (hp.enabled.has(Heuristic::kPeriodicOrientation))
+      rp += h::periodic_orientation(hp, wrap01(phi0_start + t / gait->period_s));
+  }
   x[3] = rp[0];
   x[4] = rp[1];
   x[5] = psi;
@@ -105,11 +112,20 @@ Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, cons
   const Eigen::Matrix3d Rz = h::rotation_yaw(rpy.z());
   const Eigen::Vector3d v_H = Rz.transpose() * x_td.segment<3>(6);
   const double yawdot = x_td[11];
+  // The base case (4.20), then each footstep heuristic that is on (hp.enabled).
   Eigen::Vector3d r = h::hip_centred_step(rpy, hip_B);
-  r += Rz * (h::translational_step(hp, v_H) + h::in_place_turning_step(hp, yawdot, hip_B) +
-             h::high_speed_turning_step(hp, v_H, yawdot));
-  r += h::capture_point_step(x_now[2] - ground_z, ctx.physics.gravity, x_now.segment<3>(6), x_ref_now.segment<3>(6),
-                             hp.capture_point_gain);
+  const HeuristicSet& on = hp.enabled;
+  if (on.has(Heuristic::kTranslationalStepping) || on.has(Heuristic::kInPlaceTurning) ||
+      on.has(Heuristic::kHighSpeedTurning)) {
+    Eigen::Vector3d step_H = Eigen::Vector3d::Zero();
+    if (on.has(Heuristic::kTranslationalStepping)) step_H += h::translational_step(hp, v_H);
+    if (on.has(Heuristic::kInPlaceTurning)) step_H += h::in_place_turning_step(hp, yawdot, hip_B);
+    if (on.has(Heuristic::kHighSpeedTurning)) step_H += h::high_speed_turning_step(hp, v_H, yawdot);
+    r += Rz * step_H;
+  }
+  if (on.has(Heuristic::kCapturePoint))
+    r += h::capture_point_step(x_now[2] - ground_z, ctx.physics.gravity, x_now.segment<3>(6),
+                               x_ref_now.segment<3>(6), hp.capture_point_gain);
   return Eigen::Vector3d(x_td[0] + r.x(), x_td[1] + r.y(), ground_z);
 }
 
