@@ -103,7 +103,8 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
     if (!o.plan_tracking) ccfg.tracking = control::PlanTrackingGains{};  // all zero: off
     const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
-    const HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
+    HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
+    if (o.heuristics) hp.enabled = *o.heuristics;
     sim::Scenario scenario = sim::load_scenario(config_path(o.scenario.empty() ? o.terrain : o.scenario, "scenarios"));
     if (o.drop_m > 0.0) scenario.initial.drop_height_m = o.drop_m;
 
@@ -129,9 +130,9 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     lat.max_latency_s = o.rpc_max_solve_ms >= 0 ? o.rpc_max_solve_ms * 1e-3 : -1.0;
     lat.spike_latency_s = o.rpc_spike_ms * 1e-3;
     lat.spike_every = o.rpc_spike_every;
-    if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking))
+    if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking || o.heuristics))
       throw std::runtime_error("--record-io: the record's header does not carry --rpc-max-solve-ms, "
-                               "--rpc-spike-ms or --no-plan-tracking");
+                               "--rpc-spike-ms, --no-plan-tracking or --heuristics");
     auto sched_owned = control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz,
                                                                  o.model_scale, &lat, time_model);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
@@ -275,6 +276,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     metrics.set_real_time_factor(wall > 0 ? sim.time_s() / wall : 0.0);
     res.summary = metrics.summary();
+    res.summary.heuristics = hp.enabled.names();
     res.summary.rpc_failures = static_cast<long>(safe.controller().rpc().stats().failures);
     const rpc::RpcThreadStats st = sched->solver().stats();
     // The failures by IPOPT's name (the detail); every code whose outcome is not usable, negative ones too.

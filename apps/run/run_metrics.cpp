@@ -193,8 +193,10 @@ std::string RunMetrics::to_json(const Summary& s) {
   num("distance_m", s.distance_m);
   num("self_contact_s", s.self_contact_s);
   num("first_self_contact_s", s.first_self_contact_s);
-  num("duration_s", s.duration_s, true);
-  o << "}";
+  num("duration_s", s.duration_s);
+  o << "\"heuristics\": [";
+  for (std::size_t i = 0; i < s.heuristics.size(); ++i) o << (i ? ", " : "") << "\"" << s.heuristics[i] << "\"";
+  o << "]}";
   return o.str();
 }
 

@@ -66,6 +66,8 @@ class RunMetrics {
     double self_contact_s = 0;  // time with legs touching each other or the trunk (before a fall)
     double first_self_contact_s = -1;
     double duration_s = 0;
+    // Not a metric: the locomotion heuristics the run's references used (HeuristicSet::names()).
+    std::vector<std::string> heuristics;
   };
   Summary summary() const;
   static std::string to_json(const Summary& s);

@@ -72,6 +72,11 @@ std::string run_usage() {
          "  --ideal-actuators      torques applied as commanded (no motor model)\n"
          "  --controller FILE      controller file (default config/controller/<robot>.yaml)\n"
          "  --body-height M        commanded body height [m] (default: the robot's nominal)\n"
+         "  --heuristics LIST      the locomotion heuristics on (thesis Table 4.1, App. C): none, all or NAME[,NAME...]\n"
+         "                         of translational_stepping, in_place_turning, high_speed_turning, capture_point,\n"
+         "                         orientation_compensation, periodic_orientation, height_compensation (default: the\n"
+         "                         heuristics file's `enabled` list, all when it has none); none = the thesis' base\n"
+         "                         case (4.20): feet under the hips, level body at the commanded height\n"
          "  --trace FILE.csv       write a per-step CSV trace (for plots)\n"
          "  --plan-trace FILE.jsonl  write every arriving RPC plan, one JSON object per line\n"
          "  --record-io FILE       write every tick's controller inputs and joint commands (%.17g text; the C API\n"
@@ -159,6 +164,13 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
       throw apps::CliError("--rpc-solve-model and --rpc-latency-ms: give one (a forced latency has no solve time)");
   }
   o.body_height = args.number("--body-height", 0.0, 0.0, 2.0);
+  if (auto v = args.value("--heuristics")) {
+    try {
+      o.heuristics = parse_heuristic_set(*v);
+    } catch (const std::invalid_argument& e) {
+      throw apps::CliError(std::string("--heuristics: ") + e.what());
+    }
+  }
   o.ideal_actuators = args.flag("--ideal-actuators");
   o.json = args.flag("--json");
   if (auto v = args.value("--timeline")) {

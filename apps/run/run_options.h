@@ -2,8 +2,11 @@
 // controller model error, RPC latency or rate, duration.  Parsed from the command line.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "heuristics/heuristic_params.h"
 
 namespace cheetah::run {
 
@@ -58,6 +61,7 @@ struct RunOptions {
   std::string plan_trace;                    // write every arriving RPC plan here, one JSON object per line
   std::vector<GaitStep> gait_steps;          // --gait-at T:GAIT (repeatable): gait switches during the run
   double body_height = 0.0;                  // 0: nominal
+  std::optional<HeuristicSet> heuristics;    // --heuristics: replaces the heuristics file's `enabled` list
   std::string record_io;                     // write the controller's inputs and outputs per tick here
                                              // (apps/run/io_record.h; replayed by test/capi/replay_io.c)
 };

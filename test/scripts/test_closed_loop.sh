@@ -61,3 +61,53 @@ assert {k: v for k, v in a.items() if k not in drop} == {k: v for k, v in b.item
 assert not a["fell"]
 PY
 then echo "PASS cheetah_run_solve_model_is_load_independent"; else echo "FAIL cheetah_run_solve_model_is_load_independent"; fi
+
+# --heuristics (thesis Table 4.1 / App. C): a bad list is refused with one line naming the valid names, exit 2 ...
+for bad in "bogus" "none,capture_point" "capture_point,capture_point" "translational_stepping,"; do
+    "$BUILD_DIR/bin/cheetah-run" --heuristics "$bad" --duration 0.1 --json > "$WORK/h.out" 2>"$WORK/h.err"; rc=$?
+    name="cheetah_run_heuristics_refuses_$(tr -c 'a-z0-9' _ <<<"$bad")"
+    if [[ $rc == 2 && ! -s "$WORK/h.out" ]] && head -1 "$WORK/h.err" | grep -q -- '^cheetah-run: --heuristics: ' &&
+       { [[ $bad == capture_point,capture_point ]] || head -1 "$WORK/h.err" | grep -q -- \
+           '(valid: none, all, translational_stepping, in_place_turning, high_speed_turning, capture_point, orientation_compensation, periodic_orientation, height_compensation)$'; }; then
+        echo "PASS $name"
+    else
+        echo "FAIL $name (rc $rc)"; sed 's/^/    /' "$WORK/h.err" | head -3
+    fi
+done
+# ... the JSON says which were on (every heuristic by default, the file's shipped list), `all` is the default
+# run bit for bit, and a list is reported in the file's order ...
+run_h() { "$BUILD_DIR/bin/cheetah-run" --gait trot --vx 0.5 --duration 2.5 --rpc-latency-ms 20 --seed 2 --json "$@" 2>/dev/null; }
+if python3 - "$(run_h)" "$(run_h --heuristics all)" "$(run_h --heuristics height_compensation,capture_point)" <<'PY'
+import json, sys
+default, every, two = (json.loads(x) for x in sys.argv[1:4])
+names = ["translational_stepping", "in_place_turning", "high_speed_turning", "capture_point",
+         "orientation_compensation", "periodic_orientation", "height_compensation"]
+assert default["heuristics"] == names and every["heuristics"] == names, (default["heuristics"], every["heuristics"])
+assert two["heuristics"] == ["capture_point", "height_compensation"], two["heuristics"]
+measured = ("real_time_factor", "solve_ms_median", "solve_ms_p99")   # the solves' CPU time, not the outcome
+same = lambda a, b: {k: v for k, v in a.items() if k not in measured} == {k: v for k, v in b.items() if k not in measured}
+assert same(default, every), (default, every)
+assert not same(default, two)   # the switches reach the controller
+PY
+then echo "PASS cheetah_run_heuristics_reported_in_json"; else echo "FAIL cheetah_run_heuristics_reported_in_json"; fi
+# ... and with none (the base case 4.20: feet under the hips, level body, nominal height) the robot still stands
+# and trots at 0.5 m/s, 3 seeds each, on the criteria of closed_loop_stands and closed_loop_trots_0.5mps.
+for seed in 1 2 3; do
+    for what in stand trot; do
+        if [[ $what == stand ]]; then args=(--gait stand --duration 3); else args=(--gait trot --vx 0.5 --duration 6); fi
+        out="$("$BUILD_DIR/bin/cheetah-run" "${args[@]}" --rpc-latency-ms 20 --seed "$seed" --heuristics none --json \
+               2>"$WORK/none.err")"; rc=$?
+        if [[ $rc == 0 ]] && python3 - "$what" "$out" <<'PY'
+import json, sys
+what, m = sys.argv[1], json.loads(sys.argv[2])
+assert m["heuristics"] == [] and not m["fell"], m
+if what == "stand":
+    assert max(m["max_abs_roll_deg"], m["max_abs_pitch_deg"]) <= 5 and m["distance_m"] <= 0.05, m
+else:
+    assert m["vx_rmse"] <= 0.15 and m["vy_rmse"] <= 0.15 and m["distance_m"] >= 1.0, m
+PY
+        then echo "PASS cheetah_run_heuristics_none_${what}s_seed_$seed"
+        else echo "FAIL cheetah_run_heuristics_none_${what}s_seed_$seed (rc $rc): $out"; sed 's/^/    /' "$WORK/none.err" | head -3
+        fi
+    done
+done
