@@ -44,6 +44,15 @@ def struct_to_dict(s):
     return d
 
 
+def heuristics_spec(heuristics):
+    """The C API's `heuristics` option from Python: None (the heuristics file's own list), a string as the C API
+    takes it ("none", "all", "NAME[,NAME...]"), or a list of names ([] = "none").  The library parses it."""
+    if heuristics is None or isinstance(heuristics, str):
+        return heuristics
+    names = list(heuristics)
+    return ",".join(str(n) for n in names) if names else "none"
+
+
 def fill_struct(s, values, what):
     """Sets fields of a ctypes struct from a dict (arrays from anything array-like of the right size)."""
     types = dict(s._fields_)

@@ -97,7 +97,8 @@ class LegCommand(C.Structure):
 # ---- rpc.h ----
 class RpcOptions(C.Structure):
     _fields_ = [("robot_file", C.c_char_p), ("rpc_file", C.c_char_p), ("heuristics_file", C.c_char_p),
-                ("async_", C.c_int), ("delay_compensation", C.c_int), ("print_level", C.c_int)]
+                ("async_", C.c_int), ("delay_compensation", C.c_int), ("print_level", C.c_int),
+                ("heuristics", C.c_char_p)]
 
 
 class RpcInput(C.Structure):
@@ -137,7 +138,7 @@ _J = NUM_JOINTS_MAX
 class ControllerOptions(C.Structure):
     _fields_ = [("robot_file", C.c_char_p), ("controller_file", C.c_char_p), ("solver_mode", C.c_int),
                 ("forced_latency_s", C.c_double), ("solve_rate_hz", C.c_double), ("model_scale", C.c_double),
-                ("leg_silent_s", C.c_double), ("imu_timeout_s", C.c_double)]
+                ("leg_silent_s", C.c_double), ("imu_timeout_s", C.c_double), ("heuristics", C.c_char_p)]
 
 
 class Sensors(C.Structure):

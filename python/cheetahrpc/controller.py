@@ -9,7 +9,7 @@ import numpy as np
 from . import _lib
 from . import _types as T
 from . import errors as E
-from ._handle import Handle, arr, fill_struct, struct_to_dict
+from ._handle import Handle, arr, fill_struct, heuristics_spec, struct_to_dict
 from .estimation import estimate_dict
 from .rpc import Plan, gait_index
 
@@ -69,13 +69,15 @@ class JointCommands:
 
 
 class Controller(Handle):
-    """Controller(robot_file=None, controller_file=None, solver_mode="threaded" | "simulated", **options):
-    further options are cheetah_controller_options fields (forced_latency_s, solve_rate_hz, model_scale,
-    leg_silent_s, imu_timeout_s).  None files: the library's own defaults."""
+    """Controller(robot_file=None, controller_file=None, solver_mode="threaded" | "simulated", heuristics=None,
+    **options): further options are cheetah_controller_options fields (forced_latency_s, solve_rate_hz,
+    model_scale, leg_silent_s, imu_timeout_s).  None files: the library's own defaults.  heuristics: the
+    locomotion heuristics on, as Rpc's ("none", "all", "NAME[,NAME...]" or a list of names; None: the
+    heuristics file's `enabled` list)."""
     _destroy = "cheetah_controller_destroy"
     _last_error = "cheetah_controller_last_error"
 
-    def __init__(self, robot_file=None, controller_file=None, solver_mode="threaded", **options):
+    def __init__(self, robot_file=None, controller_file=None, solver_mode="threaded", heuristics=None, **options):
         super().__init__()
         o = T.ControllerOptions()
         _lib.check(_lib.fn("cheetah_controller_options_default")(C.byref(o)))
@@ -83,12 +85,13 @@ class Controller(Handle):
             if solver_mode not in SOLVER_MODES:
                 raise ValueError(f"unknown solver_mode '{solver_mode}' (known: threaded, simulated)")
             solver_mode = SOLVER_MODES[solver_mode]
-        fill_struct(o, dict(options, solver_mode=solver_mode), "controller options")
+        fill_struct(o, dict(options, solver_mode=solver_mode, heuristics=heuristics_spec(heuristics)),
+                    "controller options")
         if robot_file is not None:
             o.robot_file = _lib.encode(str(robot_file))
         if controller_file is not None:
             o.controller_file = _lib.encode(str(controller_file))
-        self._keep = (o.robot_file, o.controller_file)
+        self._keep = (o.robot_file, o.controller_file, o.heuristics)
         err = _lib.err_buffer()
         _lib.check_err(_lib.fn("cheetah_controller_create_ex")(C.byref(o), C.byref(self._ptr), err, len(err)), err)
         self._sensors = T.Sensors()

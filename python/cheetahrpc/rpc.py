@@ -8,7 +8,7 @@ import numpy as np
 from . import _lib
 from . import _types as T
 from . import errors as E
-from ._handle import Handle, arr, fill_struct, struct_to_dict
+from ._handle import Handle, arr, fill_struct, heuristics_spec, struct_to_dict
 
 DEFAULT_RPC_FILE = "config/rpc/rpc.yaml"
 
@@ -109,12 +109,14 @@ def make_input(**fields):
 
 class Rpc(Handle):
     """The RPC solver.  Rpc(robot_file=None, rpc_file=None, heuristics_file=None, async_=True,
-    delay_compensation=True, print_level=0); None = the C API's default file."""
+    delay_compensation=True, print_level=0, heuristics=None); None = the C API's default file.  heuristics:
+    the locomotion heuristics on, "none", "all", "NAME[,NAME...]" or a list of names (None: the heuristics
+    file's `enabled` list; a bad name raises InvalidArgumentError naming the valid ones)."""
     _destroy = "cheetah_rpc_destroy"
     _last_error = "cheetah_rpc_last_error"
 
     def __init__(self, robot_file=None, rpc_file=None, heuristics_file=None, async_=True, delay_compensation=True,
-                 print_level=0):
+                 print_level=0, heuristics=None):
         super().__init__()
         o = T.RpcOptions()
         _lib.check(_lib.fn("cheetah_rpc_options_default")(C.byref(o)))
@@ -122,8 +124,8 @@ class Rpc(Handle):
         for key, given in (("robot_file", robot_file), ("rpc_file", rpc_file), ("heuristics_file", heuristics_file)):
             files[key] = str(given) if given is not None else _lib.resolve_data_file(getattr(o, key).decode())
         fill_struct(o, dict(files, async_=bool(async_), delay_compensation=bool(delay_compensation),
-                            print_level=print_level), "rpc options")
-        self._keep = (o.robot_file, o.rpc_file, o.heuristics_file)
+                            print_level=print_level, heuristics=heuristics_spec(heuristics)), "rpc options")
+        self._keep = (o.robot_file, o.rpc_file, o.heuristics_file, o.heuristics)
         self.files = files
         self.async_ = bool(async_)
         err = _lib.err_buffer()

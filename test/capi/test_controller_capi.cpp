@@ -100,6 +100,27 @@ TEST(ControllerCapi, OptionsAndFileErrors) {
   cheetah_controller_destroy(nullptr);
 }
 
+TEST(ControllerCapi, HeuristicsOption) {
+  cheetah_controller_options o;
+  ASSERT_EQ(cheetah_controller_options_default(&o), CHEETAH_OK);
+  EXPECT_EQ(o.heuristics, nullptr);  // the heuristics file's own list
+  o.solver_mode = CHEETAH_SOLVER_SIMULATED_LATENCY;
+  cheetah_controller* c = nullptr;
+  char err[512];
+  for (const char* good : {"none", "all", "capture_point,height_compensation"}) {
+    o.heuristics = good;
+    EXPECT_EQ(cheetah_controller_create_ex(&o, &c, err, sizeof err), CHEETAH_OK) << good << ": " << err;
+    cheetah_controller_destroy(c);
+    c = nullptr;
+  }
+  o.heuristics = "capture_pont";
+  c = reinterpret_cast<cheetah_controller*>(1);
+  EXPECT_EQ(cheetah_controller_create_ex(&o, &c, err, sizeof err), CHEETAH_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(c, nullptr);
+  EXPECT_NE(std::strstr(err, "options.heuristics: unknown heuristic 'capture_pont' (valid: none, all, "), nullptr)
+      << err;
+}
+
 TEST(ControllerCapi, CommandValidationKeepsTheOldCommand) {
   Controller k;
   cheetah_command cmd;

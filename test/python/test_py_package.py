@@ -350,6 +350,33 @@ def test_rpc_async_request_poll_and_statistics(model):
         assert sum(stats["status_counts"].values()) == stats["solves"]
 
 
+def trot_input(model):
+    """A trot at 1 m/s commanded, 0.8 m/s now, turning: every footstep heuristic has something to say."""
+    feet = model.hip_positions.copy()
+    feet[:, 1] += np.array([-0.066, 0.066, -0.066, 0.066])
+    feet[:, 2] = 0.0
+    phase = np.array([0.1, 0.6, 0.6, 0.1])
+    return cheetahrpc.make_input(p_foot_W=feet, gait="trot", leg_phase=phase, foot_in_contact=phase <= 0.5,
+                                 v_des_B=[1.0, 0, 0], v_W=[0.8, 0, 0], yaw_rate_des=0.5)
+
+
+def test_rpc_heuristics_option(model):
+    def footsteps(**kw):
+        with cheetahrpc.Rpc(async_=False, **kw) as rpc:
+            return rpc.solve(trot_input(model)).footsteps
+    by_file = footsteps()
+    np.testing.assert_array_equal(footsteps(heuristics="all"), by_file)
+    none = footsteps(heuristics="none")
+    assert not np.array_equal(none, by_file)
+    np.testing.assert_array_equal(footsteps(heuristics=[]), none)
+    two = footsteps(heuristics=["capture_point", "translational_stepping"])
+    np.testing.assert_array_equal(footsteps(heuristics="translational_stepping,capture_point"), two)
+    assert not np.array_equal(two, none) and not np.array_equal(two, by_file)
+    with pytest.raises(cheetahrpc.InvalidArgumentError,
+                       match=r"options.heuristics: unknown heuristic 'bogus' \(valid: none, all, translational_stepping"):
+        cheetahrpc.Rpc(async_=False, heuristics="bogus")
+
+
 def test_rpc_create_errors_name_the_file(tmp_path):
     with pytest.raises(cheetahrpc.FileError, match="nothing.yaml"):
         cheetahrpc.Rpc(rpc_file=str(tmp_path / "nothing.yaml"))
@@ -457,6 +484,13 @@ def test_controller_command_mode_estimate_plan(controller):
     assert plan is None or plan.states.shape == (plan.num_segments + 1, 12)
     with pytest.raises(ValueError, match="unknown mode"):
         controller.set_mode("sprint")
+
+
+def test_controller_heuristics_option():
+    for h in ("none", ["height_compensation"], None):
+        cheetahrpc.Controller(solver_mode="simulated", heuristics=h).close()
+    with pytest.raises(cheetahrpc.InvalidArgumentError, match="listed twice"):
+        cheetahrpc.Controller(solver_mode="simulated", heuristics=["capture_point", "capture_point"])
 
 
 def test_controller_create_errors_and_destroy(tmp_path):

@@ -155,6 +155,61 @@ TEST(RpcCapi, BadInputAndFilesAreRefusedWithAMessage) {
   cheetah_rpc_destroy(nullptr);
 }
 
+// The heuristics option (thesis Table 4.1 / App. C): NULL keeps the file's list (all on), "all" is the same,
+// "none" (the base case 4.20) changes the plan of a trot at speed, and a bad list is refused naming the valid names.
+TEST(RpcCapi, HeuristicsOptionSwitchesTheReferences) {
+  cheetah_rpc_options o;
+  cheetah_rpc_options_default(&o);
+  EXPECT_EQ(o.heuristics, nullptr);
+  const std::string config = relaxed_config();
+  o.rpc_file = config.c_str();
+  o.async = 0;
+  cheetah_rpc_input in = input("trot", 0.1);
+  in.v_des_B[0] = 1.0;
+  in.v_W[0] = 0.8;
+  in.yaw_rate_des = 0.5;
+  auto plan_with = [&](const char* heuristics, cheetah_rpc_plan* plan) {
+    o.heuristics = heuristics;
+    cheetah_rpc* h = nullptr;
+    char err[512];
+    ASSERT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_OK) << err;
+    EXPECT_EQ(cheetah_rpc_solve(h, &in, plan), CHEETAH_OK) << cheetah_rpc_last_error(h);
+    cheetah_rpc_destroy(h);
+  };
+  static cheetah_rpc_plan by_file, all, none, one;
+  plan_with(nullptr, &by_file);
+  plan_with("all", &all);
+  plan_with("none", &none);
+  plan_with("translational_stepping", &one);
+  auto same = [](const cheetah_rpc_plan& a, const cheetah_rpc_plan& b) {
+    if (a.num_segments != b.num_segments) return false;
+    for (int k = 0; k < a.num_segments; ++k)
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (a.r_W[k][i][j] != b.r_W[k][i][j] || a.f_W[k][i][j] != b.f_W[k][i][j]) return false;
+    return true;
+  };
+  EXPECT_TRUE(same(by_file, all));
+  EXPECT_FALSE(same(all, none));
+  EXPECT_FALSE(same(none, one));
+  EXPECT_FALSE(same(all, one));
+
+  cheetah_rpc* h = reinterpret_cast<cheetah_rpc*>(0x1);
+  char err[512];
+  for (const char* bad : {"bogus", "", "none,capture_point", "capture_point,,height_compensation"}) {
+    o.heuristics = bad;
+    EXPECT_EQ(cheetah_rpc_create_ex(&o, &h, err, sizeof err), CHEETAH_ERR_INVALID_ARGUMENT) << bad;
+    EXPECT_EQ(h, nullptr);
+    EXPECT_NE(std::string(err).find("options.heuristics: "), std::string::npos) << err;
+    EXPECT_NE(std::string(err).find("(valid: none, all, translational_stepping, in_place_turning, high_speed_turning, "
+                                    "capture_point, orientation_compensation, periodic_orientation, "
+                                    "height_compensation)"),
+              std::string::npos)
+        << err;
+  }
+  std::remove(config.c_str());
+}
+
 // The instance solve's error paths (its results against rpc-bench are checked by test/python/test_py_package.py).
 TEST(RpcCapi, InstanceFileErrorsNameTheFileAndKey) {
   cheetah_rpc_plan plan;

@@ -53,6 +53,8 @@ typedef struct cheetah_controller_options {
   double model_scale;           /* the RPC's model hip positions scaled in x, y, in [0.01, 10]; default 1 */
   double leg_silent_s;          /* a leg without fresh data this long -> damping, in (0, 0.05]; default 0.02 */
   double imu_timeout_s;         /* no fresh IMU sample this long -> damping, in (0, 1]; default 0.05 */
+  const char* heuristics;       /* the locomotion heuristics on, as cheetah_rpc_options.heuristics: "none", "all"
+                                   or "NAME[,NAME...]"; NULL (default): the heuristics file's `enabled` list */
   /* Out-of-range or non-finite options: CHEETAH_ERR_INVALID_ARGUMENT / _NOT_FINITE from create; the robot
      must have four legs.  Threaded mode ignores forced_latency_s and solve_rate_hz. */
 } cheetah_controller_options;

@@ -66,6 +66,12 @@ typedef struct cheetah_rpc_options {
   int async;                    /* 1 (default): start the solver thread for request/poll */
   int delay_compensation;       /* 1 (default): predict state and phases by the filtered solve time */
   int print_level;              /* IPOPT print level, default 0 */
+  const char* heuristics;       /* the locomotion heuristics on (thesis Table 4.1, App. C): "none", "all" or
+                                   "NAME[,NAME...]" of translational_stepping, in_place_turning,
+                                   high_speed_turning, capture_point, orientation_compensation,
+                                   periodic_orientation, height_compensation; NULL (default): the heuristics
+                                   file's `enabled` list (all when it has none).  "none" = the base case 4.20.
+                                   A bad list: CHEETAH_ERR_INVALID_ARGUMENT naming the valid names */
 } cheetah_rpc_options;
 
 /* One solver input: estimated state, gait phases, feet and the operator command. */

@@ -12,6 +12,7 @@
 
 #include "config/data_files.h"
 #include "cheetahrpc/common.h"
+#include "heuristics/heuristic_params.h"
 #include "model/robot_model.h"
 
 namespace cheetah::capi {
@@ -89,6 +90,17 @@ inline const char* default_rpc_file() {
 inline const char* default_heuristics_file() {
   static const std::string path = config::find_data_file("heuristics", "mini_cheetah");
   return path.c_str();
+}
+
+// An options struct's `heuristics` list (NULL: the file's own `enabled` list stays) applied to *hp; a bad list
+// is CHEETAH_ERR_INVALID_ARGUMENT with the parser's message (it names the valid names).
+inline void apply_heuristics_option(const char* spec, HeuristicParams* hp) {
+  if (!spec) return;
+  try {
+    hp->enabled = parse_heuristic_set(spec);
+  } catch (const std::invalid_argument& e) {
+    throw StatusError(CHEETAH_ERR_INVALID_ARGUMENT, std::string("options.heuristics: ") + e.what());
+  }
 }
 
 inline RobotModel load_robot_file(const char* path) {

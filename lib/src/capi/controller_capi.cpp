@@ -196,6 +196,7 @@ CHEETAH_API cheetah_status cheetah_controller_options_default(cheetah_controller
   const control::SafetyOptions s;
   out->leg_silent_s = s.leg_silent_s;
   out->imu_timeout_s = s.imu_timeout_s;
+  out->heuristics = nullptr;
   return CHEETAH_OK;
 }
 
@@ -245,6 +246,7 @@ CHEETAH_API cheetah_status cheetah_controller_create_ex(const cheetah_controller
     const std::string& heur_file = h->ccfg.heuristics;
     h->rcfg = cheetah::rpc::load_rpc_config(rpc_file);
     h->hp = cheetah::load_heuristic_params(heur_file);
+    cheetah::capi::apply_heuristics_option(o.heuristics, &h->hp);
 
     // As cheetah-run (apps/run/experiment.cpp) and cheetah-ctrl build it.
     std::unique_ptr<control::RpcScheduler> sched;

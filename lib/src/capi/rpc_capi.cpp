@@ -147,6 +147,7 @@ cheetah_status cheetah_rpc_options_default(cheetah_rpc_options* out) {
   out->async = 1;
   out->delay_compensation = 1;
   out->print_level = 0;
+  out->heuristics = nullptr;
   return CHEETAH_OK;
 }
 
@@ -181,7 +182,8 @@ cheetah_status cheetah_rpc_create_ex(const cheetah_rpc_options* options, cheetah
     require_file(o.heuristics_file, "heuristics_file");
     const cheetah::RobotModel robot = cheetah::load_robot_model(o.robot_file);
     const rpc::RpcConfig config = rpc::load_rpc_config(o.rpc_file);
-    const cheetah::HeuristicParams heur = cheetah::load_heuristic_params(o.heuristics_file);
+    cheetah::HeuristicParams heur = cheetah::load_heuristic_params(o.heuristics_file);
+    cheetah::capi::apply_heuristics_option(o.heuristics, &heur);
     require(robot.num_legs() >= 1 && robot.num_legs() <= CHEETAH_NUM_LEGS_MAX, CHEETAH_ERR_INVALID_ARGUMENT,
             "robot has an unsupported number of legs");
     h = std::make_unique<cheetah_rpc>();
