@@ -1,5 +1,7 @@
 # Locomotion heuristic parameters for MIT Cheetah 3 (thesis Table C.2, chapter 4; orientation values are the
 # extracted fits (4.11)-(4.13)).  Velocities in the heading frame; every key is required.
+# An optional `enabled: [NAME, ...]` list (the block names below) switches heuristics on: [] = none, the
+# thesis' base case (4.20); no list = all (docs/controller.md, "Heuristics").
 robot: cheetah3
 
 translational_stepping:      # (4.23); a1 = T_stance / 2 for a 0.33 s trot stance

@@ -1,6 +1,8 @@
 # Locomotion heuristic parameters for the MIT Mini Cheetah (thesis Table C.2, chapter 4).
 # Velocities are in the heading frame (world rotated by yaw); footstep offsets are CoM-to-foot vectors in the
 # same frame, projected on the ground.  Every key is required.
+# An optional `enabled: [NAME, ...]` list (the block names below) switches heuristics on: [] = none, the
+# thesis' base case (4.20); no list = all (docs/controller.md, "Heuristics").
 robot: mini_cheetah
 
 translational_stepping:      # r += a1 .* pdot + a0  (4.23); a1 = T_stance / 2 for the 0.25 s trot stance

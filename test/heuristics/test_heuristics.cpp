@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -252,8 +253,10 @@ TEST(HeuristicSet, FileListSwitchesHeuristics) {
 }
 
 TEST(HeuristicSet, FileListErrorsNameTheLineAndTheValidNames) {
-  const std::string unknown = load_error(with_enabled("enabled: [translational_steping]"));
-  EXPECT_NE(unknown.find("test.yaml:5: key 'enabled': unknown heuristic 'translational_steping' (valid: "
+  const std::string text = with_enabled("enabled: [translational_steping]");
+  const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + text.find("\nenabled:") + 1, '\n'));
+  const std::string unknown = load_error(text);
+  EXPECT_NE(unknown.find("test.yaml:" + line + ": key 'enabled': unknown heuristic 'translational_steping' (valid: "
                          "translational_stepping, in_place_turning, high_speed_turning, capture_point, "
                          "orientation_compensation, periodic_orientation, height_compensation; [] for none"),
             std::string::npos)
