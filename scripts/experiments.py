@@ -69,13 +69,14 @@ METRICS = {
     "duration_s": ("duration", "{:.1f} s"),
     "settled_s": ("standing again at", "{:.2f} s"),
     "touchdown_s": ("touchdown", "{:.2f} s"),
+    "max_abs_yaw_rate": ("max yaw rate", "{:.2f} rad/s"),
 }
-DERIVED = ("settled_s", "touchdown_s")
+DERIVED = ("settled_s", "touchdown_s", "max_abs_yaw_rate")
 CRITERION_FUNCS = {"abs": abs, "max": max, "min": min}
 EXPERIMENT_KEYS = {"name", "title", "group", "args", "pass", "show", "thesis", "requires", "rate_hz", "settle_from_s",
                    "measured",
                    "azimuths"}
-PLOT_KEYS = {"grf", "footsteps", "velocity", "turn_rate", "solve_time", "solve_rate"}
+PLOT_KEYS = {"grf", "footsteps", "velocity", "turn_rate", "solve_time", "solve_rate", "push_states"}
 # Settled (derived from the trace): velocity error, vertical speed, tilt and height change bounds held for 1 s.
 SETTLE = {"vel_err": 0.25, "vz": 0.15, "tilt_deg": 10.0, "dz": 0.03, "window_s": 1.0}
 
@@ -281,11 +282,17 @@ def read_trace(path):
     return cols if cols.get("t") else None
 
 
-def derive_metrics(trace, settle_from_s=0.0):
+def derive_metrics(trace, settle_from_s=0.0, fell_at=None):
     """Metrics cheetah-run does not print, from its trace: settled_s (the first time from settle_from_s on
     from which the trunk stays upright, at the commanded velocity, without vertical motion and at a constant
-    height for SETTLE['window_s']) and touchdown_s (end of a free fall, when there was one)."""
+    height for SETTLE['window_s']), touchdown_s (end of a free fall, when there was one) and max_abs_yaw_rate
+    (the largest |yaw rate| of the trunk, truth, up to the fall when the run fell: cheetah-run traces 0.5 s
+    beyond it)."""
     out = {k: None for k in DERIVED}
+    if trace and trace.get("yaw_rate"):
+        rates = [abs(w) for t, w in zip(trace["t"], trace["yaw_rate"])
+                 if (fell_at is None or t <= fell_at) and not math.isnan(w)]
+        out["max_abs_yaw_rate"] = max(rates) if rates else None
     if not trace or any(c not in trace for c in ("t", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "vx_cmd",
                                                   "vy_cmd")):
         return out
@@ -501,7 +508,7 @@ def evaluate(exp, rec, trace=None):
         m["recovery_time_s"] = None
     if trace is None and rec.get("trace"):
         trace = read_trace(os.path.join(ROOT, rec["trace"]))
-    m.update(derive_metrics(trace, exp.settle_from_s))
+    m.update(derive_metrics(trace, exp.settle_from_s, m.get("time_to_fall_s") if m.get("fell") else None))
     if not exp.criteria:
         return "INFO", [], m
     reasons = [why for ok, why in (c.evaluate(m) for c in exp.criteria) if not ok]
@@ -880,6 +887,103 @@ def plot_solve_rate(points, path):
     return None
 
 
+def disturbance_times(exp):
+    """[(t_s, text)] of a row's disturbances: its --push T:NS:AZ and --hit T:LEG:NS:AZ flags and the
+    `disturbances` of its --scenario file (times in simulated seconds, as cheetah-run applies them)."""
+    out = []
+    for i, a in enumerate(exp.args[:-1]):
+        f = exp.args[i + 1].split(":")
+        if a == "--push" and len(f) == 3:
+            out.append((float(f[0]), f"push {f[1]} N s at the CoM, az {f[2]} deg"))
+        elif a == "--hit" and len(f) == 4:
+            out.append((float(f[0]), f"hit {f[2]} N s on the {f[1]} shank, az {f[3]} deg"))
+    if "--scenario" in exp.args:
+        path = exp.args[exp.args.index("--scenario") + 1]
+        try:
+            with open(path if os.path.isabs(path) else os.path.join(ROOT, path)) as f:
+                scen = yaml.safe_load(f) or {}
+        except (OSError, yaml.YAMLError):
+            scen = {}
+        for d in scen.get("disturbances") or []:
+            j = d.get("impulse_W") or d.get("force_W") or [0, 0, 0]
+            what = {"impulse": "impulse", "force": "force", "leg_impulse": f"{d.get('leg', '?')} leg impulse"}.get(
+                d.get("type"), d.get("type", "?"))
+            unit = "N" if d.get("type") == "force" else "N s"
+            at = f" at body point [{', '.join(f'{c:g}' for c in d['point_B'])}] m" if d.get("point_B") else ""
+            out.append((float(d["time_s"]), f"{what} [{', '.join(f'{c:g}' for c in j)}] {unit} (world){at}"))
+    return sorted(out)
+
+
+def plot_push_states(trace, path, title, at_s, what, before_s=0.5, after_s=2.5, fell_at=None):
+    """States and ground reaction forces around a disturbance at at_s (thesis Fig. 6-7): CoM velocity (world),
+    roll, pitch and yaw change, yaw rate, and per foot the world x, y, z ground reaction forces, commanded by
+    the controller (solid) and measured at the contact (simulator truth, dotted).  Simulated time on the x axis;
+    a run that fell is cut 0.2 s after the fall.  Each force axis is scaled to the commanded forces; the
+    measured touchdown impacts beyond it are clipped, and the axis says how high they went."""
+    plt = _plt()
+    t1 = at_s + after_s if fell_at is None else min(at_s + after_s, fell_at + 0.2)
+    idx = _rows_between(trace, at_s - before_s, t1)
+    if len(idx) < 3:
+        return "the trace does not cover the window"
+    col = lambda name: [trace[name][i] for i in idx]   # noqa: E731
+    t = col("t")
+    yaw = col("yaw")
+    unwrapped = [yaw[0]]
+    for y in yaw[1:]:
+        d = (y - unwrapped[-1] + math.pi) % (2 * math.pi) - math.pi
+        unwrapped.append(unwrapped[-1] + d)
+    i0 = min(range(len(t)), key=lambda i: abs(t[i] - at_s))
+    fig, axes = plt.subplots(6, 1, figsize=(10.5, 13), sharex=True, gridspec_kw={"height_ratios": [2, 2, 1.5, 2, 2, 2]})
+    a_v, a_o, a_w, a_fx, a_fy, a_fz = axes
+    for name, style in (("vx", "C0"), ("vy", "C1"), ("vz", "C2")):
+        a_v.plot(t, col(name), color=style, label=f"{name} (truth)")
+    c, s_ = [math.cos(y) for y in yaw], [math.sin(y) for y in yaw]
+    vxc, vyc = col("vx_cmd"), col("vy_cmd")
+    a_v.plot(t, [ci * x - si * y for ci, si, x, y in zip(c, s_, vxc, vyc)], "--", color="C0", lw=1,
+             label="vx command\n(body command in world)")
+    a_v.plot(t, [si * x + ci * y for ci, si, x, y in zip(c, s_, vxc, vyc)], "--", color="C1", lw=1,
+             label="vy command\n(body command in world)")
+    a_v.set_ylabel("CoM velocity,\nworld [m/s]")
+    a_o.plot(t, [math.degrees(r) for r in col("roll")], label="roll")
+    a_o.plot(t, [math.degrees(p) for p in col("pitch")], label="pitch")
+    a_o.plot(t, [math.degrees(y - unwrapped[i0]) for y in unwrapped], label=f"yaw - yaw at {at_s:g} s")
+    a_o.set_ylabel("orientation [deg]")
+    a_w.plot(t, col("yaw_rate"), color="C3", label="yaw rate (truth)")
+    a_w.plot(t, col("yaw_rate_cmd"), "--", color="C3", lw=1, label="yaw-rate command")
+    a_w.set_ylabel("yaw rate [rad/s]")
+    for ax, comp in ((a_fx, "x"), (a_fy, "y"), (a_fz, "z")):
+        cmd, meas = [], []
+        for leg, name in enumerate(LEGS):
+            cmd += col(f"f{comp}{leg}")
+            ax.plot(t, col(f"f{comp}{leg}"), color=f"C{leg}", lw=1.4, label=f"{name} commanded")
+            if f"f{comp}_true{leg}" in trace:
+                meas += col(f"f{comp}_true{leg}")
+                ax.plot(t, col(f"f{comp}_true{leg}"), ":", color=f"C{leg}", lw=1.0,
+                        label=f"{name} measured (contact, truth)")
+        lo, hi = min(cmd + [0.0]), max(cmd + [0.0])
+        pad = max(10.0, 0.25 * (hi - lo))
+        lo, hi = lo - pad, hi + pad
+        ax.set_ylim(lo, hi)
+        out_of = [f for f in meas if f < lo or f > hi]
+        if out_of:
+            ax.text(0.005, 0.96, f"measured ranges {min(meas):.0f} to {max(meas):.0f} N: touchdown peaks clipped",
+                    transform=ax.transAxes, fontsize=7, color="0.25", va="top",
+                    bbox={"facecolor": "white", "edgecolor": "0.8", "alpha": 0.85, "pad": 2})
+        ax.set_ylabel(f"ground force {comp},\nworld [N]")
+    for ax in axes:
+        ax.axvline(at_s, color="k", lw=1, ls="-.", label=f"disturbance at {at_s:g} s" if ax is a_v else None)
+        if fell_at is not None and fell_at <= t1:
+            ax.axvline(fell_at, color="r", lw=1.2, label=f"fell at {fell_at:.2f} s" if ax is a_v else None)
+        ax.grid(alpha=0.3)
+    for ax in (a_v, a_o, a_w, a_fx):
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    axes[-1].set_xlabel("simulated time t [s]")
+    fig.suptitle(f"{title}\n{what}", fontsize=9)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return None
+
+
 def read_plan_trace(path):
     """JSON lines of `cheetah-run --plan-trace` (one plan per line), or None."""
     if not path or not os.path.exists(path):
@@ -1015,6 +1119,22 @@ def make_plots(cfg, records, plots_dir):
             lambda p, out: plot_tracking(need(p["experiment"]), out, "turn", fell_at(p["experiment"])))
     attempt("solve_time", "solve_time.png", "Solve time by situation (Fig. 6-13)", solve_time)
     attempt("solve_rate", "solve_rate_stability.png", "Stability against forced solve rate", solve_rate)
+
+    def push_states(p, out):
+        exp = cfg.get(p["experiment"])
+        dist = disturbance_times(exp)
+        if "at_s" in p:
+            dist = [d for d in dist if abs(d[0] - float(p["at_s"])) < 1e-9] or [(float(p["at_s"]), "disturbance")]
+        if not dist:
+            return "the row has no --push, --hit or scenario disturbance"
+        at_s, what = dist[0]
+        title = (f"{exp.title}, seed 1: states and forces around the disturbance\n(cf. thesis Fig. 6-7, which "
+                 "shows them for the standing 13.5 N s hip push)")
+        return plot_push_states(need(exp.name), out, title, at_s, what, float(p.get("before_s", 0.5)),
+                                float(p.get("after_s", 2.5)), fell_at(exp.name))
+
+    attempt("push_states", "push_states.png", "States and ground reaction forces around a push while trotting "
+            "(cf. Fig. 6-7)", push_states)
     return made, missing
 
 

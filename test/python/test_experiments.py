@@ -195,8 +195,46 @@ def test_derived_metrics_of_a_drop(tmp_path):
     # Still in the air at rest is not "standing again": the height must hold for the whole window.
     write_trace(path, [r for r in drop_rows(t_touch=0.38, t_still=3.5) if r["t"] < 4.0])
     assert ex.derive_metrics(ex.read_trace(str(path)))["settled_s"] is None
-    assert ex.derive_metrics(None) == {"settled_s": None, "touchdown_s": None}
+    assert ex.derive_metrics(None) == {"settled_s": None, "touchdown_s": None, "max_abs_yaw_rate": None}
     assert ex.read_trace(str(tmp_path / "absent.csv")) is None
+
+
+def test_max_yaw_rate_stops_at_the_fall(tmp_path):
+    rows = trot_rows(duration=3.0)
+    for r in rows:
+        r["yaw_rate"] = -6.0 if 1.0 <= r["t"] < 1.01 else (9.0 if r["t"] >= 2.5 else 0.1)
+    path = tmp_path / "y.csv"
+    write_trace(path, rows)
+    tr = ex.read_trace(str(path))
+    assert ex.derive_metrics(tr)["max_abs_yaw_rate"] == pytest.approx(9.0)
+    assert ex.derive_metrics(tr, fell_at=2.0)["max_abs_yaw_rate"] == pytest.approx(6.0)   # traced past the fall
+    cfg = ex.Config(cfg_file(tmp_path, """
+experiments:
+  - {name: spin, args: --gait trot, pass: ["not fell"], show: [max_abs_yaw_rate]}
+"""))
+    plan = ex.plan_runs(cfg, cfg.experiments, str(tmp_path / "w"), 2, "usage: cheetah-run")
+    assert all(r["trace"] for r in plan["spin"]["runs"])   # a derived metric shown: every run writes a trace
+
+
+def test_disturbance_times_from_flags_and_scenario(tmp_path):
+    scen = tmp_path / "s.yaml"
+    scen.write_text("disturbances:\n  - {time_s: 4.125, type: impulse, impulse_W: [0, 10, 0], point_B: [0.19, 0, 0]}\n")
+    cfg = ex.Config(cfg_file(tmp_path, f"""
+experiments:
+  - {{name: a, args: --push 3:10:90 --hit 2:BL:1.5:270}}
+  - {{name: b, args: --scenario {scen}}}
+  - {{name: c, args: --gait trot}}
+"""))
+    a, b, c = cfg.experiments
+    assert ex.disturbance_times(a) == [(2.0, "hit 1.5 N s on the BL shank, az 270 deg"),
+                                       (3.0, "push 10 N s at the CoM, az 90 deg")]
+    assert ex.disturbance_times(b) == [(4.125, "impulse [0, 10, 0] N s (world) at body point [0.19, 0, 0] m")]
+    assert ex.disturbance_times(c) == []
+    made, missing = ex.make_plots(ex.Config(cfg_file(tmp_path, """
+experiments: [{name: c, args: --gait trot}]
+plots: {push_states: {experiment: c}}
+""", "p.yaml")), {}, str(tmp_path / "p"))
+    assert made == [] and "no --push, --hit or scenario disturbance" in missing[0][1]
 
 
 # ------------------------------------------------------------------------------------------------ report
@@ -227,7 +265,7 @@ def canned_set(tmp_path, with_plans=False):
     cfg_path = cfg_file(tmp_path, """
 groups: {basic: Basic, rate: Rates}
 experiments:
-  - {name: trot, group: basic, args: --gait trot --duration 6, pass: ["not fell"], show: [vx_rmse],
+  - {name: trot, group: basic, args: --gait trot --duration 6 --push 3:10:90, pass: ["not fell"], show: [vx_rmse],
      thesis: "GRFs Fig. 5-8"}
   - {name: turn, group: basic, args: --gait trot --duration 6, pass: ["mean_abs_roll_deg < 0.1"],
      show: [mean_abs_roll_deg], thesis: "0.47 deg"}
@@ -243,6 +281,7 @@ plots:
   turn_rate: {experiment: turn}
   solve_time: {standing: trot, trotting: turn}
   solve_rate: {group: rate}
+  push_states: {experiment: trot, before_s: 0.5, after_s: 2.0}
 """)
     work = tmp_path / "work"
     work.mkdir()
@@ -286,7 +325,7 @@ def test_report_from_canned_runs(tmp_path):
     assert "90 Hz, 9.0 ms median solve, 2% heuristics; load 1.5-1.5" in row
     assert "fell at 2.60 s" in next(line for line in md.splitlines() if line.startswith("| r10 "))
     for png in ("grf_trot.png", "footsteps.png", "velocity_tracking.png", "turn_rate_tracking.png",
-                "solve_time.png", "solve_rate_stability.png"):
+                "solve_time.png", "solve_rate_stability.png", "push_states.png"):
         data = (plots / png).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", png
         assert f"](plots/{png})" in md
