@@ -1221,7 +1221,10 @@ def write_report(cfg, rows, out_md, plots_dir, info):
         "- Every number is measured from simulator truth (`cheetah-run --json`, `apps/run/run_metrics.cpp`). "
         + solve_time_text(cfg, load) + " Every run replans at most at 100 Hz (cheetah-run's default "
         "`--rpc-rate-hz`) unless its row says otherwise. The RPC column gives the median solve rate and "
-        "solve time, the share of control ticks run on heuristics and the solves dropped.",
+        "solve time, the share of control ticks run on heuristics and the solves dropped. Every Mini Cheetah "
+        "run drives its joints through the four leg boards' C firmware over in-memory CAN "
+        "(`apps/hw_bridge/actuator_path.h`); a row that bypasses them says so in its title (the Cheetah 3 "
+        "rows: ideal actuators, as the Mini Cheetah motor protocol cannot carry Cheetah 3's 230 N m joints).",
         "- Fell: a body other than a foot (the trunk, a thigh or a shank) touched the ground, or the trunk's roll "
         "or pitch passed 45 deg (cheetah-run's one criterion, `apps/run/run_metrics.cpp`; the simulator "
         "collides the leg links with the ground, each other and the trunk). The bound: at 45 deg of roll a leg "

@@ -25,7 +25,7 @@ groups:
   model: Model inaccuracy (thesis 6.3.2)
   rate: Stability against forced solve rate (thesis 5.6) and solve time (thesis 6.4)
   estimator: State estimation error against simulator truth
-  cheetah3: Cheetah 3, its own parameter files, no code change
+  cheetah3: "Cheetah 3, its own parameter files, no code change; ideal actuators (bypasses the leg boards)"
   limits: "Validation ranges of the commands (thesis 4.17-4.19, the extraction's targets) and high-speed turning"
 
 experiments:
@@ -312,11 +312,15 @@ experiments:
     thesis: "-"
 
   # --- Cheetah 3 ------------------------------------------------------------------------------------------------
-  - {name: cheetah3_stand, title: "Cheetah 3 stands 10 s", group: cheetah3,
+  # These rows bypass the leg boards: cheetah-run switches Cheetah 3 to ideal actuators (torques applied as
+  # commanded, apps/run/experiment.cpp) because the Mini Cheetah motor protocol's torque field (18 N m at the
+  # motor, times the joint's output ratio) cannot carry its 230 N m joints (hw::motor_protocol_carries); it has
+  # no option to run Cheetah 3 through the leg boards.
+  - {name: cheetah3_stand, title: "Cheetah 3 stands 10 s (ideal actuators: bypasses the leg boards)", group: cheetah3,
      args: --robot cheetah3 --gait stand --duration 10,
      pass: ["not fell", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 2", "distance_m <= 0.05"],
      show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "RPC runs on Cheetah 3 (5.6)"}
-  - {name: cheetah3_trot_1mps, title: "Cheetah 3 trots 1 m/s", group: cheetah3,
+  - {name: cheetah3_trot_1mps, title: "Cheetah 3 trots 1 m/s (ideal actuators: bypasses the leg boards)", group: cheetah3,
      args: --robot cheetah3 --gait trot --vx 1.0 --duration 10, pass: ["not fell", "vx_rmse <= 0.2"],
      show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg], thesis: "RPC runs on Cheetah 3 (5.6)"}
 
