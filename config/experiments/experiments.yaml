@@ -20,7 +20,9 @@ solve_model: {base_ms: 1.9, per_iteration_ms: 0.8}
 groups:
   basic: Basic capabilities (thesis 5.6, Figs. 5-8 to 5-11)
   gaits: Gaits of Table 6.1 at 0.5 m/s, one set of gains (thesis 6.2)
+  gaits_fast: "Gaits at speed: the trot at 1.5 m/s (thesis 6.3.4, Fig. 6-10; 6.2 gives no speed for the other gaits)"
   push: Push recovery and drops (thesis 6.3.3, 6.3.4)
+  hits: Mallet hits on the legs (thesis 6.3.3, Fig. 6-8)
   terrain: Terrain (thesis 6.3.1, 6.3.4)
   model: Model inaccuracy (thesis 6.3.2)
   rate: Stability against forced solve rate (thesis 5.6) and solve time (thesis 6.4)
@@ -110,6 +112,15 @@ experiments:
      pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
      thesis: "upright (Table 6.1)"}
 
+  # --- gaits at speed -----------------------------------------------------------------------------------------
+  # The thesis trots at 1.5 m/s over the slippery ramp (6.3.4) and at 2 m/s in the high-speed turns (6.1, row
+  # high_speed_turn); 6.2 shows the other gaits of Table 6.1 (Fig. 6-3) without a speed, so only the trot is
+  # run at speed here.  Criteria as the 0.5 m/s gait rows.
+  - {name: gait_trot_1.5mps, title: "Trot (0.5 s, 0.5) at 1.5 m/s, flat ground", group: gaits_fast,
+     args: --gait trot --vx 1.5 --duration 10,
+     pass: ["not fell", "vx_rmse <= 0.25"], show: [vx_rmse, vy_rmse, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "trots at 1.5 m/s (the slippery ramp, 6.3.4, Fig. 6-10); up to 1.4 m/s with |roll|, |pitch| <= 5 deg (Fig. 5-10)"}
+
   # --- pushes and drops ------------------------------------------------------------------------------------
   # 5 gait cycles of the thesis' trot (T_P 0.5 s) = 2.5 s (our recovery trot, gait_switch.recovery_period 0.3 s: 1.5 s).
   - name: push_13.5_hip_lateral
@@ -149,6 +160,30 @@ experiments:
      args: "--gait stand --duration 11 --scenario config/experiments/scenarios/push_three.yaml --rpc-latency-ms 10",
      pass: ["not fell", "recovered"],
      show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m], thesis: "recovered each time"}
+  # Pushes while trotting 0.5 m/s (thesis 6.3.3: "an infinite number of possibilities for ways to push a robot
+  # in 3D with a constantly progressing gait"; it gives no impulse for a push while trotting).  10 N s, the size
+  # of the thesis' three pushes of Fig. 6-13c (push_three), at 4.125 s: mid-stance of the FR-BL pair (stance
+  # 4.0-4.25 s), 2.6 s into the trot.  Recovered: back within 0.25 m/s of the 0.5 m/s command, tilt < 10 deg.
+  - {name: push_10_trot_azimuths, title: "10 N s push at the CoM while trotting 0.5 m/s, 4 directions (az 0 from behind, 90 left, ...)",
+     group: push, args: "--gait trot --vx 0.5 --duration 10 --push 4.125:10:0", azimuths: [0, 90, 180, 270],
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, vx_rmse, vy_rmse],
+     thesis: "pushes with a progressing gait: steady locomotion again within a small number of gait cycles (6.3.3, Fig. 6-6); 5 cycles for the standing 13.5 N s push"}
+  - {name: push_10_trot_azimuths_10ms, title: "10 N s push at the CoM while trotting 0.5 m/s, 4 directions, forced 10 ms replanning",
+     group: push, args: "--gait trot --vx 0.5 --duration 10 --push 4.125:10:0 --rpc-latency-ms 10",
+     azimuths: [0, 90, 180, 270],
+     pass: ["not fell", "recovered", "recovery_time_s <= 2.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, vx_rmse, vy_rmse], thesis: "as above"}
+  # A yaw push: the same 10 N s, lateral, at the front end of the trunk instead of the CoM (angular impulse
+  # 1.9 N m s about z).  max_abs_yaw_rate (from the trace) shows the spin.  Its states and forces: the figure
+  # push_states (thesis Fig. 6-7 draws them for the standing 13.5 N s hip push).
+  - name: push_yaw_trot
+    title: "Yaw push: 10 N s lateral (towards +y) at the trunk's front end while trotting 0.5 m/s"
+    group: push
+    args: --gait trot --vx 0.5 --duration 10 --scenario config/experiments/scenarios/push_front_lateral_trot.yaml
+    pass: ["not fell", "recovered", "recovery_time_s <= 2.5"]
+    show: [recovery_time_s, max_abs_yaw_rate, max_abs_roll_deg, max_abs_pitch_deg, vy_rmse]
+    thesis: "the 13.5 N s hip push turned the body over 40 deg in yaw, control regained within 5 gait cycles (6.3.3, Fig. 6-7); a hip push 'causing a large rotation' recovered (Fig. 6-13c)"
   # The CoM starts 0.29 + 0.71 = 1.0 m above the ground.  settled_s: from the release on, the first time from
   # which the robot stays upright, at rest and at a constant height for 1 s (derived from the trace).
   - name: drop_1m
@@ -158,6 +193,39 @@ experiments:
     pass: ["not fell", "settled_s <= 2.0"]
     show: [settled_s, touchdown_s, max_abs_roll_deg, max_abs_pitch_deg]
     thesis: "CoM slightly above 1 m, ~4.5 m/s at impact, standing again within 2 steps (Fig. 6-12)"
+  # The thesis' impact speed: the feet fall h = v^2 / 2g = 4.5^2 / (2 x 9.81) = 1.032 m (drop_1m's 0.71 m of
+  # fall reach 3.7 m/s); the CoM starts 0.29 + 1.032 = 1.32 m above the ground.
+  - name: drop_4.5mps
+    title: "Drop to a 4.5 m/s impact: 1.032 m of free fall (CoM from 1.32 m), standing"
+    group: push
+    args: --gait stand --duration 5 --drop 1.032
+    pass: ["not fell", "settled_s <= 2.0"]
+    show: [settled_s, touchdown_s, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "~4.5 m/s at impact, standing again within 2 steps (6.3.4, Fig. 6-12)"
+
+  # --- mallet hits on the legs --------------------------------------------------------------------------------
+  # Thesis 6.3.3, Fig. 6-8: trotting in place, a rubber mallet hits the BR leg in stance (it slips), then the BL
+  # leg in swing (knocked laterally); "within one gait cycle" (0.5 s) it trots in place as before.  The thesis
+  # gives no impulse: 1.5 N s, the hit a user reported to fell the robot trotting in place.  --hit: horizontal,
+  # at the shank's centre of mass, azimuth in the body frame; each leg is hit from its own side (BR towards +y,
+  # 90; BL towards -y, 270).  Trotting in place BL swings 4.25-4.5 s and BR stands 4.25-4.5 s (the schedule
+  # from 1.5 s on); the hits come mid-phase.  Recovered as for pushes; the bound is the thesis' one gait cycle.
+  - {name: hit_stance_standing, title: "Mallet hit 1.5 N s on the BR shank (in stance) from its side, standing",
+     group: hits, args: "--gait stand --duration 8 --hit 2:BR:1.5:90",
+     pass: ["not fell", "recovered", "recovery_time_s <= 0.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "a stance leg hit (it slips) is handled; recovered within one gait cycle (6.3.3, Fig. 6-8, trotting in place)"}
+  - {name: hit_swing_trot_in_place, title: "Mallet hit 1.5 N s on the BL shank mid-swing from its side, trotting in place",
+     group: hits, args: "--gait trot --duration 8 --hit 4.375:BL:1.5:270",
+     pass: ["not fell", "recovered", "recovery_time_s <= 0.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "a swing leg knocked laterally off its trajectory; within one gait cycle trotting in place as before (6.3.3, Fig. 6-8)"}
+  - {name: hit_stance_then_swing_trot_in_place,
+     title: "Fig. 6-8's sequence trotting in place: 1.5 N s on the BR shank in stance (4.375 s), then on the BL shank in swing (4.875 s)",
+     group: hits, args: "--gait trot --duration 8 --hit 4.375:BR:1.5:90 --hit 4.875:BL:1.5:270",
+     pass: ["not fell", "recovered", "recovery_time_s <= 0.5"],
+     show: [recovery_time_s, max_abs_roll_deg, max_abs_pitch_deg, distance_m],
+     thesis: "stance hit (slip), then swing hit; within one gait cycle trotting in place as before (6.3.3, Fig. 6-8)"}
 
   # --- terrain ------------------------------------------------------------------------------------------------
   - name: rough_6cm
@@ -182,6 +250,22 @@ experiments:
     pass: ["not fell", "distance_m >= 4.0"]
     show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
     thesis: "1.5 m/s over a mu < 0.5 ramp on foam, 0.12 m drop, trajectory completed (Fig. 6-10)"
+  # The same course with every plan applied 5, 10 and 20 ms after its request.
+  - {name: slippery_ramp_5ms, title: "Slippery ramp mu 0.3 at 1.5 m/s ending in a 0.12 m drop, forced 5 ms replanning",
+     group: terrain,
+     args: "--gait trot --vx 1.5 --duration 7 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 5",
+     pass: ["not fell", "distance_m >= 4.0"], show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "as above"}
+  - {name: slippery_ramp_10ms, title: "Slippery ramp mu 0.3 at 1.5 m/s ending in a 0.12 m drop, forced 10 ms replanning",
+     group: terrain,
+     args: "--gait trot --vx 1.5 --duration 7 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 10",
+     pass: ["not fell", "distance_m >= 4.0"], show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "as above"}
+  - {name: slippery_ramp_20ms, title: "Slippery ramp mu 0.3 at 1.5 m/s ending in a 0.12 m drop, forced 20 ms replanning",
+     group: terrain,
+     args: "--gait trot --vx 1.5 --duration 7 --scenario config/experiments/scenarios/slippery_ramp_drop.yaml --rpc-latency-ms 20",
+     pass: ["not fell", "distance_m >= 4.0"], show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg],
+     thesis: "as above"}
   - name: compliant_patch
     title: "Soft then bouncy patch (config/scenarios/compliant), trot 0.5 m/s"
     group: terrain
@@ -196,6 +280,36 @@ experiments:
     pass: ["not fell", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 10"]
     show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m]
     thesis: "steps to reposition, returns to standing (Fig. 6-11)"
+  # Stairs, slopes and blocks, trotted blind (the controller assumes flat ground); criteria as the rough rows.
+  # Stairs: the landing starts at x = 1.7 m, so distance_m >= 2.5 has all four feet on it.
+  - name: stairs_5cm
+    title: "Stairs up: 5 steps of 5 cm (30 cm deep) onto a landing 0.25 m high, trot 0.5 m/s, blind"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 10 --scenario config/experiments/scenarios/stairs_landing.yaml
+    pass: ["not fell", "distance_m >= 2.5"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "moving over and stepping down from large objects, blind, without planning (6.3.1, Fig. 6-4); stairs: Fig. 1-1 (Cheetah 3)"
+  - name: slope_up_10deg
+    title: "10 deg slope (config/scenarios/slope), trot 0.5 m/s uphill, blind"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 10 --terrain slope
+    pass: ["not fell", "distance_m >= 2.5"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "highly unstructured terrain traversed blind (6.3.1); no slope in the thesis"
+  - name: slope_down_10deg
+    title: "10 deg slope, trot 0.5 m/s downhill (robot facing -x), blind"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 10 --scenario config/experiments/scenarios/slope_down_10deg.yaml
+    pass: ["not fell", "distance_m >= 2.5"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "as above"
+  - name: blocks
+    title: "Blocks 3-6 cm high, two yawed (config/scenarios/blocks), trot 0.5 m/s, blind"
+    group: terrain
+    args: --gait trot --vx 0.5 --duration 10 --terrain blocks
+    pass: ["not fell", "distance_m >= 2.5"]
+    show: [distance_m, vx_rmse, max_abs_roll_deg, max_abs_pitch_deg]
+    thesis: "varying height objects traversed blind (6.3.1, Fig. 6-4)"
 
   # --- model inaccuracy ---------------------------------------------------------------------------------------
   - {name: model_scale_2, title: "Controller model 2x the body length and width, trot 0.5 m/s", group: model,
@@ -357,3 +471,4 @@ plots:
   turn_rate: {experiment: turn_2rad}                                              # Fig. 5-11
   solve_time: {standing: stand_10s, trotting: velocity_steps, disturbances: push_three}   # Fig. 6-13
   solve_rate: {group: rate}                                                       # stability vs rate
+  push_states: {experiment: push_yaw_trot, before_s: 0.5, after_s: 2.5}           # cf. Fig. 6-7, while trotting
