@@ -948,7 +948,7 @@ def plot_push_states(trace, path, title, at_s, what, before_s=0.5, after_s=2.5, 
     a_o.plot(t, [math.degrees(p) for p in col("pitch")], label="pitch")
     a_o.plot(t, [math.degrees(y - unwrapped[i0]) for y in unwrapped], label=f"yaw - yaw at {at_s:g} s")
     a_o.set_ylabel("orientation [deg]")
-    a_w.plot(t, col("yaw_rate"), color="C3", label="yaw rate (truth)")
+    a_w.plot(t, col("yaw_rate"), color="C3", label="yaw rate (truth, about world z)")
     a_w.plot(t, col("yaw_rate_cmd"), "--", color="C3", lw=1, label="yaw-rate command")
     a_w.set_ylabel("yaw rate [rad/s]")
     for ax, comp in ((a_fx, "x"), (a_fy, "y"), (a_fz, "z")):
@@ -966,7 +966,7 @@ def plot_push_states(trace, path, title, at_s, what, before_s=0.5, after_s=2.5, 
         ax.set_ylim(lo, hi)
         out_of = [f for f in meas if f < lo or f > hi]
         if out_of:
-            ax.text(0.005, 0.96, f"measured ranges {min(meas):.0f} to {max(meas):.0f} N: touchdown peaks clipped",
+            ax.text(0.005, 0.96, f"measured from {min(meas):.0f} to {max(meas):.0f} N (touchdown peaks clipped)",
                     transform=ax.transAxes, fontsize=7, color="0.25", va="top",
                     bbox={"facecolor": "white", "edgecolor": "0.8", "alpha": 0.85, "pad": 2})
         ax.set_ylabel(f"ground force {comp},\nworld [N]")
