@@ -281,7 +281,11 @@ experiments:
     show: [max_abs_roll_deg, max_abs_pitch_deg, distance_m]
     thesis: "steps to reposition, returns to standing (Fig. 6-11)"
   # Stairs, slopes and blocks, trotted blind (the controller assumes flat ground); criteria as the rough rows.
-  # Stairs: the landing starts at x = 1.7 m, so distance_m >= 2.5 has all four feet on it.
+  # Stairs: the landing starts at x = 1.7 m, so distance_m >= 2.5 has all four feet on it.  On stairs and
+  # blocks the first 5-seed run (4c2efb2) "fell" by the one fall criterion when a front shank touched the edge
+  # of the first riser (2.3 s) or of a block (3.7 s) while the trunk stayed level (|roll|, |pitch| < 6 deg in the
+  # 0.5 s traced after); downhill, the robot pitched over in the stand-up before the trot began (0.93 s; the
+  # same stand on this slope held at yaw 0, 20, 45, 135, 160-175 deg and fell at 178-180 and +-90 deg).
   - name: stairs_5cm
     title: "Stairs up: 5 steps of 5 cm (30 cm deep) onto a landing 0.25 m high, trot 0.5 m/s, blind"
     group: terrain
