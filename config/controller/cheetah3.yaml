@@ -2,6 +2,7 @@
 # (about the ratio of the joint torque limits, 230 / 17).  One set of gains for every gait.  Units SI.
 stand_up:
   time: 1.0          # [s] joint interpolation to the stance
+  handover_tilt: 0.0873  # [rad] (5 deg) a tilt past this ends the stand-up early: balancing levels the body on a slope
   kp: 500.0          # [N m/rad]
   kd: 12.0           # [N m s/rad]
 damping:

@@ -1,6 +1,7 @@
 # Locomotion controller of the Mini Cheetah: one set of gains for every gait and experiment.  Units SI.
 stand_up:
   time: 1.0          # [s] joint interpolation to the stance
+  handover_tilt: 0.0873  # [rad] (5 deg) a tilt past this ends the stand-up early: balancing levels the body on a slope
   kp: 40.0           # [N m/rad]
   kd: 1.0            # [N m s/rad]
 damping:

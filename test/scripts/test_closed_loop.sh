@@ -111,3 +111,22 @@ PY
         fi
     done
 done
+# Standing up on a 10 deg slope facing uphill, across it and downhill (two seeds): the joint-space stand-up
+# tipped the robot over its downhill feet across the slope and facing down (4 of 4 fell before the tilt
+# handover of stand_up.handover_tilt); the body stays within 15 deg.  (Across the slope it still drifts
+# downhill, 0.47 m in 4 s: docs/controller.md, "Stand-up".)
+for yaw in 0 90 180; do
+    printf 'name: slope_yaw\nterrain: {type: slope, slope_deg: 10.0}\nground: {mu: 0.6}\ninitial: {yaw_deg: %s}\nsensors: {accel_noise_std: 0.03, gyro_noise_std: 0.002, quat_noise_std_rad: 0.001, q_noise_std_rad: 0.0001, qd_noise_std_rad_s: 0.02}\n' "$yaw" \
+        > "$WORK/slope_$yaw.yaml"
+    for seed in 1 2; do
+        out="$("$BUILD_DIR/bin/cheetah-run" --gait stand --duration 4 --rpc-latency-ms 10 --seed "$seed" \
+               --scenario "$WORK/slope_$yaw.yaml" --json 2>"$WORK/slope.err")"; rc=$?
+        if [[ $rc == 0 ]] && python3 -c "
+import json, sys
+m = json.loads(sys.argv[1])
+assert not m['fell'] and max(m['max_abs_roll_deg'], m['max_abs_pitch_deg']) <= 15, m
+" "$out"; then echo "PASS stands_up_on_10deg_slope_yaw_${yaw}_seed_$seed"
+        else echo "FAIL stands_up_on_10deg_slope_yaw_${yaw}_seed_$seed (rc $rc): $out"; sed 's/^/    /' "$WORK/slope.err" | head -3
+        fi
+    done
+done

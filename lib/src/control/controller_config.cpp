@@ -17,8 +17,9 @@ ControllerConfig parse_document(const config::Document& doc) {
   const config::Map root = doc.root(
       {"stand_up", "damping", "stance", "swing", "tracking", "command", "safety", "files", "estimator"});
   ControllerConfig c;
-  const config::Map su = root.map("stand_up", {"time", "kp", "kd"});
+  const config::Map su = root.map("stand_up", {"time", "kp", "kd", "handover_tilt"});
   c.stand_up_time_s = su.number("time", 0.05, 10);
+  c.stand_up_handover_tilt_rad = su.number("handover_tilt", 0.01, 1.0);
   c.stand_up_kp = su.number("kp", 0, 5000);
   c.stand_up_kd = su.number("kd", 0, 500);
   c.damping_kd = root.map("damping", {"kd"}).number("kd", 0, 500);

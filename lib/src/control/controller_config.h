@@ -17,6 +17,7 @@ PlanTrackingGains shipped_tracking_gains();
 struct ControllerConfig {
   // Stand-up: joint-space interpolation from the configuration at entry to the stance over this time.
   double stand_up_time_s = 1.0;
+  double stand_up_handover_tilt_rad = 0.0873;  // a tilt past this ends the stand-up early (5 deg)
   double stand_up_kp = 40.0, stand_up_kd = 1.0;     // joint gains during stand-up [N m/rad, N m s/rad]
   // Damping (safe stop): zero stiffness, joint damping only.
   double damping_kd = 2.0;

@@ -383,7 +383,11 @@ void LocomotionController::update_mode(const SensorInput& in, const OperatorInpu
       low_g_since_ = -1.0;
     }
     const bool landed = airborne_seen_ && a > 0.8 * g;
-    if ((in.t - t_mode_ >= cfg_.stand_up_time_s || landed) && wanted != Mode::kStandUp) enter(wanted, in);
+    // On a slope or uneven ground the joint-space stand-up tips the body over the lower feet (the higher legs,
+    // driven to the flat-ground angles, lift the trunk on their side): a tilt past stand_up.handover_tilt
+    // hands over to balancing at once, which levels the body on the feet that touch.
+    const bool tipping = tilt > cfg_.stand_up_handover_tilt_rad;
+    if ((in.t - t_mode_ >= cfg_.stand_up_time_s || landed || tipping) && wanted != Mode::kStandUp) enter(wanted, in);
   } else if (wanted == Mode::kStandUp) {
     // already up: stay balancing in stand
     enter(Mode::kStand, in);
