@@ -14,6 +14,7 @@
 #include "control/safety_core.h"
 #include "apps/run/io_record.h"
 #include "heuristics/heuristic_params.h"
+#include "heuristics/heuristics.h"
 #include "model/robot_model.h"
 #include "rpc/rpc_config.h"
 #include "sim_ode/scenario.h"
@@ -49,10 +50,36 @@ void write_vec(std::ostream& os, const Eigen::Vector3d& v) {
 // One arriving plan as a JSON line: time, scheduled stance, estimated feet, predicted CoM path and per segment
 // its length, contacts, CoM-to-foot vectors r_W and foot positions p_W = CoM + r (thesis Fig. 5-9); the
 // planned roll/pitch/yaw ("theta") and CoM velocity ("v_W") at every knot.
+// The extraction's variables besides the plan (thesis 4.4-4.7, docs/extraction.md): what was commanded, where
+// the gait cycle stood at knot 0, the robot's true state, and each leg's next planned touchdown relative to its
+// hip in the heading frame.
+struct PlanContext {
+  double t_request = 0.0;
+  Eigen::Vector3d cmd = Eigen::Vector3d::Zero();         // operator command (vx, vy, yaw rate), heading frame
+  Eigen::Vector3d cmd_ramped = Eigen::Vector3d::Zero();  // the ramped command the RPC is given
+  const char* gait = "";
+  double period_s = 0.0;                                 // T_P (0 in a static gait)
+  double phase = 0.0;                                    // overall gait phase Phi at knot 0, in [0, 1)
+  Eigen::Vector3d p_W, rpy, v_W, omega_W;                // the simulated robot now (truth)
+  const std::vector<Eigen::Vector3d>* hip_B = nullptr;   // the heuristics' hips (under a vertical leg), body frame
+};
+
 void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const std::array<bool, 4>& stance,
-                     const StateEstimate& est) {
-  os << "{\"t\":" << t << ",\"t_start\":" << p.t_start << ",\"solve_ms\":" << p.solve_time_s * 1e3
-     << ",\"iterations\":" << p.iterations << ",\"stance\":[";
+                     const StateEstimate& est, const PlanContext& c) {
+  os << "{\"t\":" << t << ",\"t_start\":" << p.t_start << ",\"t_request\":" << c.t_request
+     << ",\"solve_ms\":" << p.solve_time_s * 1e3 << ",\"iterations\":" << p.iterations << ",\"cmd\":";
+  write_vec(os, c.cmd);
+  os << ",\"cmd_ramped\":";
+  write_vec(os, c.cmd_ramped);
+  os << ",\"gait\":\"" << c.gait << "\",\"period\":" << c.period_s << ",\"phase\":" << c.phase << ",\"truth\":{\"p_W\":";
+  write_vec(os, c.p_W);
+  os << ",\"rpy\":";
+  write_vec(os, c.rpy);
+  os << ",\"v_W\":";
+  write_vec(os, c.v_W);
+  os << ",\"omega_W\":";
+  write_vec(os, c.omega_W);
+  os << "},\"stance\":[";
   for (int i = 0; i < 4; ++i) os << (i ? "," : "") << (stance[i] ? 1 : 0);
   os << "],\"feet_W\":[";
   for (int i = 0; i < 4; ++i) {
@@ -60,7 +87,8 @@ void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const st
     write_vec(os, est.foot_W[i]);
   }
   // The plan's knots: CoM position, roll/pitch/yaw and CoM velocity (x = [p, Theta, pdot, Thetadot]).
-  for (const auto& [key, offset] : {std::pair<const char*, int>{"com_W", 0}, {"theta", 3}, {"v_W", 6}}) {
+  for (const auto& [key, offset] :
+       {std::pair<const char*, int>{"com_W", 0}, {"theta", 3}, {"v_W", 6}, {"thetadot", 9}}) {
     os << "],\"" << key << "\":[";
     for (int k = 0; k <= p.num_segments; ++k) {
       if (k) os << ",";
@@ -87,6 +115,38 @@ void write_plan_line(std::ostream& os, double t, const rpc::RpcPlan& p, const st
       write_vec(os, p.f_W[k][i]);
     }
     os << "]}";
+  }
+  // The hips at knot 0, and per leg the next touchdown in the horizon (the first contact segment after a
+  // non-contact one, or after knot 0 for a leg not on the ground now): k, its time after t_start, and the foot
+  // relative to the hip at that knot, rotated into the heading frame of that knot.
+  const auto hip_W = [&](int k, int i) -> Eigen::Vector3d {
+    return p.x[k].head<3>() + heuristics::rotation_rpy(p.x[k].segment<3>(3)) * c.hip_B->at(i);
+  };
+  const bool hips = c.hip_B && static_cast<int>(c.hip_B->size()) >= p.num_legs;
+  os << "],\"hips_W\":[";
+  for (int i = 0; hips && i < p.num_legs; ++i) {
+    if (i) os << ",";
+    write_vec(os, hip_W(0, i));
+  }
+  os << "],\"steps_H\":[";
+  for (int i = 0; i < p.num_legs; ++i) {
+    if (i) os << ",";
+    int k_td = -1;
+    double t_td = 0.0;
+    for (int k = 0; k < p.num_segments && hips; t_td += p.dt[k], ++k)
+      if (p.contact[k][i] && (k == 0 ? !stance[i] : !p.contact[k - 1][i])) {
+        k_td = k;
+        break;
+      }
+    if (k_td < 0) {
+      os << "null";
+      continue;
+    }
+    const Eigen::Vector3d foot = p.x[k_td].head<3>() + p.r_W[k_td][i];
+    const Eigen::Vector3d r = heuristics::rotation_yaw(p.x[k_td][5]).transpose() * (foot - hip_W(k_td, i));
+    os << "{\"k\":" << k_td << ",\"t\":" << t_td << ",\"r_hip_H\":";
+    write_vec(os, r);
+    os << "}";
   }
   os << "]}\n";
 }
@@ -256,7 +316,26 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         last_plan = tel.plan->id;
         solve_ms = tel.plan->solve_time_s * 1e3;
         metrics.add_solve(tel.plan->t_request, solve_ms);
-        if (plans.is_open()) write_plan_line(plans, t, *tel.plan, tel.scheduled_stance, ctrl.estimate());
+        if (plans.is_open()) {
+          PlanContext pc;
+          pc.t_request = tel.plan->t_request;
+          if (moving) pc.cmd = Eigen::Vector3d(cs.vx, cs.vy, cs.yaw_rate);
+          pc.cmd_ramped = Eigen::Vector3d(tel.v_cmd_B.x(), tel.v_cmd_B.y(), tel.yaw_rate_cmd);
+          const GaitScheduler& gs = ctrl.gait_scheduler();
+          pc.gait = gs.gait().name();
+          const bool cyclic = !gs.gait().is_static() && std::isfinite(gs.period_s()) && gs.period_s() > 0.0;
+          pc.period_s = cyclic ? gs.period_s() : 0.0;
+          if (cyclic) {
+            const double ph = gs.overall_phase() + (tel.plan->t_start - t) / gs.period_s();
+            pc.phase = ph - std::floor(ph);
+          }
+          pc.p_W = ts.p_W;
+          pc.rpy = ts.rpy;
+          pc.v_W = ts.v_W;
+          pc.omega_W = qt.normalized().toRotationMatrix() * tr.omega_B;
+          pc.hip_B = &safe.controller().plan_executor().context().physics.hip_B;
+          write_plan_line(plans, t, *tel.plan, tel.scheduled_stance, ctrl.estimate(), pc);
+        }
       }
       if (on_tick) {
         TraceRow row{ts.t, ts.p_W, ts.v_W, ts.rpy, ts.yaw_rate, ts.v_cmd_B, ts.yaw_rate_cmd, {}, tel.scheduled_stance,
