@@ -4,8 +4,8 @@ exploration, the candidates chosen, then judged on a validation exploration with
 Verdicts (docs/extraction.md):
   accept            the exploration's model predicts the validation data with R^2 >= tau_validate;
   overfit           a model more complex than linear whose validation R^2 falls by more than `drop` while a
-                    simpler model of the same pair, fitted on the same exploration, validates better by more
-                    than `margin` (Fig. 4-16: degree 9 against linear);
+                    simpler model of the same pair, fitted on the same exploration, validates (R^2 >=
+                    tau_validate) and better by more than `margin` (Fig. 4-16: degree 9 against linear);
   false-dependency  the relation does not hold under the other pattern: its validation R^2 is below
                     tau_validate and even the same model form re-fitted on the validation data stays below it (the
                     pair only correlated through the exploration's command pattern), or the independent variable
@@ -106,16 +106,23 @@ def note_for(dep, ind):
 
 def candidates(fits, tau=0.8, margin=0.02):
     """Candidates: per pair the simplest model within `margin` of its best R^2, when that R^2 >= tau (role
-    "selected"); and when the pair's best model is more complex than the selected one, that model too (role
-    "alternative": it is the one an overfit would show in)."""
+    "selected"); and per model family (polynomial, sines) the family's best model when it is more complex than
+    the selected one and correlates at least as well (role "alternative": the high-degree fits an overfit would
+    show in, Fig. 4-16)."""
     out = []
     for (d, i), models in fits.items():
         chosen, best = fitting.select(models, margin)
         if chosen is None or not chosen["r2"] >= tau:
             continue
-        out.append({"dependent": d, "independent": i, "role": "selected", "fit": chosen, "note": note_for(d, i)})
-        if best is not chosen and fitting.complexity(best) > fitting.complexity(chosen):
-            out.append({"dependent": d, "independent": i, "role": "alternative", "fit": best, "note": note_for(d, i)})
+        note = note_for(d, i)
+        out.append({"dependent": d, "independent": i, "role": "selected", "fit": chosen, "note": note})
+        for fam in ("poly", "sines"):
+            fm = [m for m in models if m["model"] == fam and np.isfinite(m["r2"])]
+            if not fm:
+                continue
+            top = max(fm, key=lambda m: m["r2"])
+            if top is not chosen and fitting.complexity(top) > fitting.complexity(chosen) and top["r2"] >= chosen["r2"]:
+                out.append({"dependent": d, "independent": i, "role": "alternative", "fit": top, "note": note})
     return out
 
 
@@ -179,7 +186,7 @@ def _verdict(c, fits, cache, o):
     more_than_linear = fitting.complexity(m) > (2, 0, 1)
     if more_than_linear and r2e - r2v > o["drop"]:
         simple_r2, simple_m = _simpler_validates_better(c, fits, cache, o)
-        if simple_m is not None and simple_r2 > r2v + o["margin"]:
+        if simple_m is not None and simple_r2 >= o["tau_validate"] and simple_r2 > r2v + o["margin"]:
             c["simpler"] = {"model": simple_m["model"], "degree": simple_m["degree"], "r2_explore": simple_m["r2"],
                             "r2_validate": simple_r2}
             return "overfit"
