@@ -14,12 +14,14 @@ AXES = ("vx", "vy", "wz")
 
 # Per robot: the command range of each axis the exploration covers (thesis 4.1-4.3: [-2, 2] m/s and rad/s,
 # clipped where the robot does not trot with the shipped heuristics) and the staircase step.
-# Mini Cheetah probes (cheetah-run, trot, shipped heuristics): forwards and backwards to 2 m/s, turning to
-# 2 rad/s stay upright; sideways it falls at 1.6 m/s after 2 s at 1.2 (so +-1 m/s here); 2 m/s with 2 rad/s
-# falls, 1.5 with 1.5 holds.
+# Mini Cheetah probes (cheetah-run, trot, shipped heuristics, --rpc-solve-model 1.5:0.7): a 4 s hold at
+# 2 m/s falls (a thigh touches the ground at the step down), 1.8 holds, so +-1.6 m/s in the thesis' 0.4 m/s
+# steps; sideways it falls at 1.6 m/s after 2 s at 1.2 (so +-1 m/s); turning to 2 rad/s stays upright;
+# 2 m/s with 2 rad/s falls, 1.5 with 1.5 held for 2 s, but 1.2 m/s with 1.2 rad/s and 0.5 m/s sideways falls
+# after a few seconds (so 1 with 1 and 0.3 sideways).
 ROBOT_RANGES = {
-    "mini_cheetah": {"vx": (-2.0, 2.0, 0.4), "vy": (-1.0, 1.0, 0.25), "wz": (-2.0, 2.0, 0.4),
-                     "combined": {"vx": (-1.5, 1.5), "vy": (-0.6, 0.6), "wz": (-1.5, 1.5)}},
+    "mini_cheetah": {"vx": (-1.6, 1.6, 0.4), "vy": (-1.0, 1.0, 0.25), "wz": (-2.0, 2.0, 0.4),
+                     "combined": {"vx": (-1.0, 1.0), "vy": (-0.3, 0.3), "wz": (-1.0, 1.0)}},
     "cheetah3": {"vx": (-1.6, 1.6, 0.4), "vy": (-1.0, 1.0, 0.25), "wz": (-1.6, 1.6, 0.4),
                  "combined": {"vx": (-1.2, 1.2), "vy": (-0.5, 0.5), "wz": (-1.2, 1.2)}},
 }
