@@ -198,8 +198,19 @@ def extract(robot, out_dir, binary, root, groups=None, names=None, hold_s=4.0, s
              f"wall time: runs {sim_wall:.0f} s" + (f" ({summary['executed']} run, {summary['skipped']} from the "
                                                     f"store)" if summary else " (from the store)") +
              f", fitting {fit_wall:.0f} s"]
-    info = {"robot": robot, "lines": lines, "options": o, "period_s": period}
+    periodic = [{"group": g, "dependent": d, "level": lv,
+                 "result": thesis.periodic_by_level(results[g]["s_ex"], results[g]["s_val"], d, "phase", lv)}
+                for g, d, lv in thesis.PERIODIC if g in results and d in results[g]["s_ex"].cols]
+    means = [dict(r, group=g) for g, d, i, deg in thesis.HOLD_MEANS if g in results
+             for r in [thesis.hold_mean_check(results[g]["s_ex"], results[g]["s_val"], d, i, deg)] if r]
+    info = {"robot": robot, "lines": lines, "options": o, "period_s": period, "periodic": periodic,
+            "hold_means": means, "embedded_turning": thesis.embedded_turning_check(results)}
     report.draw(out_dir, results, rows, o["margin"])
+    for m in means:
+        report.hold_mean_plot(m, os.path.join(out_dir, "png", f"holdmeans_{m['dependent']}_{m['independent']}.png"))
+    for p in periodic:
+        report.periodic_plot(p, results[p["group"]]["s_ex"],
+                             os.path.join(out_dir, "png", f"periodic_{p['group']}_{p['dependent']}.png"))
     report.write_report(out_dir, results, rows, info)
     return {"results": results, "rows": rows, "summary": summary, "info": info}
 

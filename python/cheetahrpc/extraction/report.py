@@ -128,7 +128,9 @@ def _r2s(row):
 
 
 def _f(v, fmt="{:.3f}"):
-    return "-" if v is None or not np.isfinite(v) else fmt.format(v)
+    if v is None or not np.isfinite(v):
+        return "-"
+    return "< -10" if fmt == "{:.3f}" and v < -10 else fmt.format(v)
 
 
 def candidate_json(c, group):
@@ -166,7 +168,18 @@ def write_report(out_dir, results, rows, info):
     all_c = []
     for g, r in results.items():
         all_c += [candidate_json(c, g) for c in r["candidates"]]
+    per = [{k: p[k] for k in ("group", "dependent", "level")} | {"levels": p["result"]["levels"],
+                                                                 "validate": p["result"]["validate"]}
+           for p in info.get("periodic") or []]
+    hm = [{k: m[k] for k in ("group", "dependent", "independent", "n", "n_validate", "r2_explore", "formula")}
+          | {"r2_validate": _nan_none(m["r2_validate"]), "params": m["fit"]["params"]}
+          for m in info.get("hold_means") or []]
+    emb = [{k: r[k] for k in ("dependent", "independent", "a_trans", "a_turn", "r2_explore", "formula")}
+           | {"r2_validate": _nan_none(r["r2_validate"]), "params": r["fit"]["params"]}
+           for r in info.get("embedded_turning") or []]
     write_json(os.path.join(out_dir, "candidates.json"), {"robot": info["robot"], "candidates": all_c,
+                                                          "periodic_by_level": per, "hold_means": hm,
+                                                          "high_speed_turning_after_stepping": emb,
                                                           "options": info["options"]})
     L = [f"# Heuristic extraction: {info['robot']}", "",
          "Thesis chapter 4 (4.1-4.2, 4.5) on `cheetah-run` plan traces: method and the meaning of every column in "
@@ -197,6 +210,51 @@ def write_report(out_dir, results, rows, info):
     for row in rows:
         if row["dependent"] == row_first(rows, row["key"]):
             L += [f"![{row['title']}](png/relation_{row['key']}.png)", ""]
+    means = info.get("hold_means") or []
+    if means:
+        L += ["## Steady-state relations on hold means", "",
+              "The trot's periodic roll and pitch (±0.05 rad sideways at 1 m/s) are far larger than their "
+              "speed-dependent offsets here, so per solve the orientation relations (4.11)-(4.12) score the "
+              "oscillation, not the offset. One point per steady command hold (its mean), fitted on the "
+              "exploration's holds and evaluated on the validation's:", "",
+              "| relation | group | model (exploration hold means) | holds | R² expl. | holds valid. | R² valid. |",
+              "|---|---|---|---|---|---|---|"]
+        for m in means:
+            L.append(f"| {m['dependent']}({m['independent']}) | {m['group']} | `{m['formula']}` | {m['n']} | "
+                     f"{m['r2_explore']:.3f} | {m['n_validate']} | {_f(m['r2_validate'])} |")
+        L += [""] + [f"![{m['dependent']}({m['independent']}) hold means](png/holdmeans_{m['dependent']}_"
+                     f"{m['independent']}.png)" for m in means] + [""]
+    emb = info.get("embedded_turning") or []
+    if emb:
+        L += ["## High-speed turning after the stepping heuristics", "",
+              "The thesis found (4.28)-(4.30) with the translational stepping and in-place turning heuristics "
+              "already in place. Per leg the footstep minus those two relations (slopes from the forward/lateral "
+              "and turning explorations) against the turning product, combined exploration and validation "
+              "(shipped a1 = 0.0296 s², (4.31) p_z / |g| = 0.030 s²):", "",
+              "| footstep | against | translational slope | turning slope | model (exploration) | R² expl. | "
+              "R² valid. |", "|---|---|---|---|---|---|---|"]
+        for r in emb:
+            L.append(f"| `{r['dependent']}` | `{r['independent']}` | {r['a_trans']:.4f} | {r['a_turn']:.4f} | "
+                     f"`{r['formula']}` | {r['r2_explore']:.3f} | {_f(r['r2_validate'])} |")
+        L.append("")
+    per = info.get("periodic") or []
+    if per:
+        L += ["## Periodic orientation speed by speed (4.13)", "",
+              "Pooled over a staircase the periodic pitch averages out: its amplitude grows with the speed and its "
+              "phase turns over with the direction. So per command level of the exploration one sine "
+              "b sin(c Φ + d) is fitted to the dependent minus its mean at that level (the velocity term of (4.14) "
+              "taken out), and per hold of the validation the nearest level's model is evaluated. Thesis (Cheetah "
+              "3): pitch = 0.023 sin(12.553 Φ + 2.999), R² 0.835, c ≈ 2π·2 = 12.566.", ""]
+        for p in per:
+            lv, va = p["result"]["levels"], p["result"]["validate"]
+            L += [f"**{p['dependent']}(Φ), {p['group']} exploration, by `{p['level']}`** "
+                  f"([figure](png/periodic_{p['group']}_{p['dependent']}.png)); validation holds: "
+                  + (f"median R² {np.median([v['r2'] for v in va]):.3f} over {len(va)} holds "
+                     f"(R² ≥ 0.8 in {sum(v['r2'] >= 0.8 for v in va)})" if va else "none") + "", "",
+                  "| level | solves | b | c | d | R² |", "|---|---|---|---|---|---|"]
+            L += [f"| {x['level']:g} | {x['n']} | {x['b']:.4f} | {x['c']:.3f} | {x['d']:.3f} | {x['r2']:.3f} |"
+                  for x in lv]
+            L += ["", f"![{p['dependent']}(Φ) by level](png/periodic_{p['group']}_{p['dependent']}.png)", ""]
     for g, r in results.items():
         names = r["names"]
         cs = sorted(r["candidates"], key=_sort_key)
@@ -251,5 +309,58 @@ def draw(out_dir, results, rows, margin=0.02):
             lin = next((m for m in g["fits"].get((row["dependent"], row["independent"]), [])
                         if m["model"] == "poly" and m["degree"] == 1), None)
             if lin is not None:
-                extra.append((lin, "#2ca02c", f"linear: R² {lin['r2']:.3f} expl."))
+                c = analysis.validate([{"dependent": row["dependent"], "independent": row["independent"],
+                                        "role": "x", "fit": lin, "note": ""}], g["fits"], g["s_val"])[0]
+                extra.append((lin, "#2ca02c", f"polynomial D=1: R² {lin['r2']:.3f} expl., "
+                                              f"{_f(c.get('r2_validate'))} valid."))
         relation_plot(row, g["s_ex"], g["s_val"], os.path.join(png, f"relation_{row['key']}.png"), extra)
+
+
+def periodic_plot(p, s_ex, path):
+    """The periodic orientation per command level: centred data and the level's sine."""
+    plt = _plt()
+    levels = p["result"]["levels"]
+    if not levels:
+        return
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    cmap = plt.get_cmap("coolwarm")
+    vals = [x["level"] for x in levels]
+    lo, hi = min(vals), max(vals)
+    xs = np.linspace(0, 1, 300)
+    for x in levels:
+        col = cmap(0.5 if hi == lo else (x["level"] - lo) / (hi - lo))
+        m = (s_ex[p["level"]] == x["level"]) & np.isfinite(s_ex[p["dependent"]])
+        y = s_ex[p["dependent"]][m]
+        ax.plot(s_ex["phase"][m], y - y.mean(), ".", ms=1.5, color=col, alpha=0.35, rasterized=True)
+        ax.plot(xs, x["b"] * np.sin(x["c"] * xs + x["d"]), "-", color=col, lw=1.4,
+                label=f"{x['level']:+g}: R² {x['r2']:.2f}, c {x['c']:.2f}")
+    ax.set_xlabel(V.label("phase"))
+    ax.set_ylabel(V.label(p["dependent"]) + " minus its mean at the level")
+    ax.set_title(f"Periodic {p['dependent']} at each command level ({V.label(p['level'])}), {p['group']} "
+                 f"exploration: one sine per level (4.13)", fontsize=9)
+    ax.legend(fontsize=6.5, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14), title=V.label(p["level"]),
+              title_fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.set_size_inches(7.5, 5.6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def hold_mean_plot(m, path):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(m["x"], m["y"], "o", color="#1f77b4", label=f"exploration holds ({m['n']})")
+    ax.plot(m["xv"], m["yv"], "s", color="#ff7f0e", mfc="none", label=f"validation holds ({m['xv'].size})")
+    lo, hi = m["fit"]["domain"]
+    xs = np.linspace(lo, hi, 200)
+    ax.plot(xs, fitting.evaluate(m["fit"], xs), "k-", lw=1.5,
+            label=f"{_model_name(m['fit'])}: R² {m['r2_explore']:.3f} expl., {_f(m['r2_validate'])} valid.")
+    ax.set_xlabel(V.label(m["independent"]) + " (hold mean)")
+    ax.set_ylabel(V.label(m["dependent"]) + " (hold mean)")
+    ax.set_title(f"{m['dependent']}({m['independent']}) on steady-hold means, {m['group']} exploration", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

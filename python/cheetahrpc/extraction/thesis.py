@@ -71,6 +71,9 @@ def check(results, opts=None):
                 continue
             c = {"dependent": dep, "independent": rel["independent"], "role": "thesis-form", "fit": m, "note": ""}
             analysis.validate([c], g["fits"], g["s_val"], opts)
+            tau = dict(analysis.DEFAULTS, **(opts or {}))["tau_candidate"]
+            if not m["r2"] >= tau and c.get("verdict") != "untested":
+                c["verdict"] = f"not a candidate (R² < {tau:g})"
             sel = next((x for x in g["candidates"] if x["dependent"] == dep and x["independent"] == rel["independent"]
                         and x["role"] == "selected"), None)
             chosen, _ = fitting.select(g["fits"].get((dep, rel["independent"]), []), (opts or {}).get("margin", 0.02))
@@ -92,3 +95,115 @@ def sine_frequency_note(row, period_s):
     c = row["fit"]["params"]["c"][0]
     return (f"c = {c:.3f} (2 pi 2 = {4 * np.pi:.3f}; in time units c / T_P = {c / period_s:.1f} rad/s against "
             f"2 pi 2 / T_P = {4 * np.pi / period_s:.1f})") if period_s else f"c = {c:.3f}"
+
+
+# The periodic orientation checked speed by speed: (group, dependent, the command whose levels split the data).
+PERIODIC = [("forward", "pitch", "vx_d"), ("lateral", "roll", "vy_d"), ("lateral", "pitch", "vy_d")]
+
+
+def periodic_by_level(s_ex, s_val, dep="pitch", ind="phase", level="vx_d", min_samples=100):
+    """The periodic orientation (4.13) hold by hold: the thesis' pitch(Phi) is a steady-trot relation, and here
+    its phase d (and amplitude b) change with the speed, so pooled over a staircase it averages out.  For every
+    command level of the exploration: one sine fitted to the dependent minus its mean at that level (the
+    velocity term of 4.14 taken out), its b, c, d and R^2; for every hold of the validation the model of the
+    exploration's nearest level evaluated there (R^2) -- the validation of the per-speed heuristic."""
+    out = {"levels": [], "validate": []}
+    models = {}
+    for lv in np.unique(s_ex[level][np.isfinite(s_ex[level])]):
+        m = (s_ex[level] == lv) & np.isfinite(s_ex[dep]) & np.isfinite(s_ex[ind])
+        if m.sum() < min_samples:
+            continue
+        x, y = s_ex[ind][m], s_ex[dep][m] - np.mean(s_ex[dep][m])
+        w = np.ones_like(x)
+        fit = fitting.fit_sines(x, y, w, terms=[1])[0]
+        r2 = fitting.weighted_r2(y, fitting.evaluate(fit, x), w)
+        models[float(lv)] = fit
+        p = fit["params"]
+        out["levels"].append({"level": float(lv), "n": int(m.sum()), "b": p["b"][0], "c": p["c"][0], "d": p["d"][0],
+                              "r2": r2})
+    if not models:
+        return out
+    keys = np.array(sorted(models))
+    for h in np.unique(s_val.hold):
+        m = (s_val.hold == h) & np.isfinite(s_val[dep]) & np.isfinite(s_val[ind])
+        if m.sum() < min_samples:
+            continue
+        lv = float(s_val[level][m][0])
+        near = float(keys[np.argmin(np.abs(keys - lv))])
+        x, y = s_val[ind][m], s_val[dep][m] - np.mean(s_val[dep][m])
+        r2 = fitting.weighted_r2(y, fitting.evaluate(models[near], x), np.ones_like(x))
+        out["validate"].append({"level": lv, "nearest": near, "n": int(m.sum()), "r2": r2})
+    return out
+
+
+# Steady-state relations on hold means: (group, dependent, independent, degree).
+HOLD_MEANS = [("lateral", "roll", "vy", 1), ("forward", "pitch", "vx", 1), ("forward", "pz", "vx", 2)]
+
+
+def hold_means(s, dep, ind, min_samples=50):
+    """(x, y) the mean of ind and dep over every steady hold (one point per command hold)."""
+    xs, ys = [], []
+    for h in np.unique(s.hold):
+        m = (s.hold == h) & np.isfinite(s[dep]) & np.isfinite(s[ind])
+        if m.sum() >= min_samples:
+            xs.append(np.mean(s[ind][m]))
+            ys.append(np.mean(s[dep][m]))
+    return np.array(xs), np.array(ys)
+
+
+def hold_mean_check(s_ex, s_val, dep, ind, degree):
+    """The steady-state relation of the hold means: a polynomial fitted to the exploration's hold means, its R^2
+    there and on the validation's hold means (inside the explored range).  The trot's periodic roll and pitch
+    are far larger than their speed-dependent offsets here, so the per-solve R^2 measures the oscillation; the
+    hold means measure the offset the orientation heuristics (4.11)-(4.12) describe."""
+    x, y = hold_means(s_ex, dep, ind)
+    xv, yv = hold_means(s_val, dep, ind)
+    if x.size < degree + 3:
+        return None
+    m = fitting.fit_polys(x, y, np.ones_like(x), degrees=[degree])[0]
+    if m is None:
+        return None
+    inside = (xv >= m["domain"][0]) & (xv <= m["domain"][1])
+    r2v = fitting.weighted_r2(yv[inside], fitting.evaluate(m, xv[inside]), np.ones(inside.sum())) \
+        if inside.sum() >= 3 else float("nan")
+    return {"dependent": dep, "independent": ind, "fit": m, "n": int(x.size), "n_validate": int(inside.sum()),
+            "r2_explore": fitting.weighted_r2(y, fitting.evaluate(m, x), np.ones_like(x)), "r2_validate": r2v,
+            "formula": fitting.describe(m, ind), "x": x, "y": y, "xv": xv, "yv": yv}
+
+
+def embedded_turning_check(results, legs=("FR", "FL", "BR", "BL")):
+    """High-speed turning (4.28)-(4.30) as the thesis found it: after the translational stepping and in-place
+    turning heuristics were in place.  Per leg, the footstep minus those two relations (their linear fits from
+    the forward, lateral and turning explorations) is fitted linearly against the turning product on the
+    combined exploration and evaluated on the combined validation."""
+    need = ("forward", "lateral", "turning", "combined")
+    if not all(g in results for g in need):
+        return []
+    out = []
+
+    def slope(g, dep, ind):
+        m = next((m for m in results[g]["fits"].get((dep, ind), []) if m["model"] == "poly" and m["degree"] == 1),
+                 None)
+        return m["params"]["a"][1] if m else 0.0
+    for leg in legs:
+        for comp, trans, cross in (("y", "vy", "cross_y"), ("x", "vx", "cross_x")):
+            dep = f"r_{leg}_{comp}"
+            a_t = slope("forward" if comp == "x" else "lateral", dep, trans)
+            a_w = slope("turning", dep, "wz")
+            row = {"dependent": dep, "independent": cross, "a_trans": a_t, "a_turn": a_w}
+            for kind, s in (("explore", results["combined"]["s_ex"]), ("validate", results["combined"]["s_val"])):
+                r = s[dep] - a_t * s[trans] - a_w * s["wz"]
+                x = s[cross]
+                ok = np.isfinite(r) & np.isfinite(x)
+                row[kind] = (x[ok], r[ok])
+            x, y = row["explore"]
+            w = fitting.range_weights(x)
+            m = fitting.fit_polys(x, y, w, degrees=[1])[0]
+            xv, yv = row["validate"]
+            inside = (xv >= m["domain"][0]) & (xv <= m["domain"][1])
+            wv = fitting.range_weights(xv[inside])
+            row.update(fit=m, r2_explore=fitting.weighted_r2(y, fitting.evaluate(m, x), w),
+                       r2_validate=fitting.weighted_r2(yv[inside], fitting.evaluate(m, xv[inside]), wv),
+                       formula=fitting.describe(m, cross))
+            out.append(row)
+    return out
