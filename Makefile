@@ -169,6 +169,16 @@ demo: all
 experiments: $(BUILD)/bin/cheetah-run
 	@python3 scripts/experiments.py --build $(BUILD) $(EXPERIMENTS_ARGS)
 
+# The heuristic extraction of thesis chapter 4 through cheetah-run on the sweep engine, one run at a time:
+# exploration staircases and validation randomized holds (forward, lateral, turning, combined), fits of every
+# pair of the variable set V, candidates and verdicts -> build/extract/<robot>/ (report.md, candidates.json,
+# png/); a rerun runs only missing runs and reuses the fits (EXTRACT_ARGS: e.g. --groups forward, --procs 2,
+# --report-only; see scripts/extract.py, docs/extraction.md).
+EXTRACT_ROBOT ?= mini_cheetah
+## extract: heuristic extraction (thesis ch. 4) -> build/extract/<robot>/ (EXTRACT_ROBOT, EXTRACT_ARGS)
+extract: $(BUILD)/bin/cheetah-run
+	@python3 scripts/extract.py --build $(BUILD) --robot $(EXTRACT_ROBOT) $(EXTRACT_ARGS)
+
 # The Python package (python/, docs/python.md) installed into a venv under the build folder, which records
 # this build's library; then a smoke check.  Use it as $(BUILD)/python-venv/bin/python.
 PYTHON_VENV := $(BUILD)/python-venv
@@ -201,6 +211,6 @@ help:
 	@sed -n 's/^## \([a-zA-Z0-9_-]*\): \(.*\)$$/\1\t\2/p' $(filter %Makefile %.mk,$(MAKEFILE_LIST)) | \
 	  awk -F'\t' '{ printf "  make %-12s %s\n", $$1, $$2 }'
 
-.PHONY: all setup test bench demo install clean help lcmtypes experiments python
+.PHONY: all setup test bench demo install clean help lcmtypes experiments extract python
 
 -include $(LIB_OBJS:.o=.d) $(SIM_OBJS:.o=.d) $(LEGBOARD_OBJS:.o=.d) $(APP_OBJS:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/apps/*/*.d)
