@@ -56,7 +56,7 @@ def test_one_sine_recovers_the_periodic_pitch_of_a_trot():
     phi = rng.uniform(0, 1, 4000)
     y = 0.023 * np.sin(4 * np.pi * phi + 3.0) + rng.normal(0, 0.006, phi.size)
     m = fitting.fit_sines(phi, y, np.ones_like(phi), terms=[1])[0]
-    b, c, d = m["params"]["b"][0], m["params"]["c"][0], m["params"]["d"][0]
+    b, c = m["params"]["b"][0], m["params"]["c"][0]
     assert abs(c - 4 * np.pi) < 0.15
     assert abs(b - 0.023) < 0.002
     pt = rng.uniform(0, 1, 2000)

@@ -41,8 +41,9 @@ def _fit_one(args):
     return fitting.fit_pair(x, y, w, sines=sines, rng=np.random.default_rng(seed))
 
 
-def varying(s, names, min_distinct=5):
-    """The names whose steady samples vary (a command held at 0 in this exploration is no variable here)."""
+def varying(s, names, min_distinct=3):
+    """The names whose steady samples vary (at least 3 distinct values: a command held at 0 in this exploration is
+    no variable here, a square wave of 3 levels is)."""
     out = []
     for n in names:
         v = s[n][np.isfinite(s[n])]

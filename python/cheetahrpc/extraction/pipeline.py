@@ -7,10 +7,8 @@ import pickle
 import sys
 import time
 
-import numpy as np
-
 from .. import sweep
-from . import analysis, fitting, patterns, report, thesis, variables as V
+from . import analysis, patterns, report, thesis, variables as V
 
 START_S = 1.5
 # The solves' latency from a model of their iterations instead of the measured CPU time: the exploration then
@@ -41,7 +39,8 @@ def plan_runs(robot, out_dir, groups=None, hold_s=4.0, scale=1.0, seed=1, plan=N
 
 def run_explorations(runs, out_dir, binary, root, jobs=1, scheduler=None, progress=True, log=None):
     """Runs the jobs on the sweep engine into out_dir/runs (keyed by arguments and build: a rerun runs only what
-    is missing).  A run stored as done whose trace file is gone is run again.  Returns {trace path: metrics}."""
+    is missing).  A run stored as done whose trace file is gone is run again.  Sets each run's "metrics" and
+    "error"; returns the engine's summary."""
     store_dir = os.path.join(out_dir, "runs")
     store = sweep.ResultStore(store_dir)
     version = sweep.build_version(binary, root)
@@ -58,7 +57,6 @@ def run_explorations(runs, out_dir, binary, root, jobs=1, scheduler=None, progre
                                   progress=progress, **({"log": log} if log else {}))
     finally:
         sweep.close_client(client)
-    out = {}
     for r in runs:
         rec = store.load(r["key"]) or {}
         r["metrics"] = rec.get("metrics") if rec.get("status") == "done" else None
