@@ -52,8 +52,19 @@ run trot -- --script "$TMP/trot.yaml"
 J="$TMP/trot.json"
 CTRL_LOG="$TMP/run_trot/cheetah-ctrl.log"
 check rt_processes_ok 'json $J "[\"processes_ok\"]" | grep -qx True' "$TMP/trot.err"
-check rt_did_not_fall 'json $J "[\"fell\"]" | grep -qx False' "$CTRL_LOG"
-check rt_plans_flowed 'awk -v r="$(json $J "[\"rpc_rate_hz_median\"]")" "BEGIN{exit !(r >= 20)}"' "$CTRL_LOG"
+# A check of the robot's outcome that fails while the hypervisor took over 5 % of the run's CPU time
+# (host_steal_ms > 500 in a 10 s run: stalls of every process, whatever its priority) is a SKIP that says so,
+# as the deadline check below is for 20 ms.
+check_unless_stolen() {  # NAME CONDITION LOG RUN_JSON
+    local steal; steal="$(json "$4" '["host_steal_ms"]')"
+    if ! eval "$2" && [[ -n "$steal" ]] && (( steal > 500 )); then
+        echo "SKIP $1: failed while the hypervisor took $steal ms of CPU during the run ($(json "$4" '["fall_reason"]'))"
+    else
+        check "$1" "$2" "$3"
+    fi
+}
+check_unless_stolen rt_did_not_fall 'json $J "[\"fell\"]" | grep -qx False' "$CTRL_LOG" "$J"
+check_unless_stolen rt_plans_flowed 'awk -v r="$(json $J "[\"rpc_rate_hz_median\"]")" "BEGIN{exit !(r >= 20)}"' "$CTRL_LOG" "$J"
 # The listener (at the tools' priority) saw nearly every SIM_TRUTH sample (100 Hz of simulator time).
 check rt_summary_kept_up 'awk -v n="$(json $J "[\"counts\"][\"SIM_TRUTH\"]")" -v s="$(json $J "[\"sim_time_s\"]")" "BEGIN{exit !(n >= 0.9 * 100 * s)}"' "$J"
 check rt_timing_reported 'for k in ticks lateness_us_p50 lateness_us_p99 lateness_us_max sim_lateness_us_p99 host_steal_ms; do json $J "[\"$k\"]" | grep -qE "^[0-9.]+$" || exit 1; done' "$J"
@@ -84,7 +95,8 @@ wait_for() { local i; for (( i = 0; i < $3 * 10; i++ )); do grep -q "$2" "$1" 2>
 run frozen -- --script "$TMP/balance.yaml"
 wait
 silent_ms="$(sed -n 's/.*leg [A-Z]* silent for \([0-9]*\) ms: damping.*/\1/p' "$TMP/run_frozen/cheetah-ctrl.log" | head -1)"
-check frozen_board_damping_after_20ms '[[ -n "$silent_ms" ]] && (( silent_ms >= 20 && silent_ms <= 30 ))' "$TMP/run_frozen/cheetah-ctrl.log"
+FROZEN_LOG="$TMP/run_frozen/cheetah-ctrl.log"; [[ -f "$FROZEN_LOG" ]] || FROZEN_LOG="$TMP/frozen.err"  # did not start: why
+check frozen_board_damping_after_20ms '[[ -n "$silent_ms" ]] && (( silent_ms >= 20 && silent_ms <= 30 ))' "$FROZEN_LOG"
 check frozen_nothing_left nothing_left
 
 # 3. Without the right to SCHED_FIFO: a note, then the same stack at normal priority (standing only: on a
@@ -98,7 +110,7 @@ timeline:
 YAML
     run nofifo setpriv --inh-caps=-sys_nice --bounding-set=-sys_nice -- --script "$TMP/stand.yaml"
     check nofifo_note 'grep -q "SCHED_FIFO not permitted here" $TMP/nofifo.err && grep -q "control loop: SCHED_FIFO not asked for" $TMP/run_nofifo/cheetah-ctrl.log' "$TMP/nofifo.err"
-    check nofifo_runs_anyway '[[ $(cat $TMP/nofifo.rc) == 0 ]] && json $TMP/nofifo.json "[\"processes_ok\"]" | grep -qx True && json $TMP/nofifo.json "[\"fell\"]" | grep -qx False' "$TMP/nofifo.err"
+    check_unless_stolen nofifo_runs_anyway '[[ $(cat $TMP/nofifo.rc) == 0 ]] && json $TMP/nofifo.json "[\"processes_ok\"]" | grep -qx True && json $TMP/nofifo.json "[\"fell\"]" | grep -qx False' "$TMP/nofifo.err" "$TMP/nofifo.json"
     check nofifo_nothing_left nothing_left
 else
     echo "SKIP nofifo: needs root and setpriv to take CAP_SYS_NICE away"

@@ -17,6 +17,15 @@ SCATTER = ("roll", "pitch", "pz", "vx", "vy", "wz", "r_FR_x", "r_FR_y", "phase",
 VERDICT_ORDER = ("accept", "overfit", "false-dependency", "suspect-time", "not-general", "untested")
 
 
+
+def _subplots(*args, **kwargs):
+    """plt.subplots with no layout engine of the rcParams (scripts/experiments.py turns constrained layout on
+    for its own figures, in the same process under pytest): these figures call tight_layout themselves, which
+    matplotlib refuses on a constrained figure that has a colorbar."""
+    kwargs.setdefault("layout", "none")
+    return _plt().subplots(*args, **kwargs)
+
+
 def _plt():
     import matplotlib
     matplotlib.use("Agg")
@@ -32,7 +41,7 @@ def heatmap(M, names, path, title, annotate=False):
     plt = _plt()
     n = len(names)
     size = max(6.0, 0.26 * n + 2.5)
-    fig, ax = plt.subplots(figsize=(size + 1.2, size))
+    fig, ax = _subplots(figsize=(size + 1.2, size))
     data = np.ma.masked_invalid(np.clip(M, 0.0, 1.0))
     cmap = plt.get_cmap("viridis").copy()
     cmap.set_bad("#dddddd")
@@ -64,7 +73,7 @@ def scatter_matrix(s, names, path, title, max_points=1500):
     n = len(names)
     rng = np.random.default_rng(0)
     idx = rng.choice(len(s), min(max_points, len(s)), replace=False) if len(s) else np.zeros(0, int)
-    fig, axes = plt.subplots(n, n, figsize=(1.25 * n + 1, 1.25 * n + 1), squeeze=False)
+    fig, axes = _subplots(n, n, figsize=(1.25 * n + 1, 1.25 * n + 1), squeeze=False)
     for a, dn in enumerate(names):
         for b, iname in enumerate(names):
             ax = axes[a][b]
@@ -86,7 +95,7 @@ def relation_plot(row, s_ex, s_val, path, extra=None):
     """Exploration and validation samples of one relation with the exploration's model (and `extra` models)."""
     plt = _plt()
     d, i = row["dependent"], row["independent"]
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig, ax = _subplots(figsize=(6.4, 4.2))
     rng = np.random.default_rng(0)
     for s, col, lab in ((s_ex, "#1f77b4", "exploration"), (s_val, "#ff7f0e", "validation")):
         if d not in s.cols or i not in s.cols:
@@ -322,7 +331,7 @@ def periodic_plot(p, s_ex, path):
     levels = p["result"]["levels"]
     if not levels:
         return
-    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    fig, ax = _subplots(figsize=(7.5, 4.6))
     cmap = plt.get_cmap("coolwarm")
     vals = [x["level"] for x in levels]
     lo, hi = min(vals), max(vals)
@@ -349,7 +358,7 @@ def periodic_plot(p, s_ex, path):
 
 def hold_mean_plot(m, path):
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig, ax = _subplots(figsize=(6.4, 4.2))
     ax.plot(m["x"], m["y"], "o", color="#1f77b4", label=f"exploration holds ({m['n']})")
     ax.plot(m["xv"], m["yv"], "s", color="#ff7f0e", mfc="none", label=f"validation holds ({m['xv'].size})")
     lo, hi = m["fit"]["domain"]
