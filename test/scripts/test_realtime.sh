@@ -58,7 +58,7 @@ check rt_processes_ok 'json $J "[\"processes_ok\"]" | grep -qx True' "$TMP/trot.
 check_unless_stolen() {  # NAME CONDITION LOG RUN_JSON
     local steal; steal="$(json "$4" '["host_steal_ms"]')"
     if ! eval "$2" && [[ -n "$steal" ]] && (( steal > 500 )); then
-        echo "SKIP $1: failed while the hypervisor took $steal ms of CPU during the run ($(json "$4" '["fall_reason"]'))"
+        echo "SKIP $1: failed while the hypervisor took $steal ms of CPU during the run (fell: $(json "$4" '["fell"]') $(json "$4" '["fall_reason"]'), RPC median $(json "$4" '["rpc_rate_hz_median"]') Hz)"
     else
         check "$1" "$2" "$3"
     fi
