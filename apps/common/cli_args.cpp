@@ -165,19 +165,17 @@ std::optional<std::string> CliArgs::last_flag_of(const std::vector<std::string>&
     return out;
 }
 
-std::string CliArgs::lcm_url() {
-    const std::string url = value("--lcm-url").value_or(kDefaultLcmUrl);
-    const std::string problem = lcm_url_problem(url);
-    if (!problem.empty()) throw CliError("--lcm-url '" + url + "': " + problem);
+std::optional<std::string> CliArgs::lcm_url_value(const std::string& name) {
+    const std::optional<std::string> url = value(name);
+    if (!url) return std::nullopt;
+    const std::string problem = lcm_url_problem(*url);
+    if (!problem.empty()) throw CliError(name + " '" + *url + "': " + problem);
     return url;
 }
 
-std::string CliArgs::plant_url(const std::string& bus) {
-    const std::string url = value("--plant-url").value_or(bus);
-    const std::string problem = lcm_url_problem(url);
-    if (!problem.empty()) throw CliError("--plant-url '" + url + "': " + problem);
-    return url;
-}
+std::string CliArgs::lcm_url() { return lcm_url_value("--lcm-url").value_or(kDefaultLcmUrl); }
+
+std::string CliArgs::plant_url(const std::string& bus) { return lcm_url_value("--plant-url").value_or(bus); }
 
 void CliArgs::finish() const {
     for (size_t i = 0; i < args_.size(); ++i) {

@@ -54,6 +54,8 @@ public:
     std::optional<double> optional_number(const std::string& name, double bare, double min, double max);
     // Of mutually exclusive bare flags (e.g. --realtime / --lockstep), the one given last; nullopt when none.
     std::optional<std::string> last_flag_of(const std::vector<std::string>& names);
+    // `NAME URL` validated with lcm_url_problem(); nullopt when absent.
+    std::optional<std::string> lcm_url_value(const std::string& name);
     // `--lcm-url URL`, default kDefaultLcmUrl, validated with lcm_url_problem().
     std::string lcm_url();
     // `--plant-url URL`: the LCM URL of the simulated motors' link (SIM_LEG_*, LEG_TORQUE_*), validated the

@@ -53,9 +53,7 @@ cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
     o.lcm_url = cheetah::apps::kDefaultLcmUrl;
     o.lcm_optional = true;
   }
-  if (const auto plant = args.value("--plant-url")) {
-    const std::string problem = cheetah::apps::lcm_url_problem(*plant);
-    if (!problem.empty()) throw CliError("--plant-url " + *plant + ": " + problem);
+  if (const auto plant = args.lcm_url_value("--plant-url")) {
     if (o.lcm_url.empty()) throw CliError("--plant-url needs an --lcm-url (not none)");
     o.plant_url = *plant;
   }

@@ -115,14 +115,11 @@ Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, cons
   // The base case (4.20), then each footstep heuristic that is on (hp.enabled).
   Eigen::Vector3d r = h::hip_centred_step(rpy, hip_B);
   const HeuristicSet& on = hp.enabled;
-  if (on.has(Heuristic::kTranslationalStepping) || on.has(Heuristic::kInPlaceTurning) ||
-      on.has(Heuristic::kHighSpeedTurning)) {
-    Eigen::Vector3d step_H = Eigen::Vector3d::Zero();
-    if (on.has(Heuristic::kTranslationalStepping)) step_H += h::translational_step(hp, v_H);
-    if (on.has(Heuristic::kInPlaceTurning)) step_H += h::in_place_turning_step(hp, yawdot, hip_B);
-    if (on.has(Heuristic::kHighSpeedTurning)) step_H += h::high_speed_turning_step(hp, v_H, yawdot);
-    r += Rz * step_H;
-  }
+  Eigen::Vector3d step_H = Eigen::Vector3d::Zero();
+  if (on.has(Heuristic::kTranslationalStepping)) step_H += h::translational_step(hp, v_H);
+  if (on.has(Heuristic::kInPlaceTurning)) step_H += h::in_place_turning_step(hp, yawdot, hip_B);
+  if (on.has(Heuristic::kHighSpeedTurning)) step_H += h::high_speed_turning_step(hp, v_H, yawdot);
+  r += Rz * step_H;
   if (on.has(Heuristic::kCapturePoint))
     r += h::capture_point_step(x_now[2] - ground_z, ctx.physics.gravity, x_now.segment<3>(6),
                                x_ref_now.segment<3>(6), hp.capture_point_gain);
