@@ -179,6 +179,17 @@ EXTRACT_ROBOT ?= mini_cheetah
 extract: $(BUILD)/bin/cheetah-run
 	@python3 scripts/extract.py --build $(BUILD) --robot $(EXTRACT_ROBOT) $(EXTRACT_ARGS)
 
+# The viable operating regions of thesis 4.3 (Fig. 4-13) through cheetah-run on the sweep engine, two at a time:
+# trotting at constant commands over the (vx, vy), (vx, yaw rate), (vy, yaw rate) planes out to the validation
+# ranges, the heuristics added one at a time, 3 seeds a cell, grown from standing; the boundary rechecked with
+# a fourth seed -> build/regions/<robot>/ (report.md, regions.json, regions.png); resumable: a rerun runs only
+# what is missing (REGIONS_ARGS: e.g. --sets naive,full, --planes vx-vy, --report-only, --publish docs; see
+# scripts/regions.py, docs/regions.md).
+REGIONS_ROBOT ?= mini_cheetah
+## regions: viable operating regions (thesis Fig. 4-13) -> build/regions/<robot>/ (REGIONS_ROBOT, REGIONS_ARGS)
+regions: $(BUILD)/bin/cheetah-run
+	@python3 scripts/regions.py --build $(BUILD) --robot $(REGIONS_ROBOT) $(REGIONS_ARGS)
+
 # The Python package (python/, docs/python.md) installed into a venv under the build folder, which records
 # this build's library; then a smoke check.  Use it as $(BUILD)/python-venv/bin/python.
 PYTHON_VENV := $(BUILD)/python-venv
@@ -211,6 +222,6 @@ help:
 	@sed -n 's/^## \([a-zA-Z0-9_-]*\): \(.*\)$$/\1\t\2/p' $(filter %Makefile %.mk,$(MAKEFILE_LIST)) | \
 	  awk -F'\t' '{ printf "  make %-12s %s\n", $$1, $$2 }'
 
-.PHONY: all setup test bench demo install clean help lcmtypes experiments extract python
+.PHONY: all setup test bench demo install clean help lcmtypes experiments extract regions python
 
 -include $(LIB_OBJS:.o=.d) $(SIM_OBJS:.o=.d) $(LEGBOARD_OBJS:.o=.d) $(APP_OBJS:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/apps/*/*.d)

@@ -327,6 +327,24 @@ class ResultStore:
         write_json(self.path(record["key"]), record)
 
 
+def newest_by_args(store_dir):
+    """{argument tuple: record} of the newest finished ("done") record of each argument list in a store,
+    whatever build it was run with: what a --report-only rerun reports from after a rebuild changed the keys."""
+    by_args = {}
+    jobs_dir = os.path.join(store_dir, "jobs")
+    for name in sorted(os.listdir(jobs_dir)) if os.path.isdir(jobs_dir) else []:
+        try:
+            with open(os.path.join(jobs_dir, name)) as f:
+                rec = json.load(f)
+        except (OSError, ValueError):
+            continue
+        if isinstance(rec, dict) and rec.get("status") == "done":
+            k = tuple(rec.get("args", []))
+            if k not in by_args or rec.get("finished_utc", "") > by_args[k].get("finished_utc", ""):
+                by_args[k] = rec
+    return by_args
+
+
 def write_json(path, doc):
     tmp = f"{path}.{os.getpid()}.{threading.get_ident()}.tmp"
     with open(tmp, "w") as f:
@@ -566,9 +584,10 @@ def _run_locked(jobs, out_dir, store, binary, root, version, client, timeout, re
     log(f"sweep: {len(keys)} jobs, {len(keys) - len(todo)} done already, {len(todo)} to run "
         f"(binary {version['binary_sha256'][:12]}, commit {version['commit'][:12]}"
         f"{' with uncommitted changes' if version['dirty'] else ''})")
-    if todo and _nthreads(client) > 1 and any("--rpc-latency-ms" not in a for _, a in todo):
-        log("sweep: note: jobs run side by side without --rpc-latency-ms: their solve latency follows the "
-            "machine's load (docs/sweeps.md)")
+    if todo and _nthreads(client) > 1 and any("--rpc-latency-ms" not in a and "--rpc-solve-model" not in a
+                                              for _, a in todo):
+        log("sweep: note: jobs run side by side without --rpc-latency-ms or --rpc-solve-model: their solve "
+            "latency follows the machine's load (docs/sweeps.md)")
 
     base_spec = {"binary": binary, "binary_rel": binary_rel, "root": root, "version": version, "timeout": timeout}
     if todo:

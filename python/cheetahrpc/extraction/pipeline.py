@@ -67,18 +67,7 @@ def run_explorations(runs, out_dir, binary, root, jobs=1, scheduler=None, progre
 def stored_metrics(runs, store_dir):
     """--report-only: each run's metrics from the store, from the newest finished record with the same
     arguments whatever build it was run with (the traces beside it are that run's)."""
-    by_args = {}
-    jobs_dir = os.path.join(store_dir, "jobs")
-    for name in sorted(os.listdir(jobs_dir)) if os.path.isdir(jobs_dir) else []:
-        try:
-            with open(os.path.join(jobs_dir, name)) as f:
-                rec = json.load(f)
-        except (OSError, ValueError):
-            continue
-        if rec.get("status") == "done":
-            k = tuple(rec.get("args", []))
-            if k not in by_args or rec.get("finished_utc", "") > by_args[k].get("finished_utc", ""):
-                by_args[k] = rec
+    by_args = sweep.newest_by_args(store_dir)
     for r in runs:
         rec = by_args.get(tuple(sweep.job_args(r["args"])), {})
         r["metrics"] = rec.get("metrics")
