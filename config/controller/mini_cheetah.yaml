@@ -31,6 +31,10 @@ command:
   hold_radius: 0.1   # [m] at a zero command the CoM is held within this of where it stopped (0: no hold) ...
   hold_leak: 2.0     # [s] ... and that point creeps after the CoM with this time constant (0: it does not)
   hold_max_speed: 0.3  # [m/s] no hold while the CoM is faster (the catching steps of a push go with it)
+gait:                # the gait period while moving (thesis 2.27): T = 2 h tan(alpha_max) / |v + yawdot x r| + T_swing
+  period_adaptation: true
+  alpha_max: 0.35    # [rad] largest leg angle hip -> foot over a stance
+  period_min: 0.25   # [s] never shorter; never longer than the gait's own period (Table 6.1)
 safety:
   leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
   max_tilt: 1.0      # [rad] beyond: damping (fallen)

@@ -165,6 +165,11 @@ TEST(ConfigReader, MissingKeyOutOfRangeAndBadYamlAreNamed) {
   EXPECT_NE(msg.find("not valid YAML"), std::string::npos) << msg;
   msg = error_of([](auto p) { load_heuristic_params(p); }, temp_dir() + "/none.yaml");
   EXPECT_NE(msg.find("none.yaml: cannot open file"), std::string::npos) << msg;
+  // The gait period adaptation (2.27) is on or off explicitly: a missing switch is refused, not defaulted.
+  const std::string ctl = read("config/controller/mini_cheetah.yaml");
+  msg = error_of([](auto p) { control::load_controller_config(p); },
+                 write("missing_adapt.yaml", replace_once(ctl, "  period_adaptation: true", "")));
+  EXPECT_NE(msg.find("key 'gait.period_adaptation': missing"), std::string::npos) << msg;
   // Keys in lists name their index.
   const std::string robot = read("config/robots/mini_cheetah.yaml");
   const std::string leg = replace_once(robot, "side: -1", "sides: -1");
@@ -321,7 +326,8 @@ TEST(ConfigReader, CompiledInDefaultsEqualTheShippedValues) {
   SAME(seek_speed_mps); SAME(seek_depth_m); SAME(tracking.kp_p); SAME(tracking.kd_v); SAME(tracking.kp_theta);
   SAME(tracking.kd_rate); SAME(tracking.max_correction_N); SAME(hold_radius_m); SAME(hold_leak_s);
   SAME(hold_max_speed_mps); SAME(max_accel_mps2); SAME(max_yaw_accel_rps2); SAME(max_speed_mps);
-  SAME(max_yaw_rate_rps); SAME(leg_timeout_s); SAME(max_tilt_rad);
+  SAME(max_yaw_rate_rps); SAME(leg_timeout_s); SAME(max_tilt_rad); SAME(period_adaptation); SAME(alpha_max_rad);
+  SAME(period_min_s);
 #undef SAME
   const operator_app::OperatorConfig o = operator_app::load_operator_config("config/operator/limits.yaml"), od;
 #define SAME(field) EXPECT_EQ(od.field, o.field) << #field

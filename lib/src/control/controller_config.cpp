@@ -15,7 +15,7 @@ constexpr config::Raise kRaise = &config::raise_as<ModelError>;
 
 ControllerConfig parse_document(const config::Document& doc) {
   const config::Map root = doc.root(
-      {"stand_up", "damping", "stance", "swing", "tracking", "command", "safety", "files", "estimator"});
+      {"stand_up", "damping", "stance", "swing", "tracking", "command", "gait", "safety", "files", "estimator"});
   ControllerConfig c;
   const config::Map su = root.map("stand_up", {"time", "kp", "kd", "handover_tilt"});
   c.stand_up_time_s = su.number("time", 0.05, 10);
@@ -50,6 +50,11 @@ ControllerConfig parse_document(const config::Document& doc) {
   c.hold_radius_m = cmd.number("hold_radius", 0.0, 10.0);
   c.hold_leak_s = cmd.number("hold_leak", 0.0, 1000.0);
   c.hold_max_speed_mps = cmd.number("hold_max_speed", 0.0, 100.0);
+  const config::Map ga = root.map("gait", {"period_adaptation", "alpha_max", "period_min"});
+  if (!ga.has("period_adaptation")) ga.fail("period_adaptation", "missing (true or false)");
+  c.period_adaptation = ga.flag("period_adaptation", false);
+  c.alpha_max_rad = ga.number("alpha_max", 0.01, 1.5);
+  c.period_min_s = ga.number("period_min", 0.05, 5.0);
   const config::Map sf = root.map("safety", {"leg_timeout", "max_tilt"});
   c.leg_timeout_s = sf.number("leg_timeout", 0.001, 1.0);
   c.max_tilt_rad = sf.number("max_tilt", 0.1, 3.2);

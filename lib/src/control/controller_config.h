@@ -48,6 +48,12 @@ struct ControllerConfig {
   double max_yaw_accel_rps2 = 4.0;
   double max_speed_mps = 3.5;         // commands beyond are clamped
   double max_yaw_rate_rps = 4.5;
+  // Gait period adaptation (thesis 2.27): while moving, T_P = 2 h tan(alpha_max) / |v + psi_dot x r| +
+  // T_swing for the ramped command, at most the gait's own period and at least period_min: at speed the
+  // stance shortens so that a foot's travel under the hip stays within the leg angle alpha_max.
+  bool period_adaptation = true;
+  double alpha_max_rad = 0.35;
+  double period_min_s = 0.25;
   // Safety.
   double leg_timeout_s = 0.02;        // a leg without fresh data this long -> damping
   double max_tilt_rad = 1.0;          // beyond: damping (fallen)

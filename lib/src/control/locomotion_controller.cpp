@@ -43,6 +43,13 @@ LegControllerParams leg_params(const ControllerConfig& c) {
   return p;
 }
 
+GaitSchedulerParams gait_params(const ControllerConfig& c) {
+  GaitSchedulerParams p;
+  p.alpha_max_rad = c.alpha_max_rad;
+  p.period_min_s = c.period_min_s;
+  return p;
+}
+
 const char* mode_message(Mode m) {
   switch (m) {
     case Mode::kPassive: return "mode passive";
@@ -74,7 +81,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
       cfg_(config),
       plan_(std::move(scheduler), rpc_config, config.tracking),
       estimator_(model, config.estimator),
-      gait_(kLegs),
+      gait_(kLegs, gait_params(config)),
       switch_policy_(rpc_config),
       references_(model_, cfg_),
       legs_(model, leg_params(config)) {
@@ -189,6 +196,22 @@ void LocomotionController::update_position_hold(const StateEstimate& est, double
   rcmd->p_hold_W = p_hold_W_;
 }
 
+// (2.27) for the ramped command: the gait's own period at low speed, shorter as the feet's speed under the hips
+// grows, never below period_min; the swing time is the gait's nominal one.
+void LocomotionController::adapt_period() {
+  if (!cfg_.period_adaptation || current_gait_->is_static()) return;
+  double r_xy[2 * kLegs];
+  for (int i = 0; i < kLegs; ++i) {
+    r_xy[2 * i] = model_.legs[i].hip_B.x();
+    r_xy[2 * i + 1] = model_.legs[i].hip_B.y();
+  }
+  const double nominal = current_gait_->period_s;
+  const double swing = (1.0 - current_gait_->switching_phase) * nominal;
+  const double v[2] = {v_cmd_B_.x(), v_cmd_B_.y()};
+  const double T = std::min(nominal, gait_.adapted_period(height_des_, v, yaw_rate_cmd_, r_xy, swing));
+  if (std::abs(T - gait_.period_s()) > 1e-12) gait_.set_period(T, false);
+}
+
 // The gait in force: the operator's (or stand), overridden by push recovery while standing.
 const GaitDef* LocomotionController::select_gait(const OperatorInput& cmd, const rpc::StateVec& x, double t) {
   const GaitDef* wanted = mode_ == Mode::kStand ? stand_gait_ : (cmd.gait ? cmd.gait : trot_gait_);
@@ -235,8 +258,14 @@ void LocomotionController::drive_legs(const SensorInput& in, JointCommands* out)
 void LocomotionController::balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out) {
   const StateEstimate& est = estimator_.estimate();
   const rpc::StateVec x = state_vector();
-  const GaitDef* gait = select_gait(cmd, x, in.t);
-  const rpc::RpcCommand rcmd = rpc_command(est, dt);
+  // The gait as it runs: its definition at the scheduler's period (2.27 adapts it), so the plan predicts the
+  // contacts the legs will make.
+  gait_in_force_ = *select_gait(cmd, x, in.t);
+  if (!gait_in_force_.is_static()) gait_in_force_.period_s = gait_.period_s();
+  const GaitDef* gait = &gait_in_force_;
+  rpc::RpcCommand rcmd = rpc_command(est, dt);
+  // The stepping heuristic's a1 was set for the gait's own stance time: it follows the stance in force.
+  if (!current_gait_->is_static()) rcmd.step_scale = gait_.period_s() / current_gait_->period_s;
 
   // 1. Contacts.
   std::array<bool, kLegs> scheduled{};
@@ -414,6 +443,7 @@ bool LocomotionController::step(const SensorInput& in, const OperatorInput& cmd,
   estimate_state(in, dt);
   update_mode(in, cmd, stale);
   ramp_command(cmd, dt);
+  if (mode_ == Mode::kLocomotion) adapt_period();
   if (mode_ == Mode::kStand || mode_ == Mode::kLocomotion) gait_.update(dt);
 
   switch (mode_) {

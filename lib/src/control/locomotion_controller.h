@@ -96,6 +96,7 @@ class LocomotionController {
   void estimate_state(const SensorInput& in, double dt);
   void update_mode(const SensorInput& in, const OperatorInput& cmd, bool stale);
   void ramp_command(const OperatorInput& cmd, double dt);
+  void adapt_period();
   void balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out);
   void finalize(const SensorInput& in, JointCommands* out);
   void publish_telemetry();
@@ -140,6 +141,7 @@ class LocomotionController {
   Eigen::Vector2d hold_speed_W_ = Eigen::Vector2d::Zero();  // low-passed CoM velocity for the hold's gate
   double height_des_ = 0.0;
   const GaitDef* current_gait_ = nullptr;
+  GaitDef gait_in_force_;  // current_gait_ at the scheduler's period (balance())
   const GaitDef* stand_gait_ = nullptr;
   const GaitDef* trot_gait_ = nullptr;
   // This tick's stage results.

@@ -105,7 +105,8 @@ StateVec velocity_blended_reference(const StateVec& x_ref, const StateVec& x0, c
 }
 
 Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, const StateVec& x_td,
-                                     const StateVec& x_now, const StateVec& x_ref_now, double ground_z) {
+                                     const StateVec& x_now, const StateVec& x_ref_now, double ground_z,
+                                     double step_scale) {
   const HeuristicParams& hp = ctx.heuristics;
   const Eigen::Vector3d& hip_B = ctx.physics.hip_B.at(leg);
   const Eigen::Vector3d rpy = x_td.segment<3>(3);
@@ -116,7 +117,7 @@ Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, cons
   Eigen::Vector3d r = h::hip_centred_step(rpy, hip_B);
   const HeuristicSet& on = hp.enabled;
   Eigen::Vector3d step_H = Eigen::Vector3d::Zero();
-  if (on.has(Heuristic::kTranslationalStepping)) step_H += h::translational_step(hp, v_H);
+  if (on.has(Heuristic::kTranslationalStepping)) step_H += step_scale * h::translational_step(hp, v_H);
   if (on.has(Heuristic::kInPlaceTurning)) step_H += h::in_place_turning_step(hp, yawdot, hip_B);
   if (on.has(Heuristic::kHighSpeedTurning)) step_H += h::high_speed_turning_step(hp, v_H, yawdot);
   r += Rz * step_H;
@@ -213,7 +214,7 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
       if (seg.contact[k][i]) {
         if (!holding) {  // touchdown at the start of segment k
           const StateVec x_td = reference_state(*c, in.x, in.command, in.gait, phi0, seg.t_start[k]);
-          hold = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z);
+          hold = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z, in.command.step_scale);
           holding = true;
         }
         p.p_foot_ref_W[k][i] = hold;
@@ -221,7 +222,7 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
         holding = false;
         const double t_td = seg.t_start[k] + Tp * (1.0 - seg.phase[k][i]);
         const StateVec x_td = reference_state(*c, in.x, in.command, in.gait, phi0, t_td);
-        p.p_foot_ref_W[k][i] = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z);
+        p.p_foot_ref_W[k][i] = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z, in.command.step_scale);
       }
     }
   }

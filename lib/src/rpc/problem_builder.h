@@ -30,6 +30,9 @@ struct RpcCommand {
   // (world x, y) instead of where it is now, so a disturbed robot steps back rather than drifting.
   bool hold_position = false;
   Eigen::Vector2d p_hold_W = Eigen::Vector2d::Zero();
+  // The translational stepping heuristic's a1 times this: the stance time in force over the gait's own, for
+  // which a1 was set (a1 = T_stance / 2); the period adaptation (2.27) shortens the stance at speed.
+  double step_scale = 1.0;
 };
 
 struct RpcBuildInput {
@@ -75,9 +78,11 @@ StateVec velocity_blended_reference(const StateVec& x_ref, const StateVec& x0, c
 StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const RpcCommand& cmd,
                          const GaitDef* gait, double phi0_start, double t);
 // Heuristic touchdown point (world) of `leg` for a touchdown at reference state x_td, with the capture-point
-// correction for the velocity error of the current state x_now.
+// correction for the velocity error of the current state x_now; step_scale multiplies the translational
+// stepping term (RpcCommand::step_scale).
 Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, const StateVec& x_td,
-                                     const StateVec& x_now, const StateVec& x_ref_now, double ground_z);
+                                     const StateVec& x_now, const StateVec& x_ref_now, double ground_z,
+                                     double step_scale = 1.0);
 // Heuristic stance force (world) of one of `num_stance` stance feet at reference state x (impulse scaling
 // with the gait's factor xi, plus its share of the centripetal force).  Zero for num_stance = 0.
 Eigen::Vector3d heuristic_force_W(const RpcBuilderContext& ctx, const StateVec& x_ref, double xi, int num_stance);
