@@ -38,7 +38,7 @@ AXES = {"vx": ("--vx", "m/s", 3.5), "vy": ("--vy", "m/s", 2.4), "yaw_rate": ("--
 PLANES = (("vx", "vy"), ("vx", "yaw_rate"), ("vy", "yaw_rate"))
 THESIS = {"naive": {"vx_max": 1.6, "vy_max": 1.4, "yaw_rate_max": 1.8},
           "full": {"vx_max": 3.5, "vy_max": 2.4, "yaw_rate_max": 4.5, "area_gain": 4.0}}
-DEFAULTS = {"step_vx": 0.5, "step_vy": 0.6, "step_yaw_rate": 0.9, "seeds": (1, 2, 3), "hold_s": 2.0,
+DEFAULTS = {"step_vx": 0.5, "step_vy": 0.6, "step_yaw_rate": 0.9, "seeds": (1, 2, 3), "hold_s": 1.5,
             "start_s": 1.5, "solve_model": "1.5:0.7"}
 
 
