@@ -1,11 +1,12 @@
 // The KKT solver behind IPOPT's MA27 interface (rpc/kkt_ma27.h, rpc/sparse_ldl.h), against dense Eigen:
 // solutions and inertia of random KKT systems, duplicates and either triangle, the singular report, the
-// memory negotiation (-3 / -4), the order (zero-diagonal rows last), and the two KKT solvers giving IPOPT the
-// same optimum on every rpc-bench instance.
+// memory negotiation (-3 / -4), the order (zero-diagonal rows last), the factorization and solve equal bit for
+// bit to the textbook loops, and the two KKT solvers giving IPOPT the same optimum on every rpc-bench instance.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -140,6 +141,109 @@ TEST(SparseLdl, RandomKktSystemsSolveWithTheRightInertia) {
     ASSERT_EQ(s.factor(t), 0);
     const Eigen::VectorXd x2 = s.solve(b);
     EXPECT_LT((1.5 * A * x2 - b).norm(), 1e-9 * (1.0 + A.norm() * x2.norm()));
+  }
+}
+
+// The textbook up-looking LDL^T (the elimination-tree walk inside the factorization, one update at a time),
+// as the library had it before the row patterns were precomputed and the updates paired: the faster code must
+// give the same factors and solutions bit for bit, or every closed-loop result would move.
+int reference_numeric(int n, const int* Ap, const int* Ai, const double* Ax, const double* diag, const int* Lp,
+                      const int* parent, int* Li, double* Lx, double* D) {
+  std::vector<double> y(static_cast<size_t>(n), 0.0);
+  std::vector<int> pattern(static_cast<size_t>(n)), flag(static_cast<size_t>(n)), fill(static_cast<size_t>(n));
+  int negative = 0;
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag[k] = k;
+    fill[k] = 0;
+    for (int p = Ap[k]; p < Ap[k + 1]; ++p) {
+      int i = Ai[p];
+      y[i] += Ax[p];
+      int len = 0;
+      for (; flag[i] != k; i = parent[i]) {
+        pattern[len++] = i;
+        flag[i] = k;
+      }
+      while (len > 0) pattern[--top] = pattern[--len];
+    }
+    double d = diag[k];
+    for (; top < n; ++top) {
+      const int i = pattern[top];
+      const double yi = y[i];
+      y[i] = 0.0;
+      const int end = Lp[i] + fill[i];
+      for (int p = Lp[i]; p < end; ++p) y[Li[p]] -= Lx[p] * yi;
+      const double lki = yi / D[i];
+      d -= lki * yi;
+      Li[end] = k;
+      Lx[end] = lki;
+      ++fill[i];
+    }
+    D[k] = d;
+    if (d < 0.0) ++negative;
+  }
+  return negative;
+}
+
+TEST(SparseLdl, FactorsAndSolvesBitForBitAsTheTextbookLoop) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n_x = 10 + 7 * trial, n_c = 1 + (trial * 5) % (n_x / 2);
+    const Triplets t = random_kkt(n_x, n_c, trial % 2 == 1, &rng);
+    const int n = t.n;
+    // The upper triangle by columns in the given order (constraints last), duplicates kept; delta_c on the
+    // constraint block so that every pivot is nonzero.
+    std::vector<int> Ap(static_cast<size_t>(n) + 1, 0), Ai;
+    std::vector<double> Ax, diag(static_cast<size_t>(n), 0.0);
+    for (size_t e = 0; e < t.a.size(); ++e)
+      if (t.irn[e] != t.icn[e]) ++Ap[static_cast<size_t>(std::max(t.irn[e], t.icn[e]))];
+    for (int j = 0; j < n; ++j) Ap[j + 1] += Ap[j];
+    Ai.resize(static_cast<size_t>(Ap[n]));
+    Ax.resize(static_cast<size_t>(Ap[n]));
+    std::vector<int> next(Ap.begin(), Ap.end() - 1);
+    for (size_t e = 0; e < t.a.size(); ++e) {
+      const int r = t.irn[e] - 1, c = t.icn[e] - 1;
+      if (r == c) {
+        diag[r] += t.a[e];
+      } else {
+        const int q = next[std::max(r, c)]++;
+        Ai[q] = std::min(r, c);
+        Ax[q] = t.a[e];
+      }
+    }
+    for (int j = n_x; j < n; ++j) diag[j] -= 1e-8;
+    std::vector<int> parent(static_cast<size_t>(n)), counts(static_cast<size_t>(n)), work(2 * static_cast<size_t>(n));
+    ldl::symbolic(n, Ap.data(), Ai.data(), parent.data(), counts.data(), work.data());
+    std::vector<int> Lp(static_cast<size_t>(n) + 1, 0);
+    for (int k = 0; k < n; ++k) Lp[k + 1] = Lp[k] + counts[k];
+    const size_t nnz = static_cast<size_t>(std::max(1, Lp[n]));
+    std::vector<int> Rp(static_cast<size_t>(n) + 1), Ri(nnz);
+    ASSERT_EQ(ldl::row_patterns(n, Ap.data(), Ai.data(), parent.data(), Rp.data(), Ri.data(), work.data()), Lp[n]);
+
+    std::vector<int> Li_ref(nnz), Li(nnz), fill(static_cast<size_t>(n));
+    std::vector<double> Lx_ref(nnz), Lx(nnz), D_ref(static_cast<size_t>(n)), D(static_cast<size_t>(n));
+    std::vector<double> y(static_cast<size_t>(n), 0.0), scale(static_cast<size_t>(n), 1.0);
+    const int neg_ref = reference_numeric(n, Ap.data(), Ai.data(), Ax.data(), diag.data(), Lp.data(), parent.data(),
+                                          Li_ref.data(), Lx_ref.data(), D_ref.data());
+    const int neg = ldl::numeric(n, Ap.data(), Ai.data(), Ax.data(), diag.data(), scale.data(), 0.0, Lp.data(),
+                                 Rp.data(), Ri.data(), Li.data(), Lx.data(), D.data(), y.data(), fill.data());
+    ASSERT_EQ(neg, neg_ref) << "trial " << trial;
+    EXPECT_EQ(Li, Li_ref) << "trial " << trial;
+    EXPECT_EQ(0, std::memcmp(Lx.data(), Lx_ref.data(), sizeof(double) * static_cast<size_t>(Lp[n]))) << "trial " << trial;
+    EXPECT_EQ(0, std::memcmp(D.data(), D_ref.data(), sizeof(double) * static_cast<size_t>(n))) << "trial " << trial;
+    for (double v : y) EXPECT_EQ(v, 0.0);  // the workspace is left zero for the next factorization
+
+    // The solve against the textbook loops: forward, diagonal, backward.
+    std::vector<double> x(static_cast<size_t>(n));
+    for (double& v : x) v = std::uniform_real_distribution<>(-1, 1)(rng);
+    std::vector<double> x_ref = x;
+    for (int j = 0; j < n; ++j)
+      for (int p = Lp[j]; p < Lp[j + 1]; ++p) x_ref[Li_ref[p]] -= Lx_ref[p] * x_ref[j];
+    for (int j = 0; j < n; ++j) x_ref[j] /= D_ref[j];
+    for (int j = n - 1; j >= 0; --j)
+      for (int p = Lp[j]; p < Lp[j + 1]; ++p) x_ref[j] -= Lx_ref[p] * x_ref[Li_ref[p]];
+    ldl::solve(n, Lp.data(), Li.data(), Lx.data(), D.data(), x.data());
+    EXPECT_EQ(0, std::memcmp(x.data(), x_ref.data(), sizeof(double) * static_cast<size_t>(n))) << "trial " << trial;
   }
 }
 

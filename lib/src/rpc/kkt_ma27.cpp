@@ -27,7 +27,7 @@ constexpr double kZeroPivot = 1e-14;
 struct OrderEntry {
   int n = -1, nz = -1;
   unsigned long long hash = 0;
-  std::vector<int> delayed, perm, parent, lnz;
+  std::vector<int> delayed, perm, parent, lnz, rp, ri;  // order, elimination tree, column counts, row patterns
   long long nnz_l = -1;
   unsigned long long used = 0;  // last use, for replacement
 };
@@ -57,7 +57,7 @@ struct OrderCache {
 };
 
 struct Scratch {
-  std::vector<int> colp, rowi, delayed, pinv, parent, lnz, flag, pattern, fill, Ap, Ai;
+  std::vector<int> colp, rowi, delayed, pinv, parent, lnz, rp, ri, flag, fill, Ap, Ai;
   std::vector<double> Ax, diag, scale, y;
   OrderCache cache;
 };
@@ -240,13 +240,15 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
     }
   }
 
-  // The elimination tree: the cached one for this pattern and order, else computed (into the cache when the
-  // order is the cached one).
-  s.flag.resize(nn);
+  // The elimination tree and the row patterns of L: the cached ones for this pattern and order, else computed
+  // (into the cache when the order is the cached one).
+  s.flag.resize(2 * nn);
   OrderEntry* c = s.cache.find(N, NZ, h, ikeep + N);
   const bool same_order = c != nullptr && std::equal(perm, perm + N, c->perm.begin());
   std::vector<int>& tree = same_order ? c->parent : s.parent;
   std::vector<int>& counts = same_order ? c->lnz : s.lnz;
+  std::vector<int>& rp = same_order ? c->rp : s.rp;
+  std::vector<int>& ri = same_order ? c->ri : s.ri;
   long long nnz_l = same_order ? c->nnz_l : -1;
   if (nnz_l < 0) {
     tree.resize(nn);
@@ -254,6 +256,11 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
     ldl::symbolic(N, s.Ap.data(), s.Ai.data(), tree.data(), counts.data(), s.flag.data());
     nnz_l = 0;
     for (size_t k = 0; k < nn; ++k) nnz_l += counts[k];
+    if (nnz_l <= std::numeric_limits<int>::max()) {
+      rp.resize(nn + 1);
+      ri.resize(std::max<size_t>(1, static_cast<size_t>(nnz_l)));
+      ldl::row_patterns(N, s.Ap.data(), s.Ai.data(), tree.data(), rp.data(), ri.data(), s.flag.data());
+    }
     if (same_order) c->nnz_l = nnz_l;
     s.cache.largest_nnz_l = std::max(s.cache.largest_nnz_l, nnz_l);
   }
@@ -283,10 +290,8 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   Lp[0] = 0;
   for (int k = 0; k < N; ++k) Lp[k + 1] = Lp[k] + counts[static_cast<size_t>(k)];
   s.y.assign(nn, 0.0);
-  s.pattern.resize(nn);
   const int neg = ldl::numeric(N, s.Ap.data(), s.Ai.data(), s.Ax.data(), s.diag.data(), s.scale.data(),
-                               kZeroPivot, Lp, tree.data(), Li, Lx, D, s.y.data(), s.pattern.data(),
-                               s.flag.data(), s.fill.data());
+                               kZeroPivot, Lp, rp.data(), ri.data(), Li, Lx, D, s.y.data(), s.fill.data());
   info[8] = static_cast<int>(nnz_l);  // real words used for the factors, as MA27's INFO(9)
   info[9] = static_cast<int>(need_iw);
   if (neg < 0) {

@@ -20,15 +20,21 @@ namespace cheetah::rpc::ldl {
 // below the diagonal.  work: n ints.
 void symbolic(int n, const int* Ap, const int* Ai, int* parent, int* Lnz, int* work);
 
+// The pattern of every row of L, in the order numeric() eliminates its columns (each after the columns it
+// depends on): row k's columns i < k are Ri[Rp[k]] ... Ri[Rp[k+1] - 1].  It depends on the pattern only, so
+// it is computed once per pattern and order.  Ap, Ai as for symbolic, parent from it.  Out: Rp (n+1), Ri
+// (nnz(L), the sum of symbolic's counts).  work: 2n ints.  Returns nnz(L).
+int row_patterns(int n, const int* Ap, const int* Ai, const int* parent, int* Rp, int* Ri, int* work);
+
 // Numeric factorization A = L D L^T with L unit lower triangular.  Ax: values of the upper triangle (same
 // layout as Ai, duplicates summed), diag[k]: diagonal of A.  Lp (n+1): column pointers of L from symbolic's
-// counts.  Out: Li, Lx (column k of L below the diagonal, rows increasing), D.  A pivot is zero when
-// |d_k| <= zero_tol * scale[k] or not finite (scale[k]: the size of row k of A, e.g. its largest entry).
-// Workspace: y (n doubles), pattern, flag, fill (n ints each).  Returns the number of negative pivots, or
-// -(k + 1) when pivot k is zero.
+// counts; Rp, Ri: row_patterns of the same Ap, Ai.  Out: Li, Lx (column k of L below the diagonal, rows
+// increasing), D.  A pivot is zero when |d_k| <= zero_tol * scale[k] or not finite (scale[k]: the size of row
+// k of A, e.g. its largest entry).  Workspace: y (n doubles, all zero on entry; zero again on a completed
+// factorization), fill (n ints).  Returns the number of negative pivots, or -(k + 1) when pivot k is zero.
 int numeric(int n, const int* Ap, const int* Ai, const double* Ax, const double* diag, const double* scale,
-            double zero_tol, const int* Lp, const int* parent, int* Li, double* Lx, double* D, double* y,
-            int* pattern, int* flag, int* fill);
+            double zero_tol, const int* Lp, const int* Rp, const int* Ri, int* Li, double* Lx, double* D,
+            double* y, int* fill);
 
 // Solves L D L^T x = b in place (x holds b on entry).
 void solve(int n, const int* Lp, const int* Li, const double* Lx, const double* D, double* x);
