@@ -16,6 +16,9 @@ namespace {
 constexpr int kMagic = 0x4c444c54;
 constexpr int kHeader = 4;  // magic, N, nnz(L), offset of Lx in A
 constexpr int kOrdered = 0x4f524452;
+// OrderEntry::slot of a triplet on the diagonal, and of one out of range (skipped, as MA27 does).
+constexpr int kDiagonal = -1;
+constexpr int kOutOfRange = -2;
 // A pivot smaller than this times the largest entry of its row is zero (the matrix is singular).
 constexpr double kZeroPivot = 1e-14;
 
@@ -28,6 +31,9 @@ struct OrderEntry {
   int n = -1, nz = -1;
   unsigned long long hash = 0;
   std::vector<int> delayed, perm, parent, lnz, rp, ri;  // order, elimination tree, column counts, row patterns
+  // The permuted upper triangle's structure (Ap, Ai) and where each of IPOPT's triplets goes: its permuted row
+  // and column, and its slot in Ax (or kDiagonal, or kOutOfRange).  Empty until the first assembly in this order.
+  std::vector<int> Ap, Ai, slot, prow, pcol;
   long long nnz_l = -1;
   unsigned long long used = 0;  // last use, for replacement
 };
@@ -202,49 +208,87 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
       c.delayed.assign(delayed, delayed + N);
       c.perm.assign(perm, perm + N);
       c.nnz_l = -1;  // the tree is computed below
+      c.slot.clear();  // and the assembly recorded
+      c.Ap.clear();
     }
     ikeep[2 * N] = kOrdered;
   }
-  s.pinv.resize(nn);
-  for (int k = 0; k < N; ++k) s.pinv[static_cast<size_t>(perm[k])] = k;
-
-  // The permuted upper triangle by columns, the diagonal, and the size of each row.
-  s.Ap.assign(nn + 1, 0);
+  // The permuted upper triangle by columns, the diagonal, and the size of each row.  Its structure depends on
+  // the pattern and the order only: the first time in a cached order it is built from the triplets and kept
+  // with each triplet's destination, later only the values are placed (the same additions, in triplet order).
+  OrderEntry* c = s.cache.find(N, NZ, h, ikeep + N);
+  const bool same_order = c != nullptr && std::equal(perm, perm + N, c->perm.begin());
   s.diag.assign(nn, 0.0);
   s.scale.assign(nn, 0.0);
-  for (int t = 0; t < NZ; ++t) {
-    const int r = irn[t] - 1, c = icn[t] - 1;
-    if (!in_range(N, r, c)) continue;
-    const int pr = s.pinv[static_cast<size_t>(r)], pc = s.pinv[static_cast<size_t>(c)];
-    if (pr != pc) ++s.Ap[static_cast<size_t>(std::max(pr, pc)) + 1];
-  }
-  for (size_t j = 0; j < nn; ++j) s.Ap[j + 1] += s.Ap[j];
-  const size_t offdiag = static_cast<size_t>(s.Ap[nn]);
-  s.Ai.resize(std::max<size_t>(1, offdiag));
-  s.Ax.resize(std::max<size_t>(1, offdiag));
-  s.fill.assign(s.Ap.begin(), s.Ap.end() - 1);
-  for (int t = 0; t < NZ; ++t) {
-    const int r = irn[t] - 1, c = icn[t] - 1;
-    if (!in_range(N, r, c)) continue;
-    const int pr = s.pinv[static_cast<size_t>(r)], pc = s.pinv[static_cast<size_t>(c)];
-    const double v = a[t];
-    const double av = std::fabs(v);
-    s.scale[static_cast<size_t>(pr)] = std::max(s.scale[static_cast<size_t>(pr)], av);
-    s.scale[static_cast<size_t>(pc)] = std::max(s.scale[static_cast<size_t>(pc)], av);
-    if (pr == pc) {
-      s.diag[static_cast<size_t>(pr)] += v;
-    } else {
-      const size_t q = static_cast<size_t>(s.fill[static_cast<size_t>(std::max(pr, pc))]++);
-      s.Ai[q] = std::min(pr, pc);
-      s.Ax[q] = v;
+  const bool assembled = same_order && c->slot.size() == static_cast<size_t>(NZ) && c->Ap.size() == nn + 1;
+  if (assembled) {
+    s.Ax.resize(std::max<size_t>(1, static_cast<size_t>(c->Ap[nn])));
+    for (int t = 0; t < NZ; ++t) {
+      const int q = c->slot[static_cast<size_t>(t)];
+      if (q == kOutOfRange) continue;
+      const int pr = c->prow[static_cast<size_t>(t)], pc = c->pcol[static_cast<size_t>(t)];
+      const double v = a[t];
+      const double av = std::fabs(v);
+      s.scale[static_cast<size_t>(pr)] = std::max(s.scale[static_cast<size_t>(pr)], av);
+      s.scale[static_cast<size_t>(pc)] = std::max(s.scale[static_cast<size_t>(pc)], av);
+      if (q == kDiagonal)
+        s.diag[static_cast<size_t>(pr)] += v;
+      else
+        s.Ax[static_cast<size_t>(q)] = v;
+    }
+  } else {
+    s.pinv.resize(nn);
+    for (int k = 0; k < N; ++k) s.pinv[static_cast<size_t>(perm[k])] = k;
+    s.Ap.assign(nn + 1, 0);
+    for (int t = 0; t < NZ; ++t) {
+      const int r = irn[t] - 1, col = icn[t] - 1;
+      if (!in_range(N, r, col)) continue;
+      const int pr = s.pinv[static_cast<size_t>(r)], pc = s.pinv[static_cast<size_t>(col)];
+      if (pr != pc) ++s.Ap[static_cast<size_t>(std::max(pr, pc)) + 1];
+    }
+    for (size_t j = 0; j < nn; ++j) s.Ap[j + 1] += s.Ap[j];
+    const size_t offdiag = static_cast<size_t>(s.Ap[nn]);
+    s.Ai.resize(std::max<size_t>(1, offdiag));
+    s.Ax.resize(std::max<size_t>(1, offdiag));
+    s.fill.assign(s.Ap.begin(), s.Ap.end() - 1);
+    if (same_order) {
+      c->slot.assign(static_cast<size_t>(NZ), kOutOfRange);
+      c->prow.assign(static_cast<size_t>(NZ), 0);
+      c->pcol.assign(static_cast<size_t>(NZ), 0);
+    }
+    for (int t = 0; t < NZ; ++t) {
+      const int r = irn[t] - 1, col = icn[t] - 1;
+      if (!in_range(N, r, col)) continue;
+      const int pr = s.pinv[static_cast<size_t>(r)], pc = s.pinv[static_cast<size_t>(col)];
+      const double v = a[t];
+      const double av = std::fabs(v);
+      s.scale[static_cast<size_t>(pr)] = std::max(s.scale[static_cast<size_t>(pr)], av);
+      s.scale[static_cast<size_t>(pc)] = std::max(s.scale[static_cast<size_t>(pc)], av);
+      int q = kDiagonal;
+      if (pr == pc) {
+        s.diag[static_cast<size_t>(pr)] += v;
+      } else {
+        q = s.fill[static_cast<size_t>(std::max(pr, pc))]++;
+        s.Ai[static_cast<size_t>(q)] = std::min(pr, pc);
+        s.Ax[static_cast<size_t>(q)] = v;
+      }
+      if (same_order) {
+        c->slot[static_cast<size_t>(t)] = q;
+        c->prow[static_cast<size_t>(t)] = pr;
+        c->pcol[static_cast<size_t>(t)] = pc;
+      }
+    }
+    if (same_order) {
+      c->Ap = s.Ap;
+      c->Ai = s.Ai;
     }
   }
+  const int* Ap = assembled ? c->Ap.data() : s.Ap.data();
+  const int* Ai = assembled ? c->Ai.data() : s.Ai.data();
 
   // The elimination tree and the row patterns of L: the cached ones for this pattern and order, else computed
   // (into the cache when the order is the cached one).
   s.flag.resize(2 * nn);
-  OrderEntry* c = s.cache.find(N, NZ, h, ikeep + N);
-  const bool same_order = c != nullptr && std::equal(perm, perm + N, c->perm.begin());
   std::vector<int>& tree = same_order ? c->parent : s.parent;
   std::vector<int>& counts = same_order ? c->lnz : s.lnz;
   std::vector<int>& rp = same_order ? c->rp : s.rp;
@@ -253,13 +297,13 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   if (nnz_l < 0) {
     tree.resize(nn);
     counts.resize(nn);
-    ldl::symbolic(N, s.Ap.data(), s.Ai.data(), tree.data(), counts.data(), s.flag.data());
+    ldl::symbolic(N, Ap, Ai, tree.data(), counts.data(), s.flag.data());
     nnz_l = 0;
     for (size_t k = 0; k < nn; ++k) nnz_l += counts[k];
     if (nnz_l <= std::numeric_limits<int>::max()) {
       rp.resize(nn + 1);
       ri.resize(std::max<size_t>(1, static_cast<size_t>(nnz_l)));
-      ldl::row_patterns(N, s.Ap.data(), s.Ai.data(), tree.data(), rp.data(), ri.data(), s.flag.data());
+      ldl::row_patterns(N, Ap, Ai, tree.data(), rp.data(), ri.data(), s.flag.data());
     }
     if (same_order) c->nnz_l = nnz_l;
     s.cache.largest_nnz_l = std::max(s.cache.largest_nnz_l, nnz_l);
@@ -290,7 +334,8 @@ void cheetah_ldl_ma27bd(int* n, int* nz, const int* irn, const int* icn, double*
   Lp[0] = 0;
   for (int k = 0; k < N; ++k) Lp[k + 1] = Lp[k] + counts[static_cast<size_t>(k)];
   s.y.assign(nn, 0.0);
-  const int neg = ldl::numeric(N, s.Ap.data(), s.Ai.data(), s.Ax.data(), s.diag.data(), s.scale.data(),
+  s.fill.resize(nn);
+  const int neg = ldl::numeric(N, Ap, Ai, s.Ax.data(), s.diag.data(), s.scale.data(),
                                kZeroPivot, Lp, rp.data(), ri.data(), Li, Lx, D, s.y.data(), s.fill.data());
   info[8] = static_cast<int>(nnz_l);  // real words used for the factors, as MA27's INFO(9)
   info[9] = static_cast<int>(need_iw);
