@@ -209,6 +209,27 @@ TEST(HeuristicParams, ErrorsNameTheKey) {
   }
 }
 
+TEST(HeuristicParams, ProvenanceMappingIsAcceptedAndIgnored) {
+  // The extraction (python/cheetahrpc/extraction/embed.py) records where each value came from in a
+  // `provenance:` mapping; the loader accepts exactly that key, reads nothing from it, and stays strict.
+  const std::string good = read_file("config/heuristics/mini_cheetah.yaml");
+  const std::string prov = good + "provenance:\n  tool: extract.py\n  commit: abc123\n"
+                                  "  parameters: {translational_stepping.a1: {old: [0.125, 0.125, 0.0]}}\n";
+  EXPECT_EQ(load_error(prov), "");
+  const HeuristicParams a = parse_heuristic_params(good, "a.yaml"), b = parse_heuristic_params(prov, "b.yaml");
+  EXPECT_EQ(a.step_trans_a1, b.step_trans_a1);
+  EXPECT_EQ(a.height_a2, b.height_a2);
+  EXPECT_EQ(a.periodic_d, b.periodic_d);
+  EXPECT_EQ(b.enabled, HeuristicSet::all());
+  EXPECT_NE(load_error(good + "provenance: extracted\n").find("key 'provenance': expected a mapping"),
+            std::string::npos)
+      << load_error(good + "provenance: extracted\n");
+  EXPECT_NE(load_error(good + "provenence: {tool: x}\n").find("key 'provenence': unknown key"), std::string::npos);
+  // Not a place for parameters: a block inside it changes nothing and is not an error either.
+  const HeuristicParams c = parse_heuristic_params(good + "provenance: {height_compensation: {a2: 1.0}}\n", "c.yaml");
+  EXPECT_EQ(c.height_a2, a.height_a2);
+}
+
 // ---- which heuristics are on: the file's `enabled` list and the one parser of a list given elsewhere ----
 
 TEST(HeuristicSet, ShippedFilesHaveEveryHeuristicOn) {

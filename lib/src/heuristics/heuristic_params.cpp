@@ -56,11 +56,15 @@ HeuristicSet parse_enabled(const config::Map& root) {
 
 HeuristicParams parse_document(const config::Document& doc) {
   static_assert(kNumHeuristics == 7, "one parameter block per heuristic");
-  const config::Map root = doc.root({"robot", "enabled", kNames[0], kNames[1], kNames[2], kNames[3], kNames[4],
-                                     kNames[5], kNames[6]});
+  const config::Map root = doc.root({"robot", "enabled", "provenance", kNames[0], kNames[1], kNames[2], kNames[3],
+                                     kNames[4], kNames[5], kNames[6]});
   HeuristicParams p;
   p.robot = root.text("robot");
   p.enabled = parse_enabled(root);
+  // Where the values came from (written by the extraction, python/cheetahrpc/extraction/embed.py): a record
+  // for people, never read.  Only a mapping, so that a stray scalar is not mistaken for one.
+  if (const YAML::Node prov = root.node("provenance"); prov && !prov.IsMap())
+    root.fail("provenance", "expected a mapping (a record of where the values came from; not read)");
 
   const double big = 100.0;
   const config::Map t = root.map(block(Heuristic::kTranslationalStepping), {"a1", "a0"});
