@@ -163,7 +163,11 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
     if (!o.plan_tracking) ccfg.tracking = control::PlanTrackingGains{};  // all zero: off
     const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
+    if (!o.heuristics_file.empty()) ccfg.heuristics = config_path(o.heuristics_file, "heuristics");
     HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
+    if (!o.heuristics_file.empty() && hp.robot != robot.name)
+      throw std::runtime_error("--heuristics-file: " + ccfg.heuristics + " is for robot '" + hp.robot +
+                               "', the run's robot is '" + robot.name + "'");
     if (o.heuristics) hp.enabled = *o.heuristics;
     sim::Scenario scenario = sim::load_scenario(config_path(o.scenario.empty() ? o.terrain : o.scenario, "scenarios"));
     if (o.drop_m > 0.0) scenario.initial.drop_height_m = o.drop_m;
@@ -190,9 +194,10 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     lat.max_latency_s = o.rpc_max_solve_ms >= 0 ? o.rpc_max_solve_ms * 1e-3 : -1.0;
     lat.spike_latency_s = o.rpc_spike_ms * 1e-3;
     lat.spike_every = o.rpc_spike_every;
-    if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking || o.heuristics))
+    if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking || o.heuristics ||
+                                 !o.heuristics_file.empty()))
       throw std::runtime_error("--record-io: the record's header does not carry --rpc-max-solve-ms, "
-                               "--rpc-spike-ms, --no-plan-tracking or --heuristics");
+                               "--rpc-spike-ms, --no-plan-tracking, --heuristics or --heuristics-file");
     auto sched_owned = control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz,
                                                                  o.model_scale, &lat, time_model);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();

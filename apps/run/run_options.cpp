@@ -77,6 +77,9 @@ std::string run_usage() {
          "                         orientation_compensation, periodic_orientation, height_compensation (default: the\n"
          "                         heuristics file's `enabled` list, all when it has none); none = the thesis' base\n"
          "                         case (4.20): feet under the hips, level body at the commanded height\n"
+         "  --heuristics-file FILE  the heuristic parameters from FILE (config/heuristics/FILE.yaml, or a path\n"
+         "                         ending in .yaml) instead of the controller file's `files.heuristics`; its robot\n"
+         "                         must be the run's (an extracted file: scripts/extract.py --write-heuristics)\n"
          "  --trace FILE.csv       write a per-step CSV trace (for plots)\n"
          "  --plan-trace FILE.jsonl  write every arriving RPC plan, one JSON object per line\n"
          "  --record-io FILE       write every tick's controller inputs and joint commands (%.17g text; the C API\n"
@@ -170,6 +173,10 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
     } catch (const std::invalid_argument& e) {
       throw apps::CliError(std::string("--heuristics: ") + e.what());
     }
+  }
+  if (auto v = args.value("--heuristics-file")) {
+    if (v->empty()) throw apps::CliError("--heuristics-file: expected a file name");
+    o.heuristics_file = *v;
   }
   o.ideal_actuators = args.flag("--ideal-actuators");
   o.json = args.flag("--json");

@@ -62,6 +62,7 @@ struct RunOptions {
   std::vector<GaitStep> gait_steps;          // --gait-at T:GAIT (repeatable): gait switches during the run
   double body_height = 0.0;                  // 0: nominal
   std::optional<HeuristicSet> heuristics;    // --heuristics: replaces the heuristics file's `enabled` list
+  std::string heuristics_file;               // --heuristics-file: replaces the controller file's heuristics file
   std::string record_io;                     // write the controller's inputs and outputs per tick here
                                              // (apps/run/io_record.h; replayed by test/capi/replay_io.c)
 };

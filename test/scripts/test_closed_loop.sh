@@ -90,6 +90,33 @@ assert same(default, every), (default, every)
 assert not same(default, two)   # the switches reach the controller
 PY
 then echo "PASS cheetah_run_heuristics_reported_in_json"; else echo "FAIL cheetah_run_heuristics_reported_in_json"; fi
+# --heuristics-file: the parameters from another file without writing a controller file (the extraction's
+# loop, docs/extraction.md).  A copy of the shipped file is the default run bit for bit; a file with other
+# values reaches the controller; a missing file, another robot's file and an empty name are refused.
+sed 's/^  a1: \[0.125, 0.125, 0.0\].*/  a1: [0.0, 0.0, 0.0]/' config/heuristics/mini_cheetah.yaml > "$WORK/no_step.yaml"
+cp config/heuristics/mini_cheetah.yaml "$WORK/copy.yaml"
+if python3 - "$(run_h)" "$(run_h --heuristics-file "$WORK/copy.yaml")" "$(run_h --heuristics-file "$WORK/no_step.yaml")" <<'PY'
+import json, sys
+default, copy, no_step = (json.loads(x) for x in sys.argv[1:4])
+measured = ("real_time_factor", "solve_ms_median", "solve_ms_p99")
+same = lambda a, b: {k: v for k, v in a.items() if k not in measured} == {k: v for k, v in b.items() if k not in measured}
+assert same(default, copy), (default, copy)
+assert not same(default, no_step) and no_step["heuristics"] == default["heuristics"], no_step
+PY
+then echo "PASS cheetah_run_heuristics_file_replaces_the_controller_files"; else echo "FAIL cheetah_run_heuristics_file_replaces_the_controller_files"; fi
+for bad in missing other_robot empty; do
+    case $bad in
+        missing) arg="$WORK/no_such.yaml"; want_rc=1; want="no_such.yaml" ;;
+        other_robot) arg=cheetah3; want_rc=1; want="--heuristics-file: .*cheetah3.yaml is for robot 'cheetah3', the run's robot is 'mini_cheetah'" ;;
+        empty) arg=""; want_rc=2; want="^cheetah-run: --heuristics-file: expected a file name" ;;
+    esac
+    "$BUILD_DIR/bin/cheetah-run" --heuristics-file "$arg" --duration 0.1 > "$WORK/hf.out" 2>"$WORK/hf.err"; rc=$?
+    if [[ $rc == "$want_rc" ]] && head -1 "$WORK/hf.err" | grep -q -- "$want"; then
+        echo "PASS cheetah_run_heuristics_file_refuses_$bad"
+    else
+        echo "FAIL cheetah_run_heuristics_file_refuses_$bad (rc $rc)"; sed 's/^/    /' "$WORK/hf.err" | head -3
+    fi
+done
 # ... and with none (the base case 4.20: feet under the hips, level body, nominal height) the robot still stands
 # and trots at 0.5 m/s, 3 seeds each, on the criteria of closed_loop_stands and closed_loop_trots_0.5mps.
 for seed in 1 2 3; do
