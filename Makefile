@@ -173,7 +173,10 @@ experiments: $(BUILD)/bin/cheetah-run
 # exploration staircases and validation randomized holds (forward, lateral, turning, combined), fits of every
 # pair of the variable set V, candidates and verdicts -> build/extract/<robot>/ (report.md, candidates.json,
 # png/); a rerun runs only missing runs and reuses the fits (EXTRACT_ARGS: e.g. --groups forward, --procs 2,
-# --report-only; see scripts/extract.py, docs/extraction.md).
+# --report-only; see scripts/extract.py, docs/extraction.md).  The loop of thesis Fig. 4-2 ("The loop" in
+# docs/extraction.md): EXTRACT_ARGS="--write-heuristics FILE.yaml" writes the accepted relations as a heuristics
+# file (provenance, a comment per parameter); EXTRACT_ARGS="--heuristics-file FILE.yaml" explores again with that
+# file embedded (cheetah-run --heuristics-file) into build/extract/<robot>.<FILE>/.
 EXTRACT_ROBOT ?= mini_cheetah
 ## extract: heuristic extraction (thesis ch. 4) -> build/extract/<robot>/ (EXTRACT_ROBOT, EXTRACT_ARGS)
 extract: $(BUILD)/bin/cheetah-run

@@ -17,8 +17,10 @@ SOLVE_MODEL = "1.5:0.7"
 CACHE_VERSION = 1
 
 
-def plan_runs(robot, out_dir, groups=None, hold_s=4.0, scale=1.0, seed=1, plan=None):
-    """[{group, kind, args, plan_trace, pattern, duration}] for the exploration and validation runs."""
+def plan_runs(robot, out_dir, groups=None, hold_s=4.0, scale=1.0, seed=1, plan=None, heuristics_file=None):
+    """[{group, kind, args, plan_trace, pattern, duration}] for the exploration and validation runs;
+    heuristics_file: cheetah-run --heuristics-file (the loop's "explore again" with an embedded file; the sweep
+    engine keys a run by the file's contents too)."""
     plan = plan or patterns.exploration_plan(robot, hold_s, seed, scale)
     runs = []
     for g, p in plan.items():
@@ -31,6 +33,8 @@ def plan_runs(robot, out_dir, groups=None, hold_s=4.0, scale=1.0, seed=1, plan=N
             args = ["--robot", robot, "--gait", "trot", "--start", f"{START_S:g}", "--duration", f"{dur:g}",
                     "--timeline", patterns.timeline_arg(holds), "--rpc-solve-model", SOLVE_MODEL,
                     "--seed", str(seed), "--plan-trace", trace]
+            if heuristics_file:
+                args += ["--heuristics-file", os.path.abspath(heuristics_file)]
             runs.append({"group": g, "kind": kind, "args": args, "plan_trace": trace, "duration": p["duration"],
                          "pattern": ("staircase" if kind == "explore" else "randomized holds") +
                          f" of {', '.join(p['varied'])}"})
@@ -161,12 +165,13 @@ def _cached_fitter(cache_dir, runs, group, sines, settle_s, bins, procs, progres
 
 
 def extract(robot, out_dir, binary, root, groups=None, names=None, hold_s=4.0, scale=1.0, seed=1, settle_s=1.0,
-            jobs=1, scheduler=None, procs=1, sines=True, opts=None, run=True, progress=True, plan=None):
-    """Everything; returns {"results", "rows", "summary"}.  Fits are cached in out_dir/fits by the traces'
+            jobs=1, scheduler=None, procs=1, sines=True, opts=None, run=True, progress=True, plan=None,
+            heuristics_file=None):
+    """Everything; returns {"results", "rows", "summary", "info", "runs"}.  Fits are cached in out_dir/fits by the traces'
     contents and the options, so a report can be redrawn without fitting again."""
     o = dict(analysis.DEFAULTS, **(opts or {}))
     os.makedirs(out_dir, exist_ok=True)
-    runs = plan_runs(robot, out_dir, groups, hold_s, scale, seed, plan)
+    runs = plan_runs(robot, out_dir, groups, hold_s, scale, seed, plan, heuristics_file)
     t0 = time.monotonic()
     summary = None
     if run:
@@ -188,7 +193,9 @@ def extract(robot, out_dir, binary, root, groups=None, names=None, hold_s=4.0, s
     rows = thesis.check(results, o)
     period = _period(runs)
     lines = [f"robot `{robot}`, trot (T_P = {period:g} s), `cheetah-run --rpc-solve-model {SOLVE_MODEL}` "
-             f"(solve latency from the iteration count), seed {seed}",
+             f"(solve latency from the iteration count), seed {seed}" +
+             (f", heuristics `--heuristics-file {heuristics_file}`" if heuristics_file else
+              ", the controller file's heuristics"),
              f"holds {hold_s * scale:g} s (staircase steps; the randomized holds last 0.5-1.5 times that), "
              f"steady state from {settle_s:g} s after every command change",
              f"groups: {', '.join(results)}; {sum(len(r['fits']) for r in results.values())} pairs fitted "
@@ -210,7 +217,7 @@ def extract(robot, out_dir, binary, root, groups=None, names=None, hold_s=4.0, s
         report.periodic_plot(p, results[p["group"]]["s_ex"],
                              os.path.join(out_dir, "png", f"periodic_{p['group']}_{p['dependent']}.png"))
     report.write_report(out_dir, results, rows, info)
-    return {"results": results, "rows": rows, "summary": summary, "info": info}
+    return {"results": results, "rows": rows, "summary": summary, "info": info, "runs": runs}
 
 
 def _period(runs):
