@@ -145,7 +145,7 @@ def high_speed_entries(info, opts):
                  for r in rows if r["independent"] == name]
         ok = _all_accepted(items, 4)
         a1 = float(np.mean([_lin(r["fit"])[1] for r in items])) if items else None
-        why = "" if ok else _verdict_note(items, 4)
+        why = "" if ok else _verdict_note(items, 4).replace("verdict below", "below")
         out.append(_entry("high_speed_turning", "a1", comp, a1, ok, "combined", items,
                           f"footstep minus stepping and turning against (pdot x Thetadot)_{'xy'[comp]} (4.28-4.30)",
                           why))
@@ -221,7 +221,7 @@ def periodic_entries(results, opts):
                   f"c {min(fit['c_levels']):.4g}-{max(fit['c_levels']):.4g} -> {fit['c']:.5g}")
         for k, v in (("b1", fit["b"]), ("c1", fit["c"]), ("d1", fit["d"])):
             e = _entry("periodic_orientation", k, comp, v, ok, "forward", [item], rel, why)
-            e["detail"] = detail
+            e.update(detail=detail, why_has_r2=True)
             out.append(e)
     return out
 
@@ -293,8 +293,9 @@ def merge(base, entries):
                 parts.append(f"{comp}{_num(old_v):g} -> {new_v:g} ({_r2_text(e)}, {e['group']})")
             else:
                 fitted = "" if e["value"] is None else f", fit {_num(e['value']):g}"
-                parts.append(f"{comp}kept {_num(old_v):g} ({e['why'] or 'not accepted'}; {_r2_text(e)}, "
-                             f"{e['group']}{fitted})")
+                why = e["why"] or "not accepted"
+                r2 = "" if e.get("why_has_r2") else f"; {_r2_text(e)}"
+                parts.append(f"{comp}kept {_num(old_v):g} ({why}{r2}, {e['group']}{fitted})")
             prov[name] = {"old": _num(old_v), "new": _num(e["value"]) if e["accepted"] else _num(old_v),
                           "replaced": bool(e["accepted"]), "relation": e["relation"], "group": e["group"],
                           "r2_explore": [round(x, 4) for x in e["r2_explore"]] if np.isfinite(e["r2_explore"][0])
@@ -387,7 +388,10 @@ def extraction_record(result, out_dir, robot, seed, hold_s, scale, settle_s, opt
         runs.append({"group": r["group"], "kind": r["kind"], "pattern": r["pattern"],
                      "trace": os.path.relpath(r["plan_trace"], out_dir),
                      "trace_sha256": _sha(r["plan_trace"]) if os.path.exists(r["plan_trace"]) else "missing",
-                     "steady_samples": g.get("steady"), "fell": g.get("fell")})
+                     "steady_samples": g.get("steady"), "fell": g.get("fell"),
+                     "run_commit": (r.get("version") or {}).get("commit", "unknown"),
+                     "run_binary_sha256": (r.get("version") or {}).get("binary_sha256", "unknown"),
+                     "run_finished_utc": r.get("finished_utc")})
     return {"out_dir": out_dir, "robot": robot, "seed": seed, "hold_s": hold_s, "scale": scale, "settle_s": settle_s,
             "explored_with": heuristics_file or "the controller file's heuristics",
             "thresholds": {k: opts[k] for k in ("tau_candidate", "tau_validate", "drop", "margin")}, "runs": runs}

@@ -65,6 +65,7 @@ def run_explorations(runs, out_dir, binary, root, jobs=1, scheduler=None, progre
         rec = store.load(r["key"]) or {}
         r["metrics"] = rec.get("metrics") if rec.get("status") == "done" else None
         r["error"] = rec.get("error")
+        r["version"], r["finished_utc"] = rec.get("version"), rec.get("finished_utc")
     return summary
 
 
@@ -86,6 +87,7 @@ def stored_metrics(runs, store_dir):
     for r in runs:
         rec = by_args.get(tuple(sweep.job_args(r["args"])), {})
         r["metrics"] = rec.get("metrics")
+        r["version"], r["finished_utc"] = rec.get("version"), rec.get("finished_utc")
 
 
 def _file_sha(path):
