@@ -5,7 +5,6 @@ and validated, the speed's dependency on time is flagged; a rerun runs nothing a
 import json
 import os
 import sys
-import time
 
 import pytest
 
@@ -51,9 +50,12 @@ def test_small_extraction_end_to_end(tmp_path):
     with open(os.path.join(out, "report.md")) as f:
         md = f.read()
     assert "## Table 4.1 relations" in md and "| `r_FR_x` | `vx` | selected | poly | 1 |" in md
-    # Resume: the runs come from the engine's store, the fits from the cache.
-    t0 = time.monotonic()
+    # Resume: the runs come from the engine's store, the fits from the cache (no fit file written again; a
+    # count, not a timing: this machine's wall time swings 2-3x).
+    fits_dir = os.path.join(out, "fits")
+    cached = {f: os.stat(os.path.join(fits_dir, f)).st_mtime_ns for f in os.listdir(fits_dir)}
+    assert cached
     again = pipeline.extract("mini_cheetah", out, CHEETAH_RUN, ROOT, **kw)
     assert again["summary"]["executed"] == 0 and again["summary"]["skipped"] == 2
-    assert time.monotonic() - t0 < 30
+    assert {f: os.stat(os.path.join(fits_dir, f)).st_mtime_ns for f in os.listdir(fits_dir)} == cached
     assert {r["key"]: r["r2_explore"] for r in again["rows"]} == {r["key"]: r["r2_explore"] for r in res["rows"]}
