@@ -22,12 +22,14 @@ Exit status: 0 when the report was written, 1 when a run
 or the fitting failed, 2 on bad usage or a missing binary.
 """
 import argparse
+import json
 import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "python"))
-from cheetahrpc.extraction import analysis, embed, pipeline, patterns, variables  # noqa: E402
+from cheetahrpc import sweep  # noqa: E402
+from cheetahrpc.extraction import analysis, embed, pipeline, patterns, report, variables  # noqa: E402
 
 
 def main(argv=None):
@@ -47,6 +49,8 @@ def main(argv=None):
     ap.add_argument("--procs", type=int, default=1, help="processes fitting pairs side by side (default 1)")
     ap.add_argument("--no-sines", action="store_true", help="polynomials only (4.8), no sums of sines (4.9)")
     ap.add_argument("--report-only", action="store_true", help="run nothing: report from the stored traces")
+    ap.add_argument("--publish", metavar="DOCS", help="also write DOCS/extraction/ROBOT.json (the candidates, "
+                    "their R² and verdicts)")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     ap.add_argument("--write-heuristics", metavar="FILE",
                     help="write the accepted relations as a heuristics file (embed.py; the loop of Fig. 4-2)")
@@ -97,6 +101,13 @@ def main(argv=None):
         print(f"{row['title']:60s} {row['dependent']:9s} R2 explore {row['r2_explore']:6.3f}  "
               f"validate {row['r2_validate']:6.3f}  {row['verdict']}")
     print(f"report: {os.path.join(out, 'report.md')}")
+    if a.publish:
+        with open(os.path.join(out, "candidates.json")) as f:
+            doc = report.published(json.load(f))
+        os.makedirs(os.path.join(a.publish, "extraction"), exist_ok=True)
+        dest = os.path.join(a.publish, "extraction", a.robot + ".json")
+        sweep.write_json(dest, doc)
+        print(f"published: {dest} ({len(doc['candidates'])} candidates)")
     if a.write_heuristics:
         base = a.base_heuristics or a.heuristics_file or os.path.join(ROOT, "config", "heuristics", a.robot + ".yaml")
         record = embed.extraction_record(res, out, a.robot, a.seed, a.hold, a.scale, a.settle, opts,

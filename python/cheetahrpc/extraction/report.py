@@ -169,6 +169,17 @@ def _sort_key(c):
             else 9, -c["fit"]["r2"])
 
 
+PUBLISHED_KEYS = ("group", "dependent", "independent", "role", "model", "degree", "params", "r2_explore",
+                  "r2_validate", "verdict")
+
+
+def published(candidates_doc):
+    """The shipped form of candidates.json (docs/extraction/<robot>.json): each candidate's model and its R² on
+    exploration and validation with the verdict, without the fitting's bookkeeping."""
+    return {"robot": candidates_doc["robot"],
+            "candidates": [{k: c.get(k) for k in PUBLISHED_KEYS} for c in candidates_doc["candidates"]]}
+
+
 def write_report(out_dir, results, rows, info):
     """report.md, candidates.json and the PNGs in out_dir.  results: {group: {"fits", "candidates", "s_ex",
     "s_val", "names", "runs"}}; rows: thesis.check(); info: what was run."""
