@@ -35,6 +35,24 @@ gait:                # the gait period while moving (thesis 2.27): T = 2 h tan(a
   period_adaptation: true
   alpha_max: 0.35    # [rad] largest leg angle hip -> foot over a stance
   period_min: 0.25   # [s] never shorter; never longer than the gait's own period (Table 6.1)
+adaptation:          # model-parameter learning laws (thesis 4.33-4.34; docs/controller.md, "Adaptation")
+  enabled: []        # of pitch, stepping; [] = off (cheetah-run --adapt overrides)
+  pitch:             # orientation compensation pitch = a1 pdot_x + a0; error: level body (0) - estimated pitch
+    k0: 0.5          # a0 += k0 S per gait cycle, S the cycle's mean error [rad], while |v| < v_min
+    k1: 0.5          # a1 += k1 S / v otherwise, v the cycle's mean commanded forward velocity
+    v_min: 0.3       # [m/s]
+    max_step_a0: 0.02    # [rad] at most per cycle
+    max_step_a1: 0.02    # [rad s/m]
+    range_a0: 0.2    # [rad] a0 stays within this of the heuristics file's value
+    range_a1: 0.2    # [rad s/m]
+  stepping:          # translational stepping r += a1 .* pdot + a0 (x, y); error: nominal footstep - touchdown
+    k0: 0.5
+    k1: 0.5
+    v_min: 0.3       # [m/s] along the axis
+    max_step_a0: 0.01    # [m] at most per cycle
+    max_step_a1: 0.01    # [s]
+    range_a0: 0.1    # [m]
+    range_a1: 0.1    # [s]
 safety:
   leg_timeout: 0.02  # [s] leg without fresh joint data -> damping
   max_tilt: 1.0      # [rad] beyond: damping (fallen)

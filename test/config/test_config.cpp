@@ -170,6 +170,24 @@ TEST(ConfigReader, MissingKeyOutOfRangeAndBadYamlAreNamed) {
   msg = error_of([](auto p) { control::load_controller_config(p); },
                  write("missing_adapt.yaml", replace_once(ctl, "  period_adaptation: true", "")));
   EXPECT_NE(msg.find("key 'gait.period_adaptation': missing"), std::string::npos) << msg;
+  // The adaptation block (thesis 4.33-4.34) is required, its list of laws too; unknown laws are refused.
+  const std::size_t ad = ctl.find("\nadaptation:"), ad_end = ctl.find("\nsafety:");
+  ASSERT_NE(ad, std::string::npos);
+  msg = error_of([](auto p) { control::load_controller_config(p); },
+                 write("missing_adaptation.yaml", ctl.substr(0, ad) + ctl.substr(ad_end)));
+  EXPECT_NE(msg.find("key 'adaptation': missing"), std::string::npos) << msg;
+  msg = error_of([](auto p) { control::load_controller_config(p); },
+                 write("missing_enabled.yaml", replace_once(ctl, "  enabled: []", "")));
+  EXPECT_NE(msg.find("key 'adaptation.enabled': missing"), std::string::npos) << msg;
+  msg = error_of([](auto p) { control::load_controller_config(p); },
+                 write("bad_law.yaml", replace_once(ctl, "  enabled: []", "  enabled: [pitch, yaw]")));
+  EXPECT_NE(msg.find("adaptation.enabled': unknown adaptation 'yaw'"), std::string::npos) << msg;
+  msg = error_of([](auto p) { control::load_controller_config(p); },
+                 write("missing_k1.yaml", replace_once(ctl, "    k1: 0.5", "")));
+  EXPECT_NE(msg.find("key 'adaptation.pitch.k1': missing"), std::string::npos) << msg;
+  const control::ControllerConfig both = control::load_controller_config(
+      write("both_laws.yaml", replace_once(ctl, "  enabled: []", "  enabled: [stepping, pitch]")));
+  EXPECT_TRUE(both.adaptation.pitch && both.adaptation.stepping);
   // Keys in lists name their index.
   const std::string robot = read("config/robots/mini_cheetah.yaml");
   const std::string leg = replace_once(robot, "side: -1", "sides: -1");
@@ -193,10 +211,11 @@ std::vector<std::string> yaml_files(const std::string& dir) {
 
 TEST(ConfigReader, EveryShippedConfigLoads) {
   int n = 0;
-  for (const auto& f : yaml_files("config/robots")) {
-    EXPECT_NO_THROW(load_robot_model(f)) << f;
-    ++n;
-  }
+  for (const char* dir : {"config/robots", "config/experiments/robots"})
+    for (const auto& f : yaml_files(dir)) {
+      EXPECT_NO_THROW(load_robot_model(f)) << f;
+      ++n;
+    }
   for (const auto& f : yaml_files("config/rpc")) {
     EXPECT_NO_THROW(rpc::load_rpc_config(f)) << f;
     ++n;
@@ -327,7 +346,13 @@ TEST(ConfigReader, CompiledInDefaultsEqualTheShippedValues) {
   SAME(tracking.kd_rate); SAME(tracking.max_correction_N); SAME(hold_radius_m); SAME(hold_leak_s);
   SAME(hold_max_speed_mps); SAME(max_accel_mps2); SAME(max_yaw_accel_rps2); SAME(max_speed_mps);
   SAME(max_yaw_rate_rps); SAME(leg_timeout_s); SAME(max_tilt_rad); SAME(period_adaptation); SAME(alpha_max_rad);
-  SAME(period_min_s);
+  SAME(period_min_s); SAME(adaptation.pitch); SAME(adaptation.stepping);
+  for (const auto& [d, f] : {std::pair{cd.adaptation.pitch_law, c.adaptation.pitch_law},
+                             std::pair{cd.adaptation.stepping_law, c.adaptation.stepping_law}}) {
+    EXPECT_EQ(d.k0, f.k0); EXPECT_EQ(d.k1, f.k1); EXPECT_EQ(d.v_min, f.v_min);
+    EXPECT_EQ(d.max_step_a0, f.max_step_a0); EXPECT_EQ(d.max_step_a1, f.max_step_a1);
+    EXPECT_EQ(d.range_a0, f.range_a0); EXPECT_EQ(d.range_a1, f.range_a1);
+  }
 #undef SAME
   const operator_app::OperatorConfig o = operator_app::load_operator_config("config/operator/limits.yaml"), od;
 #define SAME(field) EXPECT_EQ(od.field, o.field) << #field

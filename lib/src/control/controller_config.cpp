@@ -13,9 +13,45 @@ namespace {
 
 constexpr config::Raise kRaise = &config::raise_as<ModelError>;
 
+LinearLawParams read_law(const config::Map& m) {
+  LinearLawParams p;
+  p.k0 = m.number("k0", 0.0, 10.0);
+  p.k1 = m.number("k1", 0.0, 10.0);
+  p.v_min = m.number("v_min", 0.0, 10.0);
+  p.max_step_a0 = m.number("max_step_a0", 0.0, 1.0);
+  p.max_step_a1 = m.number("max_step_a1", 0.0, 1.0);
+  p.range_a0 = m.number("range_a0", 0.0, 10.0);
+  p.range_a1 = m.number("range_a1", 0.0, 10.0);
+  return p;
+}
+
+// `adaptation:` (required): `enabled: [pitch, stepping]` ([] = off) and one block of gains per law.
+void read_adaptation(const config::Map& root, AdaptationConfig* a) {
+  const config::Map ad = root.map("adaptation", {"enabled", "pitch", "stepping"});
+  const YAML::Node n = ad.node("enabled");
+  const std::string valid = "a list of pitch, stepping; [] for none";
+  if (!n) ad.fail("enabled", "missing (" + valid + ")");
+  if (!n.IsSequence()) ad.fail("enabled", "expected " + valid);
+  std::string spec;
+  for (const YAML::Node& item : n) {
+    if (!item.IsScalar()) ad.fail("enabled", "expected " + valid);
+    spec += (spec.empty() ? "" : ",") + item.Scalar();
+  }
+  try {
+    parse_adaptation_list(spec.empty() ? "none" : spec, a);
+  } catch (const std::invalid_argument& e) {
+    ad.fail("enabled", e.what());
+  }
+  const std::initializer_list<const char*> keys = {"k0",          "k1",       "v_min",   "max_step_a0",
+                                                   "max_step_a1", "range_a0", "range_a1"};
+  a->pitch_law = read_law(ad.map("pitch", keys));
+  a->stepping_law = read_law(ad.map("stepping", keys));
+}
+
 ControllerConfig parse_document(const config::Document& doc) {
   const config::Map root = doc.root(
-      {"stand_up", "damping", "stance", "swing", "tracking", "command", "gait", "safety", "files", "estimator"});
+      {"stand_up", "damping", "stance", "swing", "tracking", "command", "gait", "adaptation", "safety", "files",
+       "estimator"});
   ControllerConfig c;
   const config::Map su = root.map("stand_up", {"time", "kp", "kd", "handover_tilt"});
   c.stand_up_time_s = su.number("time", 0.05, 10);
@@ -55,6 +91,7 @@ ControllerConfig parse_document(const config::Document& doc) {
   c.period_adaptation = ga.flag("period_adaptation", false);
   c.alpha_max_rad = ga.number("alpha_max", 0.01, 1.5);
   c.period_min_s = ga.number("period_min", 0.05, 5.0);
+  read_adaptation(root, &c.adaptation);
   const config::Map sf = root.map("safety", {"leg_timeout", "max_tilt"});
   c.leg_timeout_s = sf.number("leg_timeout", 0.001, 1.0);
   c.max_tilt_rad = sf.number("max_tilt", 0.1, 3.2);

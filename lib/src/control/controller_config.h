@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "control/heuristic_adaptation.h"
 #include "control/plan_tracking.h"
 #include "estimation/state_estimator.h"
 
@@ -54,6 +55,9 @@ struct ControllerConfig {
   bool period_adaptation = true;
   double alpha_max_rad = 0.35;
   double period_min_s = 0.25;
+  // Model-parameter adaptation (thesis 4.33-4.34, control/heuristic_adaptation.h): which laws run (none in
+  // the shipped files) and their gains and limits.
+  AdaptationConfig adaptation;
   // Safety.
   double leg_timeout_s = 0.02;        // a leg without fresh data this long -> damping
   double max_tilt_rad = 1.0;          // beyond: damping (fallen)

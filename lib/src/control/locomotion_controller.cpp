@@ -84,8 +84,14 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
       gait_(kLegs, gait_params(config)),
       switch_policy_(rpc_config),
       references_(model_, cfg_),
-      legs_(model, leg_params(config)) {
+      legs_(model, leg_params(config)),
+      adaptation_(config.adaptation, plan_.context().heuristics) {
   if (model.num_legs() != kLegs) throw std::invalid_argument("the locomotion controller needs a four-legged model");
+  const HeuristicSet& on = plan_.context().heuristics.enabled;
+  if (config.adaptation.pitch && !on.has(Heuristic::kOrientationCompensation))
+    throw std::invalid_argument("adaptation 'pitch' learns orientation_compensation, which is off");
+  if (config.adaptation.stepping && !on.has(Heuristic::kTranslationalStepping))
+    throw std::invalid_argument("adaptation 'stepping' learns translational_stepping, which is off");
   for (int i = 0; i < kLegs; ++i)
     for (int j = 0; j < 3; ++j) q_stand_[3 * i + j] = model.legs[i].q_stand[j];
   stand_gait_ = &standard_gait(GaitId::kStand);
@@ -266,6 +272,18 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   rpc::RpcCommand rcmd = rpc_command(est, dt);
   // The stepping heuristic's a1 was set for the gait's own stance time: it follows the stance in force.
   if (!current_gait_->is_static()) rcmd.step_scale = gait_.period_s() / current_gait_->period_s;
+  // The learned heuristic parameters (thesis 4.34) in place of the file's, for the laws that run.
+  const AdaptedValues& learned = adaptation_.values();
+  if (learned.pitch) {
+    rcmd.learned.pitch = true;
+    rcmd.learned.pitch_a1 = learned.pitch_a1;
+    rcmd.learned.pitch_a0 = learned.pitch_a0;
+  }
+  if (learned.stepping) {
+    rcmd.learned.stepping = true;
+    rcmd.learned.step_a1 = learned.step_a1;
+    rcmd.learned.step_a0 = learned.step_a0;
+  }
 
   // 1. Contacts.
   std::array<bool, kLegs> scheduled{};
@@ -291,6 +309,32 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   for (int i = 0; i < kLegs; ++i)
     if (contacts_.stance[i] && plan_.target(i).source != PlanSource::kRpc) fallback_ = true;
   if (fallback_) ++fallback_ticks_;
+}
+
+// The adaptation laws see every tick: whole gait cycles of locomotion in a stepping gait count, anything else
+// drops the cycle in progress.  What they learn reaches the next RPC commands (balance()).
+void LocomotionController::update_adaptation(const SensorInput& in) {
+  const bool balancing = mode_ == Mode::kStand || mode_ == Mode::kLocomotion;
+  AdaptationInput a;
+  a.cycling = mode_ == Mode::kLocomotion && !current_gait_->is_static() && !recovering_;
+  a.gait_id = static_cast<int>(current_gait_->id);
+  a.overall_phase = gait_.overall_phase();
+  const StateEstimate& est = estimator_.estimate();
+  a.pitch_est = est.rpy.y();
+  a.yaw_est = est.rpy.z();
+  a.v_cmd_H = v_cmd_B_;
+  a.step_scale = current_gait_->is_static() ? 1.0 : gait_.period_s() / current_gait_->period_s;
+  std::array<Eigen::Vector3d, kLegs> footstep_W, foot_W;
+  for (int i = 0; i < kLegs; ++i) {
+    footstep_W[i] = plan_.target(i).footstep_W;
+    const Eigen::Vector3d q(in.q[3 * i], in.q[3 * i + 1], in.q[3 * i + 2]);
+    foot_W[i] = est.p_W + est.R_WB * foot_position_body(model_.legs[i], q);
+  }
+  a.num_legs = balancing ? kLegs : 0;
+  a.scheduled = contacts_.scheduled.data();
+  a.footstep_W = footstep_W.data();
+  a.p_foot_W = foot_W.data();
+  adaptation_.update(a);
 }
 
 void LocomotionController::finalize(const SensorInput& in, JointCommands* out) {
@@ -328,6 +372,8 @@ void LocomotionController::publish_telemetry() {
     tel_.leg[i] = plan_.target(i);
     tel_.scheduled_stance[i] = contact_stage_.was_scheduled(i);
   }
+  tel_.adaptation = adaptation_.values();
+  for (int i = 0; i < kLegs; ++i) tel_.touchdown[i] = adaptation_.touchdown(i);
   tel_.plan = plan_out_.plan;
   tel_.new_plan = plan_out_.new_plan;
   tel_.ticks = ticks_;
@@ -453,6 +499,7 @@ bool LocomotionController::step(const SensorInput& in, const OperatorInput& cmd,
     case Mode::kStand:
     case Mode::kLocomotion: balance(in, cmd, dt, out); break;
   }
+  update_adaptation(in);
   finalize(in, out);
   publish_telemetry();
   return true;

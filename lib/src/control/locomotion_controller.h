@@ -5,6 +5,8 @@
 //     plan       (control/plan_executor.h)    RPC request -> poll -> heuristic fallback -> filter -> tracking
 //     references (control/leg_references.h)  stance force / swing trajectory / late-contact reach per leg
 //     legs       (legctl/leg_controller.h)    joint commands (stance J^T f, swing impedance)
+// After the legs, the adaptation laws (control/heuristic_adaptation.h) learn heuristic parameters over whole
+// gait cycles; the next requests carry them (rpc::RpcCommand::learned).
 // Modes (operator_command_t MODE_*): passive, stand-up, stand, locomotion, damping (safe stop).
 // Safety: non-finite inputs, stale legs, excessive tilt and e-stop lead to damping; outputs are clamped at
 // the torque limits and are never NaN.  The telemetry is output only: nothing reads it back.  No allocation
@@ -20,6 +22,7 @@
 #include "control/contact_stage.h"
 #include "control/controller_config.h"
 #include "control/gait_switch_policy.h"
+#include "control/heuristic_adaptation.h"
 #include "control/joint_commands.h"
 #include "control/leg_references.h"
 #include "control/plan_executor.h"
@@ -63,6 +66,10 @@ struct ControllerTelemetry {
   double yaw_rate_cmd = 0.0;
   std::array<LegTarget, 4> leg{};         // force / footstep chosen per leg
   std::array<bool, 4> scheduled_stance{};
+  // Model-parameter adaptation (control/heuristic_adaptation.h): the values in force (the file's when a law
+  // is off) and, per leg, a touchdown this tick with the footstep it was sent to.
+  AdaptedValues adaptation;
+  std::array<TouchdownTelemetry, 4> touchdown{};
   const rpc::RpcPlan* plan = nullptr;     // newest plan (may be nullptr)
   bool new_plan = false;                  // it arrived this tick
   uint64_t ticks = 0, fallback_ticks = 0, nonfinite_inputs = 0, stale_leg_events = 0;
@@ -72,7 +79,8 @@ struct ControllerTelemetry {
 class LocomotionController {
  public:
   // The model must outlive the controller.  The RPC's builder context is the scheduler's solver's.  Throws
-  // std::invalid_argument for a model without four legs or without a scheduler.
+  // std::invalid_argument for a model without four legs or without a scheduler, or for an adaptation law
+  // (config.adaptation) whose heuristic is off in the solver's heuristics.
   LocomotionController(const RobotModel& model, const ControllerConfig& config, const rpc::RpcConfig& rpc_config,
                        std::unique_ptr<RpcScheduler> scheduler);
   ~LocomotionController();
@@ -98,6 +106,7 @@ class LocomotionController {
   void ramp_command(const OperatorInput& cmd, double dt);
   void adapt_period();
   void balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out);
+  void update_adaptation(const SensorInput& in);
   void finalize(const SensorInput& in, JointCommands* out);
   void publish_telemetry();
 
@@ -122,6 +131,7 @@ class LocomotionController {
   ContactStage contact_stage_;
   LegReferenceStage references_;
   LegController legs_;
+  HeuristicAdaptation adaptation_;
   ControllerTelemetry tel_;
 
   // Controller state (the telemetry is a copy of parts of it).

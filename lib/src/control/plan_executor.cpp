@@ -74,7 +74,8 @@ void PlanExecutor::fallback(const PlanStageInput& in) {
     const rpc::StateVec x_td =
         c.stance[i] ? x_ref_now_
                     : rpc::reference_state(ctx, in.x, in.command, in.gait, phi0, std::isfinite(t_td) ? t_td : 0.0);
-    step_h_[i] = rpc::heuristic_footstep_W(ctx, i, x_td, in.x, x_ref_now_, ground_z_, in.command.step_scale);
+    step_h_[i] = rpc::heuristic_footstep_W(ctx, i, x_td, in.x, x_ref_now_, ground_z_, in.command.step_scale,
+                                           &in.command.learned);
   }
 }
 

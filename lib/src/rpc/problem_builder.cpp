@@ -80,7 +80,11 @@ StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const
   // (Cheetah 3's pitch fit has a -2.7 deg offset at rest, which a stand would otherwise track.)
   Eigen::Vector2d rp = Eigen::Vector2d::Zero();
   if (gait && !gait->is_static()) {
-    if (hp.enabled.has(Heuristic::kOrientationCompensation)) rp += h::orientation_compensation(hp, v_H);
+    if (hp.enabled.has(Heuristic::kOrientationCompensation)) {
+      Eigen::Vector2d oc = h::orientation_compensation(hp, v_H);
+      if (cmd.learned.pitch) oc[1] = cmd.learned.pitch_a1 * v_H.x() + cmd.learned.pitch_a0;
+      rp += oc;
+    }
     if (hp.enabled.has(Heuristic::kPeriodicOrientation))
       rp += h::periodic_orientation(hp, wrap01(phi0_start + t / gait->period_s));
   }
@@ -106,7 +110,7 @@ StateVec velocity_blended_reference(const StateVec& x_ref, const StateVec& x0, c
 
 Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, const StateVec& x_td,
                                      const StateVec& x_now, const StateVec& x_ref_now, double ground_z,
-                                     double step_scale) {
+                                     double step_scale, const LearnedHeuristics* learned) {
   const HeuristicParams& hp = ctx.heuristics;
   const Eigen::Vector3d& hip_B = ctx.physics.hip_B.at(leg);
   const Eigen::Vector3d rpy = x_td.segment<3>(3);
@@ -117,7 +121,15 @@ Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, cons
   Eigen::Vector3d r = h::hip_centred_step(rpy, hip_B);
   const HeuristicSet& on = hp.enabled;
   Eigen::Vector3d step_H = Eigen::Vector3d::Zero();
-  if (on.has(Heuristic::kTranslationalStepping)) step_H += step_scale * h::translational_step(hp, v_H);
+  if (on.has(Heuristic::kTranslationalStepping)) {
+    if (learned && learned->stepping) {
+      const Eigen::Vector3d a1(learned->step_a1.x(), learned->step_a1.y(), hp.step_trans_a1.z());
+      const Eigen::Vector3d a0(learned->step_a0.x(), learned->step_a0.y(), hp.step_trans_a0.z());
+      step_H += step_scale * h::ground_projection(a1.cwiseProduct(v_H) + a0);
+    } else {
+      step_H += step_scale * h::translational_step(hp, v_H);
+    }
+  }
   if (on.has(Heuristic::kInPlaceTurning)) step_H += h::in_place_turning_step(hp, yawdot, hip_B);
   if (on.has(Heuristic::kHighSpeedTurning)) step_H += h::high_speed_turning_step(hp, v_H, yawdot);
   r += Rz * step_H;
@@ -214,7 +226,8 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
       if (seg.contact[k][i]) {
         if (!holding) {  // touchdown at the start of segment k
           const StateVec x_td = reference_state(*c, in.x, in.command, in.gait, phi0, seg.t_start[k]);
-          hold = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z, in.command.step_scale);
+          hold = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z, in.command.step_scale,
+                                      &in.command.learned);
           holding = true;
         }
         p.p_foot_ref_W[k][i] = hold;
@@ -222,7 +235,8 @@ void build_rpc_problem(const RpcBuilderContext& ctx, const RpcBuildInput& in, Rp
         holding = false;
         const double t_td = seg.t_start[k] + Tp * (1.0 - seg.phase[k][i]);
         const StateVec x_td = reference_state(*c, in.x, in.command, in.gait, phi0, t_td);
-        p.p_foot_ref_W[k][i] = heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z, in.command.step_scale);
+        p.p_foot_ref_W[k][i] =
+            heuristic_footstep_W(*c, i, x_td, in.x, x_ref_now, in.ground_z, in.command.step_scale, &in.command.learned);
       }
     }
   }

@@ -21,6 +21,18 @@
 
 namespace cheetah::rpc {
 
+// Heuristic parameters learned on line (control/heuristic_adaptation.h, thesis 4.34) that replace the heuristics
+// file's for one solve, each only while its flag is set.  Whether the heuristic acts at all is still
+// HeuristicParams::enabled.  Carried by value in the command, so the solver thread never reads the control
+// thread's learning state.
+struct LearnedHeuristics {
+  bool pitch = false;                                // orientation compensation's pitch (4.12): a1[1], a0[1]
+  double pitch_a1 = 0.0, pitch_a0 = 0.0;             // [rad s/m], [rad]
+  bool stepping = false;                             // translational stepping (4.23), x and y
+  Eigen::Vector2d step_a1 = Eigen::Vector2d::Zero(); // [s]
+  Eigen::Vector2d step_a0 = Eigen::Vector2d::Zero(); // [m]
+};
+
 // The operator's command.
 struct RpcCommand {
   Eigen::Vector3d v_des_B = Eigen::Vector3d::Zero();  // desired CoM velocity, heading frame (x fwd, y left) [m/s]
@@ -33,6 +45,7 @@ struct RpcCommand {
   // The translational stepping heuristic's a1 times this: the stance time in force over the gait's own, for
   // which a1 was set (a1 = T_stance / 2); the period adaptation (2.27) shortens the stance at speed.
   double step_scale = 1.0;
+  LearnedHeuristics learned;  // none by default: the file's parameters
 };
 
 struct RpcBuildInput {
@@ -79,10 +92,10 @@ StateVec reference_state(const RpcBuilderContext& ctx, const StateVec& x0, const
                          const GaitDef* gait, double phi0_start, double t);
 // Heuristic touchdown point (world) of `leg` for a touchdown at reference state x_td, with the capture-point
 // correction for the velocity error of the current state x_now; step_scale multiplies the translational
-// stepping term (RpcCommand::step_scale).
+// stepping term (RpcCommand::step_scale), whose a1, a0 are `learned`'s where it says so.
 Eigen::Vector3d heuristic_footstep_W(const RpcBuilderContext& ctx, int leg, const StateVec& x_td,
                                      const StateVec& x_now, const StateVec& x_ref_now, double ground_z,
-                                     double step_scale = 1.0);
+                                     double step_scale = 1.0, const LearnedHeuristics* learned = nullptr);
 // Heuristic stance force (world) of one of `num_stance` stance feet at reference state x (impulse scaling
 // with the gait's factor xi, plus its share of the centripetal force).  Zero for num_stance = 0.
 Eigen::Vector3d heuristic_force_W(const RpcBuilderContext& ctx, const StateVec& x_ref, double xi, int num_stance);
