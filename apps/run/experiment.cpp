@@ -162,6 +162,10 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         config_path(o.controller_config.empty() ? robot.name : o.controller_config, "controller");
     control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
     if (!o.plan_tracking) ccfg.tracking = control::PlanTrackingGains{};  // all zero: off
+    if (o.adapt) {
+      ccfg.adaptation.pitch = o.adapt->pitch;
+      ccfg.adaptation.stepping = o.adapt->stepping;
+    }
     const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
     HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
     if (o.heuristics) hp.enabled = *o.heuristics;
@@ -190,9 +194,10 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     lat.max_latency_s = o.rpc_max_solve_ms >= 0 ? o.rpc_max_solve_ms * 1e-3 : -1.0;
     lat.spike_latency_s = o.rpc_spike_ms * 1e-3;
     lat.spike_every = o.rpc_spike_every;
-    if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking || o.heuristics))
+    if (!o.record_io.empty() &&
+        (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking || o.heuristics || o.adapt))
       throw std::runtime_error("--record-io: the record's header does not carry --rpc-max-solve-ms, "
-                               "--rpc-spike-ms, --no-plan-tracking or --heuristics");
+                               "--rpc-spike-ms, --no-plan-tracking, --heuristics or --adapt");
     auto sched_owned = control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz,
                                                                  o.model_scale, &lat, time_model);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();
@@ -228,6 +233,10 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     std::array<double, 12> tau{};
     path.start(0.0);
     uint64_t last_plan = 0;
+    // The adaptation metrics' pitch error counts from the first full gait cycle of locomotion on: the first
+    // wrap of the overall phase after locomotion started.
+    double prev_phase = -1.0;
+    bool pitch_counting = false;
     const auto wall0 = std::chrono::steady_clock::now();
     for (long k = 0; k < n_steps; ++k) {
       const double t = sim.time_s();
@@ -312,6 +321,26 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       ts.self_contact = tr.self_contacts > 0;
       ts.v_est_W = ctrl.estimate().v_W;
       metrics.add(ts);
+      {
+        const GaitScheduler& gs = ctrl.gait_scheduler();
+        if (tel.mode == control::Mode::kLocomotion && !gs.gait().is_static()) {
+          if (prev_phase >= 0.0 && gs.overall_phase() < prev_phase - 0.5) pitch_counting = true;
+          prev_phase = gs.overall_phase();
+        } else {
+          prev_phase = -1.0;
+        }
+        if (pitch_counting) metrics.add_pitch_error(ts.rpy.y() - 0.0);  // the commanded pitch is a level body
+        for (int i = 0; i < 4; ++i) {
+          const control::TouchdownTelemetry& td = tel.touchdown[i];
+          if (!td.touchdown) continue;
+          // The footsteps are in the estimate's world frame, which drifts from the simulator's (est_pos_err_m):
+          // landing and footstep are compared relative to the CoM, each in its own frame.
+          const Eigen::Vector2d land = (tr.p_foot_W[i] - tr.p_W).head<2>();
+          const Eigen::Vector2d p_est = ctrl.estimate().p_W.head<2>();
+          metrics.add_step_error((land - (td.nominal_W.head<2>() - p_est)).norm(),
+                                 (land - (td.target_W.head<2>() - p_est)).norm());
+        }
+      }
       double solve_ms = 0.0;
       if (tel.plan && tel.plan->id != last_plan) {
         last_plan = tel.plan->id;
@@ -348,6 +377,10 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
           row.foot_W[i] = tr.p_foot_W[i];
           row.f_true_W[i] = tr.f_foot_W[i];
         }
+        row.pitch_a1 = tel.adaptation.pitch_a1;
+        row.pitch_a0 = tel.adaptation.pitch_a0;
+        row.step_a1 = tel.adaptation.step_a1;
+        row.step_a0 = tel.adaptation.step_a0;
         on_tick(row);
       }
       if (metrics.fell() && tr.time_s > metrics.summary().time_to_fall_s + 0.5) break;  // nothing more to learn
@@ -356,6 +389,18 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     metrics.set_real_time_factor(wall > 0 ? sim.time_s() / wall : 0.0);
     res.summary = metrics.summary();
     res.summary.heuristics = hp.enabled.names();
+    {
+      const control::AdaptedValues& av = ctrl.telemetry().adaptation;
+      if (av.pitch) res.summary.adaptation.push_back("pitch");
+      if (av.stepping) res.summary.adaptation.push_back("stepping");
+      res.summary.pitch_a1 = av.pitch_a1;
+      res.summary.pitch_a0 = av.pitch_a0;
+      for (int j = 0; j < 2; ++j) {
+        res.summary.step_a1[j] = av.step_a1[j];
+        res.summary.step_a0[j] = av.step_a0[j];
+      }
+      res.summary.adaptation_cycles = static_cast<long>(av.cycles);
+    }
     res.summary.rpc_failures = static_cast<long>(safe.controller().rpc().stats().failures);
     const rpc::RpcThreadStats st = sched->solver().stats();
     // The failures by IPOPT's name (the detail); every code whose outcome is not usable, negative ones too.

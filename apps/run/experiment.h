@@ -27,6 +27,9 @@ struct TraceRow {
   std::array<bool, 4> contact_true{};          // simulator truth per foot
   std::array<Eigen::Vector3d, 4> foot_W{};    // foot sphere centre, world [m]
   std::array<Eigen::Vector3d, 4> f_true_W{};  // contact force on the foot, world [N]
+  // The adaptation's parameters in force (control/heuristic_adaptation.h; the file's when a law is off).
+  double pitch_a1 = 0.0, pitch_a0 = 0.0;
+  Eigen::Vector2d step_a1 = Eigen::Vector2d::Zero(), step_a0 = Eigen::Vector2d::Zero();
 };
 
 struct ExperimentResult {

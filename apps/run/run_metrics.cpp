@@ -52,6 +52,20 @@ void RunMetrics::add(const TickSample& s) {
 
 void RunMetrics::mark_disturbance(double t) { disturbances_.push_back(t); }
 
+void RunMetrics::add_pitch_error(double e) {
+  if (fell_ || !std::isfinite(e)) return;
+  pitch_sum_ += e;
+  pitch_sq_ += e * e;
+  ++pitch_n_;
+}
+
+void RunMetrics::add_step_error(double nominal_m, double target_m) {
+  if (fell_ || !std::isfinite(nominal_m) || !std::isfinite(target_m)) return;
+  step_sum_ += nominal_m;
+  step_target_sum_ += target_m;
+  ++step_n_;
+}
+
 void RunMetrics::add_solve(double t_request, double solve_ms) {
   solve_t_.push_back(t_request);
   solve_ms_.push_back(solve_ms);
@@ -63,6 +77,16 @@ RunMetrics::Summary RunMetrics::summary() const {
   s.time_to_fall_s = t_fall_;
   s.fall_cause = fall_cause_;
   s.real_time_factor = rtf_;
+  s.pitch_error_samples = pitch_n_;
+  if (pitch_n_ > 0) {
+    s.pitch_error_mean_rad = pitch_sum_ / pitch_n_;
+    s.pitch_error_std_rad = std::sqrt(std::max(0.0, pitch_sq_ / pitch_n_ - s.pitch_error_mean_rad * s.pitch_error_mean_rad));
+  }
+  s.touchdowns = step_n_;
+  if (step_n_ > 0) {
+    s.step_error_mean_m = step_sum_ / step_n_;
+    s.step_target_error_mean_m = step_target_sum_ / step_n_;
+  }
   if (ticks_.empty()) return s;
   const double t0 = ticks_.front().t;
   s.duration_s = ticks_.back().t - t0;
@@ -196,7 +220,19 @@ std::string RunMetrics::to_json(const Summary& s) {
   num("duration_s", s.duration_s);
   o << "\"heuristics\": [";
   for (std::size_t i = 0; i < s.heuristics.size(); ++i) o << (i ? ", " : "") << "\"" << s.heuristics[i] << "\"";
-  o << "]}";
+  o << "], \"adaptation\": [";
+  for (std::size_t i = 0; i < s.adaptation.size(); ++i) o << (i ? ", " : "") << "\"" << s.adaptation[i] << "\"";
+  o << "], \"adapted\": {";
+  num("pitch_a1", s.pitch_a1);
+  num("pitch_a0", s.pitch_a0);
+  o << "\"step_a1\": [" << s.step_a1[0] << ", " << s.step_a1[1] << "], \"step_a0\": [" << s.step_a0[0] << ", "
+    << s.step_a0[1] << "], \"cycles\": " << s.adaptation_cycles << "}, ";
+  num("pitch_error_mean_rad", s.pitch_error_mean_rad);
+  num("pitch_error_std_rad", s.pitch_error_std_rad);
+  o << "\"pitch_error_samples\": " << s.pitch_error_samples << ", ";
+  num("step_error_mean_m", s.step_error_mean_m);
+  num("step_target_error_mean_m", s.step_target_error_mean_m);
+  o << "\"touchdowns\": " << s.touchdowns << "}";
   return o.str();
 }
 

@@ -45,6 +45,12 @@ class RunMetrics {
   void mark_disturbance(double t);           // a push / drop / leg hit happened at time t
   void add_solve(double t_request, double solve_ms);
   void set_real_time_factor(double rtf) { rtf_ = rtf; }
+  // The truth pitch minus the commanded level body (0) [rad], one sample per tick from the first full gait
+  // cycle of locomotion on (the caller decides); samples after a fall are not counted.
+  void add_pitch_error(double e_rad);
+  // One touchdown: |landing - footstep| horizontally, against the footstep calculated without the learned
+  // shift (nominal) and against the one the swing leg was sent to (target) [m].
+  void add_step_error(double nominal_m, double target_m);
   bool fell() const { return fell_; }
 
   struct Summary {
@@ -68,6 +74,16 @@ class RunMetrics {
     double duration_s = 0;
     // Not a metric: the locomotion heuristics the run's references used (HeuristicSet::names()).
     std::vector<std::string> heuristics;
+    // Model-parameter adaptation (thesis 4.33-4.34): the laws on, the values at the end (the file's for a law
+    // that is off), the gait cycles seen; the errors the laws act on, from truth, adapting or not.
+    std::vector<std::string> adaptation;
+    double pitch_a1 = 0, pitch_a0 = 0;
+    double step_a1[2] = {0, 0}, step_a0[2] = {0, 0};
+    long adaptation_cycles = 0;
+    double pitch_error_mean_rad = 0, pitch_error_std_rad = 0;
+    long pitch_error_samples = 0;
+    double step_error_mean_m = 0, step_target_error_mean_m = 0;
+    long touchdowns = 0;
   };
   Summary summary() const;
   static std::string to_json(const Summary& s);
@@ -77,6 +93,8 @@ class RunMetrics {
   std::vector<TickSample> ticks_;
   std::vector<double> disturbances_;
   std::vector<double> solve_t_, solve_ms_;
+  double pitch_sum_ = 0, pitch_sq_ = 0, step_sum_ = 0, step_target_sum_ = 0;
+  long pitch_n_ = 0, step_n_ = 0;
   bool fell_ = false;
   double t_fall_ = -1.0;
   std::string fall_cause_;

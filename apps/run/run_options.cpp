@@ -77,6 +77,13 @@ std::string run_usage() {
          "                         orientation_compensation, periodic_orientation, height_compensation (default: the\n"
          "                         heuristics file's `enabled` list, all when it has none); none = the thesis' base\n"
          "                         case (4.20): feet under the hips, level body at the commanded height\n"
+         "  --adapt LIST           the model-parameter learning laws on (thesis 4.33-4.34): none or NAME[,NAME] of\n"
+         "                         pitch (orientation compensation's pitch a1, a0 against a level body) and stepping\n"
+         "                         (translational stepping a1, a0 in x, y against the landing error); default: the\n"
+         "                         controller file's adaptation.enabled (none in the shipped files).  --json reports\n"
+         "                         the learned values (\"adapted\"), the truth pitch error from the first full gait\n"
+         "                         cycle on (pitch_error_mean_rad, _std_rad) and the mean landing error against the\n"
+         "                         footstep calculated without the learned shift (step_error_mean_m), adapting or not\n"
          "  --trace FILE.csv       write a per-step CSV trace (for plots)\n"
          "  --plan-trace FILE.jsonl  write every arriving RPC plan, one JSON object per line\n"
          "  --record-io FILE       write every tick's controller inputs and joint commands (%.17g text; the C API\n"
@@ -170,6 +177,15 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
     } catch (const std::invalid_argument& e) {
       throw apps::CliError(std::string("--heuristics: ") + e.what());
     }
+  }
+  if (auto v = args.value("--adapt")) {
+    control::AdaptationConfig a;
+    try {
+      control::parse_adaptation_list(*v, &a);
+    } catch (const std::invalid_argument& e) {
+      throw apps::CliError(std::string("--adapt: ") + e.what());
+    }
+    o.adapt = a;
   }
   o.ideal_actuators = args.flag("--ideal-actuators");
   o.json = args.flag("--json");

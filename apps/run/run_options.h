@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "control/heuristic_adaptation.h"
 #include "heuristics/heuristic_params.h"
 
 namespace cheetah::run {
@@ -62,6 +63,8 @@ struct RunOptions {
   std::vector<GaitStep> gait_steps;          // --gait-at T:GAIT (repeatable): gait switches during the run
   double body_height = 0.0;                  // 0: nominal
   std::optional<HeuristicSet> heuristics;    // --heuristics: replaces the heuristics file's `enabled` list
+  std::optional<control::AdaptationConfig> adapt;  // --adapt: replaces the controller file's adaptation list
+                                             // (only its pitch / stepping switches are used)
   std::string record_io;                     // write the controller's inputs and outputs per tick here
                                              // (apps/run/io_record.h; replayed by test/capi/replay_io.c)
 };
