@@ -122,6 +122,7 @@ PROTOTYPES = {
     "cheetah_controller_set_mode": (_st, [_vp, _i]),
     "cheetah_controller_step": (_st, [_vp, _P(T.Sensors), _P(T.JointCommands)]),
     "cheetah_controller_get_status": (_st, [_vp, _P(T.ControllerStatus)]),
+    "cheetah_controller_get_adaptation": (_st, [_vp, _P(T.ControllerAdaptation)]),
     "cheetah_controller_get_estimate": (_st, [_vp, _P(T.Estimate)]),
     "cheetah_controller_get_plan": (_st, [_vp, _P(T.RpcPlan)]),
 }

@@ -168,6 +168,11 @@ class ControllerStatus(C.Structure):
                 ("last_solve_time_s", C.c_double), ("message", C.c_char * MESSAGE_MAX)]
 
 
+class ControllerAdaptation(C.Structure):
+    _fields_ = [("pitch", C.c_int), ("stepping", C.c_int), ("pitch_a1", C.c_double), ("pitch_a0", C.c_double),
+                ("step_a1", C.c_double * 2), ("step_a0", C.c_double * 2), ("cycles", C.c_uint64)]
+
+
 # C struct name -> ctypes class, and the C field name where it differs (for the layout test).
 C_STRUCTS = {
     "cheetah_gait_def": GaitDef, "cheetah_gait_params": GaitParams, "cheetah_gait_leg_state": GaitLegState,
@@ -177,6 +182,6 @@ C_STRUCTS = {
     "cheetah_rpc_input": RpcInput, "cheetah_rpc_plan": RpcPlan, "cheetah_rpc_stats": RpcStats,
     "cheetah_controller_options": ControllerOptions, "cheetah_sensors": Sensors,
     "cheetah_joint_commands": JointCommands, "cheetah_command": Command,
-    "cheetah_controller_status": ControllerStatus,
+    "cheetah_controller_status": ControllerStatus, "cheetah_controller_adaptation": ControllerAdaptation,
 }
 C_FIELD_NAMES = {("cheetah_rpc_options", "async_"): "async"}

@@ -158,6 +158,12 @@ class Controller(Handle):
         d["mode_name"] = MODE_NAMES.get(d["mode"], str(d["mode"]))
         return d
 
+    def adaptation(self):
+        """dict of cheetah_controller_adaptation: the learned heuristic parameters in force (thesis 4.34)."""
+        a = T.ControllerAdaptation()
+        self._call("cheetah_controller_get_adaptation", C.byref(a))
+        return struct_to_dict(a)
+
     def estimate(self):
         e = T.Estimate()
         self._call("cheetah_controller_get_estimate", C.byref(e))

@@ -211,6 +211,23 @@ TEST(ControllerCapi, SafetyLayerThroughTheStatus) {
   EXPECT_TRUE(k.damping());
 }
 
+// The adaptation's values (shipped files: every law off, so the heuristics file's values; the Mini Cheetah's
+// orientation compensation a1 = (-0.05, 0.02), translational stepping a1 = 0.125 s).
+TEST(ControllerCapi, AdaptationReportsTheParametersInForce) {
+  Controller k;
+  cheetah_controller_adaptation a;
+  EXPECT_EQ(cheetah_controller_get_adaptation(nullptr, &a), CHEETAH_ERR_NULL_ARGUMENT);
+  EXPECT_EQ(cheetah_controller_get_adaptation(k.c, nullptr), CHEETAH_ERR_NULL_ARGUMENT);
+  ASSERT_EQ(cheetah_controller_get_adaptation(k.c, &a), CHEETAH_OK);
+  EXPECT_EQ(a.pitch, 0);
+  EXPECT_EQ(a.stepping, 0);
+  EXPECT_DOUBLE_EQ(a.pitch_a1, 0.02);
+  EXPECT_DOUBLE_EQ(a.pitch_a0, 0.0);
+  EXPECT_DOUBLE_EQ(a.step_a1[0], 0.125);
+  EXPECT_DOUBLE_EQ(a.step_a1[1], 0.125);
+  EXPECT_EQ(a.cycles, 0u);
+}
+
 TEST(ControllerCapi, TickAllocatesNothingOnTheCallersThread) {
   Controller k;  // threaded: the solver allocates on its own thread
   k.set_mode(CHEETAH_MODE_STAND_UP);

@@ -109,6 +109,17 @@ typedef struct cheetah_controller_status {
   char message[CHEETAH_MESSAGE_MAX];          /* the last notable event */
 } cheetah_controller_status;
 
+/* Model-parameter adaptation (thesis 4.33-4.34; the controller file's `adaptation:` block, docs/controller.md
+ * "Adaptation"): the heuristic parameters in force.  A law that is off reports the heuristics file's values.
+ * A struct and a call of their own, so that cheetah_controller_status keeps its size and layout. */
+typedef struct cheetah_controller_adaptation {
+  int pitch;                    /* 1: the orientation compensation's pitch a1, a0 are being learned */
+  int stepping;                 /* 1: translational stepping's a1, a0 (x, y) are being learned */
+  double pitch_a1, pitch_a0;    /* pitch = a1 pdot_x + a0 [rad s/m], [rad] */
+  double step_a1[2], step_a0[2];/* footstep offset x, y = a1 .* pdot + a0 [s], [m] */
+  uint64_t cycles;              /* full gait cycles of locomotion seen (one update each while a law is on) */
+} cheetah_controller_adaptation;
+
 CHEETAH_API cheetah_status cheetah_controller_options_default(cheetah_controller_options* out);
 CHEETAH_API cheetah_status cheetah_sensors_default(cheetah_sensors* out);
 CHEETAH_API cheetah_status cheetah_command_default(cheetah_command* out);
@@ -138,6 +149,9 @@ CHEETAH_API cheetah_status cheetah_controller_step(cheetah_controller* controlle
                                                    cheetah_joint_commands* out);
 CHEETAH_API cheetah_status cheetah_controller_get_status(cheetah_controller* controller,
                                                          cheetah_controller_status* out);
+/* The adaptation's parameters in force (allocates nothing; callable every tick). */
+CHEETAH_API cheetah_status cheetah_controller_get_adaptation(cheetah_controller* controller,
+                                                             cheetah_controller_adaptation* out);
 /* The controller's state estimate (cheetahrpc/estimation.h). */
 struct cheetah_estimate;
 CHEETAH_API cheetah_status cheetah_controller_get_estimate(cheetah_controller* controller,

@@ -368,6 +368,24 @@ CHEETAH_API cheetah_status cheetah_controller_get_status(cheetah_controller* h, 
   return CHEETAH_OK;
 }
 
+CHEETAH_API cheetah_status cheetah_controller_get_adaptation(cheetah_controller* h,
+                                                             cheetah_controller_adaptation* out) {
+  if (!h || !out) return CHEETAH_ERR_NULL_ARGUMENT;
+  const control::AdaptedValues& a = h->safe->controller().telemetry().adaptation;
+  std::memset(out, 0, sizeof *out);
+  out->pitch = a.pitch ? 1 : 0;
+  out->stepping = a.stepping ? 1 : 0;
+  out->pitch_a1 = a.pitch_a1;
+  out->pitch_a0 = a.pitch_a0;
+  for (int j = 0; j < 2; ++j) {
+    out->step_a1[j] = a.step_a1[j];
+    out->step_a0[j] = a.step_a0[j];
+  }
+  out->cycles = a.cycles;
+  h->last_error.clear();
+  return CHEETAH_OK;
+}
+
 CHEETAH_API cheetah_status cheetah_controller_get_estimate(cheetah_controller* h, struct cheetah_estimate* out) {
   if (!h || !out) return CHEETAH_ERR_NULL_ARGUMENT;
   cheetah::capi::estimate_to_c(h->safe->controller().estimate(), out);
