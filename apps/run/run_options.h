@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "control/heuristic_adaptation.h"
 #include "heuristics/heuristic_params.h"
 
 namespace cheetah::run {
@@ -63,6 +64,8 @@ struct RunOptions {
   double body_height = 0.0;                  // 0: nominal
   std::optional<HeuristicSet> heuristics;    // --heuristics: replaces the heuristics file's `enabled` list
   std::string heuristics_file;               // --heuristics-file: replaces the controller file's heuristics file
+  std::optional<control::AdaptationConfig> adapt;  // --adapt: replaces the controller file's adaptation list
+                                             // (only its pitch / stepping switches are used)
   std::string record_io;                     // write the controller's inputs and outputs per tick here
                                              // (apps/run/io_record.h; replayed by test/capi/replay_io.c)
 };
