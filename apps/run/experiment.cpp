@@ -162,6 +162,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         config_path(o.controller_config.empty() ? robot.name : o.controller_config, "controller");
     control::ControllerConfig ccfg = control::load_controller_config(ctrl_file);
     if (!o.plan_tracking) ccfg.tracking = control::PlanTrackingGains{};  // all zero: off
+    if (o.period_adaptation) ccfg.period_adaptation = *o.period_adaptation;
     if (o.adapt) {
       ccfg.adaptation.pitch = o.adapt->pitch;
       ccfg.adaptation.stepping = o.adapt->stepping;
@@ -199,9 +200,10 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     lat.spike_latency_s = o.rpc_spike_ms * 1e-3;
     lat.spike_every = o.rpc_spike_every;
     if (!o.record_io.empty() && (lat.max_latency_s >= 0 || lat.spike_every > 0 || !o.plan_tracking || o.heuristics ||
-                                 !o.heuristics_file.empty() || o.adapt))
+                                 !o.heuristics_file.empty() || o.adapt || o.period_adaptation))
       throw std::runtime_error("--record-io: the record's header does not carry --rpc-max-solve-ms, "
-                               "--rpc-spike-ms, --no-plan-tracking, --heuristics, --heuristics-file or --adapt");
+                               "--rpc-spike-ms, --no-plan-tracking, --heuristics, --heuristics-file, --adapt or "
+                               "--gait-period");
     auto sched_owned = control::make_simulated_latency_scheduler(robot, rcfg, hp, fixed_latency_s, o.rpc_rate_hz,
                                                                  o.model_scale, &lat, time_model);
     const control::SimulatedLatencyRpcScheduler* sched = sched_owned.get();

@@ -77,6 +77,8 @@ std::string run_usage() {
          "                         orientation_compensation, periodic_orientation, height_compensation (default: the\n"
          "                         heuristics file's `enabled` list, all when it has none); none = the thesis' base\n"
          "                         case (4.20): feet under the hips, level body at the commanded height\n"
+         "  --gait-period MODE     adapt: the period follows the speed (thesis 2.27, the controller file's gait:\n"
+         "                         block); fixed: the gait's own period (default: the file's period_adaptation)\n"
          "  --heuristics-file FILE  the heuristic parameters from FILE (config/heuristics/FILE.yaml, or a path\n"
          "                         ending in .yaml) instead of the controller file's `files.heuristics`; its robot\n"
          "                         must be the run's (an extracted file: scripts/extract.py --write-heuristics)\n"
@@ -180,6 +182,10 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
     } catch (const std::invalid_argument& e) {
       throw apps::CliError(std::string("--heuristics: ") + e.what());
     }
+  }
+  if (auto v = args.value("--gait-period")) {
+    if (*v != "adapt" && *v != "fixed") throw apps::CliError("--gait-period: expected adapt or fixed, got '" + *v + "'");
+    o.period_adaptation = *v == "adapt";
   }
   if (auto v = args.value("--heuristics-file")) {
     if (v->empty()) throw apps::CliError("--heuristics-file: expected a file name");

@@ -64,6 +64,7 @@ struct RunOptions {
   double body_height = 0.0;                  // 0: nominal
   std::optional<HeuristicSet> heuristics;    // --heuristics: replaces the heuristics file's `enabled` list
   std::string heuristics_file;               // --heuristics-file: replaces the controller file's heuristics file
+  std::optional<bool> period_adaptation;     // --gait-period adapt|fixed: replaces the file's gait.period_adaptation
   std::optional<control::AdaptationConfig> adapt;  // --adapt: replaces the controller file's adaptation list
                                              // (only its pitch / stepping switches are used)
   std::string record_io;                     // write the controller's inputs and outputs per tick here

@@ -34,7 +34,7 @@ command:
   hold_max_speed: 0.3  # [m/s] no hold while the CoM is faster (the catching steps of a push go with it)
 gait:                # the gait period while moving (thesis 2.27): T = 2 h tan(alpha_max) / |v + yawdot x r| + T_swing
   period_adaptation: false
-  alpha_max: 0.35    # [rad] largest leg angle hip -> foot over a stance
+  alpha_max: 0.45    # [rad] largest leg angle hip -> foot over a stance
   period_min: 0.25   # [s] never shorter; never longer than the gait's own period (Table 6.1)
 adaptation:          # model-parameter learning laws (thesis 4.33-4.34; docs/controller.md, "Adaptation")
   enabled: []        # of pitch, stepping; [] = off (cheetah-run --adapt overrides)

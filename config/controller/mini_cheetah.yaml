@@ -32,8 +32,8 @@ command:
   hold_leak: 2.0     # [s] ... and that point creeps after the CoM with this time constant (0: it does not)
   hold_max_speed: 0.3  # [m/s] no hold while the CoM is faster (the catching steps of a push go with it)
 gait:                # the gait period while moving (thesis 2.27): T = 2 h tan(alpha_max) / |v + yawdot x r| + T_swing
-  period_adaptation: true
-  alpha_max: 0.35    # [rad] largest leg angle hip -> foot over a stance
+  period_adaptation: false  # off until it passes everything (docs/controller.md, "Gait period"); cheetah-run --gait-period adapt
+  alpha_max: 0.45    # [rad] largest leg angle hip -> foot over a stance (0.35 slowed the 1 m/s lateral trot)
   period_min: 0.25   # [s] never shorter; never longer than the gait's own period (Table 6.1)
 adaptation:          # model-parameter learning laws (thesis 4.33-4.34; docs/controller.md, "Adaptation")
   enabled: []        # of pitch, stepping; [] = off (cheetah-run --adapt overrides)

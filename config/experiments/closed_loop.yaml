@@ -69,9 +69,10 @@ experiments:
   - name: closed_loop_trot_20hz_50ms
     args: --gait trot --vx 0.5 --duration 6 --rpc-rate-hz 20 --rpc-latency-ms 50
     pass: ["not fell", "vx_rmse <= 0.15", "max(max_abs_roll_deg, max_abs_pitch_deg) <= 30"]
-  # Trot at 2 m/s with every heuristic (the load-independent solve model): the gait period follows (2.27) and the
-  # stepping heuristic the stance in force; with the period fixed at 0.5 s this fell in 3 of 3 seeds (a front
-  # thigh reaches the ground).  Ramped from 0 at 1 m/s^2, held 2 s.
+  # Trot at 2 m/s with every heuristic (the load-independent solve model) and the gait period following (2.27,
+  # off in the shipped file: docs/controller.md "Gait period"), the stepping heuristic the stance in force; with
+  # the period fixed at 0.5 s this fell in 3 of 3 seeds (a front thigh reaches the ground).  Ramped from 0 at
+  # 1 m/s^2, held 2 s.
   - name: closed_loop_trots_2mps_all_heuristics
-    args: --gait trot --vx 2.0 --duration 5.5 --rpc-solve-model 1.5:0.7 --heuristics all
+    args: --gait trot --vx 2.0 --duration 5.5 --rpc-solve-model 1.5:0.7 --heuristics all --gait-period adapt
     pass: ["not fell", "vx_rmse <= 0.2"]

@@ -168,7 +168,7 @@ TEST(ConfigReader, MissingKeyOutOfRangeAndBadYamlAreNamed) {
   // The gait period adaptation (2.27) is on or off explicitly: a missing switch is refused, not defaulted.
   const std::string ctl = read("config/controller/mini_cheetah.yaml");
   msg = error_of([](auto p) { control::load_controller_config(p); },
-                 write("missing_adapt.yaml", replace_once(ctl, "  period_adaptation: true", "")));
+                 write("missing_adapt.yaml", replace_once(ctl, "  period_adaptation: false", "")));
   EXPECT_NE(msg.find("key 'gait.period_adaptation': missing"), std::string::npos) << msg;
   // The adaptation block (thesis 4.33-4.34) is required, its list of laws too; unknown laws are refused.
   const std::size_t ad = ctl.find("\nadaptation:"), ad_end = ctl.find("\nsafety:");

@@ -52,8 +52,8 @@ struct ControllerConfig {
   // Gait period adaptation (thesis 2.27): while moving, T_P = 2 h tan(alpha_max) / |v + psi_dot x r| +
   // T_swing for the ramped command, at most the gait's own period and at least period_min: at speed the
   // stance shortens so that a foot's travel under the hip stays within the leg angle alpha_max.
-  bool period_adaptation = true;
-  double alpha_max_rad = 0.35;
+  bool period_adaptation = false;
+  double alpha_max_rad = 0.45;
   double period_min_s = 0.25;
   // Model-parameter adaptation (thesis 4.33-4.34, control/heuristic_adaptation.h): which laws run (none in
   // the shipped files) and their gains and limits.
