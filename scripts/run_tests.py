@@ -11,6 +11,7 @@ import argparse
 import glob
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -135,6 +136,10 @@ def main():
     ap.add_argument("--timeout", type=float, default=600)
     ap.add_argument("binaries", nargs="*")
     a = ap.parse_args()
+    # Started in the background by a shell without job control (`nohup make test &`), SIGINT arrives ignored and
+    # every test would inherit that: the tests that stop a process with Ctrl-C (run_sim.sh, can_decode.py
+    # --live) would then wait for it in vain.  The tests get the default disposition back.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     os.environ.setdefault("PYTHONPATH", "")
     os.environ["PYTHONPATH"] = os.pathsep.join(
         [os.path.join(ROOT, a.build, "lcmtypes", "python"), os.path.join(ROOT, "scripts"), os.environ["PYTHONPATH"]])
