@@ -13,6 +13,7 @@ sweep resumes).  --publish DOCS also writes DOCS/regions/ROBOT.json and DOCS/plo
 Exit status: 0 when the maps were written, 1 when a run failed (no result after its retry), 2 on bad usage.
 """
 import argparse
+import json
 import os
 import shutil
 import socket
@@ -24,7 +25,7 @@ sys.path.insert(0, os.path.join(ROOT, "python"))
 from cheetahrpc import regions, sweep  # noqa: E402
 
 
-def _floats_list(text, what):
+def _int_list(text, what):
     try:
         return tuple(int(x) for x in text.split(","))
     except ValueError:
@@ -39,7 +40,7 @@ def main(argv=None):
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build folder (default: build)")
     ap.add_argument("--out", help="output folder (default: BUILD/regions/ROBOT)")
     ap.add_argument("--sets", help=f"comma-separated heuristic sets (default all: {','.join(regions.SET_NAMES)})")
-    ap.add_argument("--seeds", type=lambda t: _floats_list(t, "--seeds"), default=d["seeds"],
+    ap.add_argument("--seeds", type=lambda t: _int_list(t, "--seeds"), default=d["seeds"],
                     help="seeds of every cell; a cell is viable when all stay upright (default 1,2,3)")
     for a in regions.AXES:
         o = a.replace("_", "-")
@@ -128,7 +129,6 @@ def main(argv=None):
             "wall_s": time.time() - t0, "commit": commit + ("+dirty" if dirty else "")}
     info_path = os.path.join(out, "report_info.json")
     if a.report_only and os.path.exists(info_path):
-        import json
         with open(info_path) as f:
             info = dict(json.load(f), **{"runs": info["runs"]})
     else:

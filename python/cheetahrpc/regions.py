@@ -70,9 +70,6 @@ class Grid:
         self.steps = dict(steps)
         self.limits = dict(limits)
 
-    def extent(self, axis):
-        return max(self.values[axis])
-
     def cells(self, plane):
         a, b = plane
         return [(i, j) for i in sorted(self.values[a]) for j in sorted(self.values[b])]
@@ -241,21 +238,15 @@ def stored(sw, store_dir):
 
 def axis_max(sw, set_name, axis):
     """(largest |command| on the axis reached from standing through viable cells, per sign (neg, pos))."""
-    other = {"vx": ("vx", "vy"), "vy": ("vy", "yaw_rate"), "yaw_rate": ("vx", "yaw_rate")}[axis]
-    plane = other
     best = {}
     for sign in (-1, 1):
-        m = 0.0
+        m = 0.0   # stays 0 when the standing cell (k = 0) is not viable
         for k in itertools.count(0):
-            idx = sign * k
-            if idx not in sw.grid.values[axis]:
+            v = sw.grid.values[axis].get(sign * k)
+            if v is None or not sw.viable(set_name, dict({"vx": 0.0, "vy": 0.0, "yaw_rate": 0.0}, **{axis: v})):
                 break
-            cell = (idx, 0) if plane[0] == axis else (0, idx)
-            cmd = sw.grid.command(plane, cell)
-            if not sw.viable(set_name, cmd):
-                break
-            m = abs(sw.grid.values[axis][idx])
-        best[sign] = m if sw.viable(set_name, sw.grid.command(plane, (0, 0))) else 0.0
+            m = abs(v)
+        best[sign] = m
     return best[-1], best[1]
 
 

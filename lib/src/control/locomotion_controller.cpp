@@ -92,8 +92,11 @@ LocomotionController::LocomotionController(const RobotModel& model, const Contro
     throw std::invalid_argument("adaptation 'pitch' learns orientation_compensation, which is off");
   if (config.adaptation.stepping && !on.has(Heuristic::kTranslationalStepping))
     throw std::invalid_argument("adaptation 'stepping' learns translational_stepping, which is off");
-  for (int i = 0; i < kLegs; ++i)
+  for (int i = 0; i < kLegs; ++i) {
     for (int j = 0; j < 3; ++j) q_stand_[3 * i + j] = model.legs[i].q_stand[j];
+    hips_xy_[2 * i] = model.legs[i].hip_B.x();
+    hips_xy_[2 * i + 1] = model.legs[i].hip_B.y();
+  }
   stand_gait_ = &standard_gait(GaitId::kStand);
   trot_gait_ = &standard_gait(GaitId::kTrot);
   current_gait_ = stand_gait_;
@@ -206,16 +209,17 @@ void LocomotionController::update_position_hold(const StateEstimate& est, double
 // grows, never below period_min; the swing time is the gait's nominal one.
 void LocomotionController::adapt_period() {
   if (!cfg_.period_adaptation || current_gait_->is_static()) return;
-  double r_xy[2 * kLegs];
-  for (int i = 0; i < kLegs; ++i) {
-    r_xy[2 * i] = model_.legs[i].hip_B.x();
-    r_xy[2 * i + 1] = model_.legs[i].hip_B.y();
-  }
   const double nominal = current_gait_->period_s;
   const double swing = (1.0 - current_gait_->switching_phase) * nominal;
   const double v[2] = {v_cmd_B_.x(), v_cmd_B_.y()};
-  const double T = std::min(nominal, gait_.adapted_period(height_des_, v, yaw_rate_cmd_, r_xy, swing));
+  const double T = std::min(nominal, gait_.adapted_period(height_des_, v, yaw_rate_cmd_, hips_xy_.data(), swing));
   if (std::abs(T - gait_.period_s()) > 1e-12) gait_.set_period(T, false);
+}
+
+// The stance time in force over the gait's own (1 unless the period is adapted): what the stepping heuristic's
+// a1 is scaled by.
+double LocomotionController::step_scale() const {
+  return current_gait_->is_static() ? 1.0 : gait_.period_s() / current_gait_->period_s;
 }
 
 // The gait in force: the operator's (or stand), overridden by push recovery while standing.
@@ -271,7 +275,7 @@ void LocomotionController::balance(const SensorInput& in, const OperatorInput& c
   const GaitDef* gait = &gait_in_force_;
   rpc::RpcCommand rcmd = rpc_command(est, dt);
   // The stepping heuristic's a1 was set for the gait's own stance time: it follows the stance in force.
-  if (!current_gait_->is_static()) rcmd.step_scale = gait_.period_s() / current_gait_->period_s;
+  rcmd.step_scale = step_scale();
   // The learned heuristic parameters (thesis 4.34) in place of the file's, for the laws that run.
   const AdaptedValues& learned = adaptation_.values();
   if (learned.pitch) {
@@ -323,7 +327,7 @@ void LocomotionController::update_adaptation(const SensorInput& in) {
   a.pitch_est = est.rpy.y();
   a.yaw_est = est.rpy.z();
   a.v_cmd_H = v_cmd_B_;
-  a.step_scale = current_gait_->is_static() ? 1.0 : gait_.period_s() / current_gait_->period_s;
+  a.step_scale = step_scale();
   std::array<Eigen::Vector3d, kLegs> footstep_W, foot_W;
   for (int i = 0; i < kLegs; ++i) {
     footstep_W[i] = plan_.target(i).footstep_W;

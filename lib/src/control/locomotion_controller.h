@@ -105,6 +105,7 @@ class LocomotionController {
   void update_mode(const SensorInput& in, const OperatorInput& cmd, bool stale);
   void ramp_command(const OperatorInput& cmd, double dt);
   void adapt_period();
+  double step_scale() const;
   void balance(const SensorInput& in, const OperatorInput& cmd, double dt, JointCommands* out);
   void update_adaptation(const SensorInput& in);
   void finalize(const SensorInput& in, JointCommands* out);
@@ -152,6 +153,7 @@ class LocomotionController {
   double height_des_ = 0.0;
   const GaitDef* current_gait_ = nullptr;
   GaitDef gait_in_force_;  // current_gait_ at the scheduler's period (balance())
+  std::array<double, 8> hips_xy_{};  // the hips' (x, y) in the body frame, for (2.27)
   const GaitDef* stand_gait_ = nullptr;
   const GaitDef* trot_gait_ = nullptr;
   // This tick's stage results.

@@ -145,7 +145,7 @@ def high_speed_entries(info, opts):
                  for r in rows if r["independent"] == name]
         ok = _all_accepted(items, 4)
         a1 = float(np.mean([_lin(r["fit"])[1] for r in items])) if items else None
-        why = "" if ok else _verdict_note(items, 4).replace("verdict below", "below")
+        why = "" if ok else _verdict_note(items, 4)
         out.append(_entry("high_speed_turning", "a1", comp, a1, ok, "combined", items,
                           f"footstep minus stepping and turning against (pdot x Thetadot)_{'xy'[comp]} (4.28-4.30)",
                           why))
