@@ -193,6 +193,17 @@ REGIONS_ROBOT ?= mini_cheetah
 regions: $(BUILD)/bin/cheetah-run
 	@python3 scripts/regions.py --build $(BUILD) --robot $(REGIONS_ROBOT) $(REGIONS_ARGS)
 
+# Gain tuning of thesis 5.4 through cheetah-run on the sweep engine, two at a time: every weight of Q and R
+# swept in log steps out to the stability bounds found on the way, trotting at three steady setpoints, 2 seeds,
+# scored by tracking and predicted-state error; coordinate passes until none moves a weight; the shipped and
+# the tuned set scored again on new seeds; Fig. 5-6 -> build/gains/<robot>/ (report.md, gains.json,
+# weights.yaml, fig56.png); resumable (GAINS_ARGS: e.g. --passes 1, --report-only, --publish docs; see
+# scripts/gains.py, docs/gains.md).
+GAINS_ROBOT ?= mini_cheetah
+## gains: RPC weight tuning (thesis 5.4, Fig. 5-6) -> build/gains/<robot>/ (GAINS_ROBOT, GAINS_ARGS)
+gains: $(BUILD)/bin/cheetah-run
+	@python3 scripts/gains.py --build $(BUILD) --robot $(GAINS_ROBOT) $(GAINS_ARGS)
+
 # The Python package (python/, docs/python.md) installed into a venv under the build folder, which records
 # this build's library; then a smoke check.  Use it as $(BUILD)/python-venv/bin/python.
 PYTHON_VENV := $(BUILD)/python-venv
@@ -225,6 +236,6 @@ help:
 	@sed -n 's/^## \([a-zA-Z0-9_-]*\): \(.*\)$$/\1\t\2/p' $(filter %Makefile %.mk,$(MAKEFILE_LIST)) | \
 	  awk -F'\t' '{ printf "  make %-12s %s\n", $$1, $$2 }'
 
-.PHONY: all setup test bench demo install clean help lcmtypes experiments extract regions python
+.PHONY: all setup test bench demo install clean help lcmtypes experiments extract regions gains python
 
 -include $(LIB_OBJS:.o=.d) $(SIM_OBJS:.o=.d) $(LEGBOARD_OBJS:.o=.d) $(APP_OBJS:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/apps/*/*.d)

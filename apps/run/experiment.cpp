@@ -167,7 +167,9 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
       ccfg.adaptation.pitch = o.adapt->pitch;
       ccfg.adaptation.stepping = o.adapt->stepping;
     }
-    const rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
+    rpc::RpcConfig rcfg = rpc::load_rpc_config(ccfg.rpc_config);
+    for (const WeightOverride& w : o.weights)  // checked by parse_run_options
+      rpc::set_rpc_weight(&rcfg.weights, w.name, Eigen::Vector3d(w.v[0], w.v[1], w.v[2]));
     if (!o.heuristics_file.empty()) ccfg.heuristics = config_path(o.heuristics_file, "heuristics");
     HeuristicParams hp = load_heuristic_params(ccfg.heuristics);
     if (!o.heuristics_file.empty() && hp.robot != robot.name)
@@ -352,6 +354,13 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         last_plan = tel.plan->id;
         solve_ms = tel.plan->solve_time_s * 1e3;
         metrics.add_solve(tel.plan->t_request, solve_ms);
+        {  // the plan's knots 1..N against what then happens (controller time is sim time here)
+          double tk = tel.plan->t_start;
+          for (int k = 0; k < tel.plan->num_segments; ++k) {
+            tk += tel.plan->dt[k];
+            metrics.add_prediction(tk, tel.plan->x[k + 1]);
+          }
+        }
         if (plans.is_open()) {
           PlanContext pc;
           pc.t_request = tel.plan->t_request;

@@ -48,6 +48,20 @@ void RunMetrics::add(const TickSample& s) {
       t_fall_ = s.t;
     }
   }
+  while (!pending_.empty() && pending_.begin()->first <= s.t + 1e-9) {
+    const Eigen::Matrix<double, 12, 1> x = pending_.begin()->second;
+    pending_.erase(pending_.begin());
+    if (fell_ || !s.tracking || !x.allFinite()) continue;
+    pred_sq_[0] += (x.segment<3>(6) - s.v_W).squaredNorm();
+    pred_sq_[1] += (x.segment<2>(3) - s.rpy.head<2>()).squaredNorm();
+    pred_sq_[2] += std::pow(x[11] - s.yaw_rate, 2);
+    pred_sq_[3] += std::pow(x[2] - s.p_W.z(), 2);
+    ++pred_n_;
+  }
+}
+
+void RunMetrics::add_prediction(double t_due, const Eigen::Matrix<double, 12, 1>& x_pred) {
+  if (!fell_) pending_.emplace(t_due, x_pred);
 }
 
 void RunMetrics::mark_disturbance(double t) { disturbances_.push_back(t); }
@@ -86,6 +100,13 @@ RunMetrics::Summary RunMetrics::summary() const {
   if (step_n_ > 0) {
     s.step_error_mean_m = step_sum_ / step_n_;
     s.step_target_error_mean_m = step_target_sum_ / step_n_;
+  }
+  s.prediction_samples = pred_n_;
+  if (pred_n_ > 0) {
+    s.prediction_vel_rmse = std::sqrt(pred_sq_[0] / pred_n_);
+    s.prediction_tilt_rmse_rad = std::sqrt(pred_sq_[1] / pred_n_);
+    s.prediction_yaw_rate_rmse = std::sqrt(pred_sq_[2] / pred_n_);
+    s.prediction_height_rmse_m = std::sqrt(pred_sq_[3] / pred_n_);
   }
   if (ticks_.empty()) return s;
   const double t0 = ticks_.front().t;
@@ -232,7 +253,12 @@ std::string RunMetrics::to_json(const Summary& s) {
   o << "\"pitch_error_samples\": " << s.pitch_error_samples << ", ";
   num("step_error_mean_m", s.step_error_mean_m);
   num("step_target_error_mean_m", s.step_target_error_mean_m);
-  o << "\"touchdowns\": " << s.touchdowns << "}";
+  o << "\"touchdowns\": " << s.touchdowns << ", ";
+  num("prediction_vel_rmse", s.prediction_vel_rmse);
+  num("prediction_tilt_rmse_rad", s.prediction_tilt_rmse_rad);
+  num("prediction_yaw_rate_rmse", s.prediction_yaw_rate_rmse);
+  num("prediction_height_rmse_m", s.prediction_height_rmse_m);
+  o << "\"prediction_samples\": " << s.prediction_samples << "}";
   return o.str();
 }
 

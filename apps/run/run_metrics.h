@@ -51,6 +51,10 @@ class RunMetrics {
   // One touchdown: |landing - footstep| horizontally, against the footstep calculated without the learned
   // shift (nominal) and against the one the swing leg was sent to (target) [m].
   void add_step_error(double nominal_m, double target_m);
+  // A state the plan predicts for sim time t_due: [p, Theta, pdot, Thetadot] (the RPC's x).  Compared with the
+  // truth of the first tick at or after t_due (gain tuning's predicted-state error, thesis 5.4), while
+  // tracking and before a fall.
+  void add_prediction(double t_due, const Eigen::Matrix<double, 12, 1>& x_pred);
   bool fell() const { return fell_; }
 
   struct Summary {
@@ -84,6 +88,11 @@ class RunMetrics {
     long pitch_error_samples = 0;
     double step_error_mean_m = 0, step_target_error_mean_m = 0;
     long touchdowns = 0;
+    // How well the plans predict what the robot then does (add_prediction), RMS over every knot of every plan:
+    // CoM velocity (norm of the 3-vector), roll and pitch (norm), yaw rate, CoM height.
+    double prediction_vel_rmse = 0, prediction_tilt_rmse_rad = 0, prediction_yaw_rate_rmse = 0,
+           prediction_height_rmse_m = 0;
+    long prediction_samples = 0;
   };
   Summary summary() const;
   static std::string to_json(const Summary& s);
@@ -95,6 +104,9 @@ class RunMetrics {
   std::vector<double> solve_t_, solve_ms_;
   double pitch_sum_ = 0, pitch_sq_ = 0, step_sum_ = 0, step_target_sum_ = 0;
   long pitch_n_ = 0, step_n_ = 0;
+  std::multimap<double, Eigen::Matrix<double, 12, 1>> pending_;  // predictions by due time
+  double pred_sq_[4] = {0, 0, 0, 0};
+  long pred_n_ = 0;
   bool fell_ = false;
   double t_fall_ = -1.0;
   std::string fall_cause_;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "apps/common/cli_args.h"
+#include "rpc/rpc_config.h"
 #include "sim_ode/scenario.h"
 
 namespace cheetah::run {
@@ -89,6 +90,8 @@ std::string run_usage() {
          "                         the learned values (\"adapted\"), the truth pitch error from the first full gait\n"
          "                         cycle on (pitch_error_mean_rad, _std_rad) and the mean landing error against the\n"
          "                         footstep calculated without the learned shift (step_error_mean_m), adapting or not\n"
+         "  --weight NAME=A,B,C    replace the RPC file's weight block NAME (Q_p, Q_theta, Q_pdot, Q_thetadot,\n"
+         "                         R_foot, R_force: x, y, z or roll, pitch, yaw; each in [0, 1e8]; repeatable)\n"
          "  --trace FILE.csv       write a per-step CSV trace (for plots)\n"
          "  --plan-trace FILE.jsonl  write every arriving RPC plan, one JSON object per line\n"
          "  --record-io FILE       write every tick's controller inputs and joint commands (%.17g text; the C API\n"
@@ -130,6 +133,23 @@ RunOptions parse_run_options(int argc, const char* const* argv) {
       if (p.t_s < 0 || p.impulse_Ns < 0 || p.impulse_Ns > 20)
         throw apps::CliError("--hit: time must be >= 0 and impulse in [0, 20] N s");
       o.pushes.push_back(p);
+      continue;
+    }
+    if (repeatable_value("--weight", "NAME=A,B,C", argc, argv, &i, &v)) {
+      const auto eq = v.find('=');
+      const auto f = eq == std::string::npos ? std::vector<std::string>{} : split(v.substr(eq + 1), ',');
+      if (eq == std::string::npos || eq == 0 || f.size() != 3)
+        throw apps::CliError("--weight: expected NAME=A,B,C (e.g. Q_thetadot=100,100,50), got '" + v + "'");
+      WeightOverride w;
+      w.name = v.substr(0, eq);
+      for (int j = 0; j < 3; ++j) w.v[j] = number_field(f[j], "--weight");
+      try {  // the name and the range as the RPC file's loader checks them
+        rpc::RpcWeights probe;
+        rpc::set_rpc_weight(&probe, w.name, Eigen::Vector3d(w.v[0], w.v[1], w.v[2]));
+      } catch (const std::exception& e) {
+        throw apps::CliError(std::string("--weight: ") + e.what());
+      }
+      o.weights.push_back(w);
       continue;
     }
     rest.push_back(argv[i]);

@@ -22,6 +22,12 @@ struct Push {
   int leg = -1;            // -1: at the trunk's CoM (--push); 0..3: at that leg's shank centre (--hit)
 };
 
+// --weight NAME=A,B,C: one RPC weight block replaced (rpc::kRpcWeightNames).
+struct WeightOverride {
+  std::string name;
+  double v[3] = {0, 0, 0};
+};
+
 // One step of the velocity timeline: from t_s on, command (vx, vy, yaw_rate).
 struct CommandStep {
   double t_s = 0.0;
@@ -67,6 +73,7 @@ struct RunOptions {
   std::optional<bool> period_adaptation;     // --gait-period adapt|fixed: replaces the file's gait.period_adaptation
   std::optional<control::AdaptationConfig> adapt;  // --adapt: replaces the controller file's adaptation list
                                              // (only its pitch / stepping switches are used)
+  std::vector<WeightOverride> weights;      // --weight (repeatable): RPC weight blocks replaced, in order
   std::string record_io;                     // write the controller's inputs and outputs per tick here
                                              // (apps/run/io_record.h; replayed by test/capi/replay_io.c)
 };

@@ -2,6 +2,9 @@
 // where the values live); the struct's initializers equal config/rpc/rpc.yaml (test/config checks it).
 #include "rpc/rpc_config.h"
 
+#include <cmath>
+#include <string>
+
 #include "config/config_reader.h"
 #include "gait/gait_table.h"
 #include "model/robot_model.h"
@@ -10,6 +13,15 @@ namespace cheetah::rpc {
 namespace {
 
 constexpr config::Raise kRaise = &config::raise_as<ModelError>;
+
+// The 3 contiguous values of weight block `name`: Q is [p, Theta, pdot, Thetadot] (3.15), its blocks in order.
+double* weight_block(RpcWeights* w, const std::string& name) {
+  for (int b = 0; b < 4; ++b)
+    if (name == kRpcWeightNames[b]) return w->Q.data() + 3 * b;
+  if (name == "R_foot") return w->R_foot.data();
+  if (name == "R_force") return w->R_force.data();
+  throw ModelError("RPC weight '" + name + "': expected one of Q_p, Q_theta, Q_pdot, Q_thetadot, R_foot, R_force");
+}
 
 RpcConfig parse_document(const config::Document& doc) {
   const config::Map root = doc.root(
@@ -21,13 +33,8 @@ RpcConfig parse_document(const config::Document& doc) {
   c.velocity_tau_s = h.number("velocity_tau", 0.0, 10.0);
   c.velocity_deadband_mps = h.number("velocity_deadband", 0.0, 10.0);
 
-  const config::Map w = root.map("weights", {"Q_p", "Q_theta", "Q_pdot", "Q_thetadot", "R_foot", "R_force"});
-  c.weights.Q.segment<3>(0) = w.vec<3>("Q_p", 0.0, 1e8);
-  c.weights.Q.segment<3>(3) = w.vec<3>("Q_theta", 0.0, 1e8);
-  c.weights.Q.segment<3>(6) = w.vec<3>("Q_pdot", 0.0, 1e8);
-  c.weights.Q.segment<3>(9) = w.vec<3>("Q_thetadot", 0.0, 1e8);
-  c.weights.R_foot = w.vec<3>("R_foot", 0.0, 1e8);
-  c.weights.R_force = w.vec<3>("R_force", 0.0, 1e8);
+  const config::Map w = root.map("weights", {"Q_p", "Q_theta", "Q_pdot", "Q_thetadot", "R_foot", "R_force"});  // kRpcWeightNames
+  for (const char* name : kRpcWeightNames) set_rpc_weight(&c.weights, name, w.vec<3>(name, 0.0, kMaxRpcWeight));
 
   const config::Map k = root.map("constraints", {"mu", "f_z_min", "f_z_max", "tan_beta", "p_z_min", "p_z_max"});
   c.mu = k.number("mu", 0.01, 5.0);
@@ -77,6 +84,23 @@ RpcConfig parse_document(const config::Document& doc) {
 }
 
 }  // namespace
+
+const std::array<const char*, 6> kRpcWeightNames = {"Q_p", "Q_theta", "Q_pdot", "Q_thetadot", "R_foot", "R_force"};
+
+Eigen::Vector3d rpc_weight(const RpcWeights& w, const std::string& name) {
+  RpcWeights copy = w;
+  return Eigen::Map<const Eigen::Vector3d>(weight_block(&copy, name));
+}
+
+void set_rpc_weight(RpcWeights* w, const std::string& name, const Eigen::Vector3d& v) {
+  double* block = weight_block(w, name);  // the name first: an unknown one is the clearer error
+  for (int j = 0; j < 3; ++j)
+    if (!std::isfinite(v[j]) || v[j] < 0.0 || v[j] > kMaxRpcWeight)
+      throw ModelError("RPC weight '" + name + "': each value must be finite and in [0, 1e8], got " +
+                       std::to_string(v[j]));
+  Eigen::Map<Eigen::Vector3d> dst(block);
+  dst = v;
+}
 
 RpcWeights shipped_rpc_weights() {
   RpcWeights w;

@@ -3,6 +3,7 @@
 // the values of config/rpc/rpc.yaml (for code that builds a config without a file; test/config checks them).
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "rpc/rpc_problem.h"
@@ -49,6 +50,16 @@ struct RpcConfig {
   // first pair of feet lands one swing time after the push, while the CoM runs away at the push speed.
   double recovery_period_s = 0.3;
 };
+
+// The weight blocks of an RPC file's `weights:` map, in the order of W_k = diag(Q, R): Q_p, Q_theta, Q_pdot,
+// Q_thetadot (the 12 state weights), R_foot, R_force.  Each is 3 values, each in [0, kMaxRpcWeight].
+extern const std::array<const char*, 6> kRpcWeightNames;
+constexpr double kMaxRpcWeight = 1e8;
+// The 3 weights of block `name` (one of kRpcWeightNames); throws ModelError on an unknown name.
+Eigen::Vector3d rpc_weight(const RpcWeights& w, const std::string& name);
+// Sets block `name` to v; throws ModelError on an unknown name or a value outside [0, kMaxRpcWeight] (or not
+// finite), naming it.  The loader and every override (cheetah-run --weight, the gain tuner) go through this.
+void set_rpc_weight(RpcWeights* w, const std::string& name, const Eigen::Vector3d& v);
 
 // Loads config/rpc/rpc.yaml.  Throws ModelError naming the file and the key on any missing or bad value.
 RpcConfig load_rpc_config(const std::string& path);
