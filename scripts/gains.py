@@ -79,12 +79,18 @@ def main(argv=None):
     ap.add_argument("--factor", type=float, default=d["factor"], help="ratio of one step (default sqrt(10))")
     ap.add_argument("--passes", type=int, default=d["max_passes"], help=f"at most this many passes (default {d['max_passes']})")
     ap.add_argument("--min-gain", type=float, default=d["min_gain"], help="relative score gain a move needs (default 0.02)")
+    ap.add_argument("--only", help="comma-separated weights to sweep, as in the report, e.g. 'Q_thetadot[yaw]' "
+                    "(default: every non-zero weight)")
+    ap.add_argument("--setpoints", help="comma-separated setpoints (default all: "
+                    f"{','.join(s[0] for s in gains.SETPOINTS)})")
+    ap.add_argument("--duration", type=float, default=d["duration_s"],
+                    help=f"simulated time of a run, {d['start_s']:g} s of it standing up [s] (default {d['duration_s']:g})")
     ap.add_argument("--jobs", type=int, default=2, help="runs side by side on a local cluster (default 2)")
     ap.add_argument("--scheduler", help="a Dask scheduler's address, tcp://HOST:PORT (default: a local cluster)")
     ap.add_argument("--report-only", action="store_true", help="run nothing: the report from the stored runs")
     ap.add_argument("--no-fig56", action="store_true", help="skip Fig. 5-6's two traced runs")
     ap.add_argument("--publish", metavar="DOCS", help="also write DOCS/gains/ROBOT.json and DOCS/plots/gains/")
-    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar (one line per weight still)")
     a = ap.parse_args(argv)
 
     binary = os.path.join(a.build, "bin", "cheetah-run")
@@ -94,12 +100,28 @@ def main(argv=None):
     if a.steps < 1 or a.passes < 1 or a.factor <= 1.0 or not 0.0 <= a.min_gain < 1.0 or a.jobs < 1:
         print("gains.py: --steps and --passes >= 1, --factor > 1, --min-gain in [0, 1), --jobs >= 1", file=sys.stderr)
         return 2
+    if a.duration <= d["start_s"] + 0.5:
+        print(f"gains.py: --duration must leave more than 0.5 s after the {d['start_s']:g} s stand-up", file=sys.stderr)
+        return 2
     try:
         start = gains.load_weights(rpc_file_of(a.robot))
     except (OSError, KeyError, TypeError, ValueError) as e:
         print(f"gains.py: {a.robot}: {e}", file=sys.stderr)
         return 2
-    opts = dict(d, seeds=a.seeds, max_steps=a.steps, factor=a.factor, max_passes=a.passes, min_gain=a.min_gain)
+    labels = [gains.weight_label(b, j) for b, j in gains.tunable(start)]
+    only = a.only.split(",") if a.only else None
+    if only and set(only) - set(labels):
+        print(f"gains.py: --only: unknown {sorted(set(only) - set(labels))} (known: {', '.join(labels)})", file=sys.stderr)
+        return 2
+    by_name = {s[0]: s for s in gains.SETPOINTS}
+    sp_names = a.setpoints.split(",") if a.setpoints else list(by_name)
+    if set(sp_names) - set(by_name):
+        print(f"gains.py: --setpoints: unknown {sorted(set(sp_names) - set(by_name))} (known: {', '.join(by_name)})",
+              file=sys.stderr)
+        return 2
+    setpoints = tuple(by_name[n] for n in sp_names)
+    opts = dict(d, seeds=a.seeds, max_steps=a.steps, factor=a.factor, max_passes=a.passes, min_gain=a.min_gain,
+                duration_s=a.duration)
     out = a.out or os.path.join(a.build, "gains", a.robot)
     store_dir = os.path.join(out, "runs")
     os.makedirs(store_dir, exist_ok=True)
@@ -109,20 +131,20 @@ def main(argv=None):
     try:
         if not a.quiet:
             from tqdm import tqdm
-            bar = tqdm(total=len(gains.tunable(start)) * a.passes, unit="weight", desc="tuning")
-        log = (bar.write if bar else print) if not a.quiet else (lambda m: None)
-        ev = gains.engine_evaluator(a.robot, opts, gains.SETPOINTS, store_dir, binary, ROOT, client)
-        tuner = gains.Tuner(start, opts, log=log)
+            bar = tqdm(total=len(only or labels) * a.passes, unit="weight", desc="tuning")
+        log = bar.write if bar else (lambda m: print(m, flush=True))
+        ev = gains.engine_evaluator(a.robot, opts, setpoints, store_dir, binary, ROOT, client)
+        tuner = gains.Tuner(start, opts, setpoints=setpoints, log=log, only=only)
 
         def on_weight(p, rec):
             if bar:
                 bar.update(1)
         tuner.run(ev, on_weight=on_weight)
         held_opts = dict(opts, seeds=a.held_out_seeds)
-        held_ev = gains.engine_evaluator(a.robot, held_opts, gains.SETPOINTS, store_dir, binary, ROOT, client)
+        held_ev = gains.engine_evaluator(a.robot, held_opts, setpoints, store_dir, binary, ROOT, client)
         (rs, rt) = held_ev([tuner.start, tuner.weights])
-        s_ship, p_ship = gains.score(rs, gains.SETPOINTS, a.held_out_seeds, opts["w_pred"])
-        s_tuned, p_tuned = gains.score(rt, gains.SETPOINTS, a.held_out_seeds, opts["w_pred"])
+        s_ship, p_ship = gains.score(rs, setpoints, a.held_out_seeds, opts["w_pred"])
+        s_tuned, p_tuned = gains.score(rt, setpoints, a.held_out_seeds, opts["w_pred"])
         held = {"seeds": list(a.held_out_seeds), "score_shipped": s_ship, "score_tuned": s_tuned,
                 "parts_shipped": p_ship, "parts_tuned": p_tuned}
         failed = ev.totals["failed"] + held_ev.totals["failed"]
@@ -140,7 +162,7 @@ def main(argv=None):
     doc = gains.document(tuner, held)
     commit, dirty = sweep.git_commit(ROOT)
     info_path = os.path.join(out, "report_info.json")
-    info = {"runs": len(tuner.cache) * len(gains.SETPOINTS) * len(a.seeds), "host": socket.gethostname(),
+    info = {"runs": len(tuner.cache) * len(setpoints) * len(a.seeds), "host": socket.gethostname(),
             "wall_s": time.time() - t0, "commit": commit + ("+dirty" if dirty else "")}
     if a.report_only and os.path.exists(info_path):
         with open(info_path) as f:

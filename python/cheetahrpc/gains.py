@@ -103,7 +103,8 @@ def score(runs, setpoints, seeds, w_pred):
 class Tuner:
     """Coordinate passes over the weights (module docstring).  `log` gets one line per weight swept."""
 
-    def __init__(self, weights, opts=None, setpoints=SETPOINTS, log=None):
+    def __init__(self, weights, opts=None, setpoints=SETPOINTS, log=None, only=None):
+        self.only = only  # weight labels to sweep (weight_label); None: every tunable one
         self.start = copy.deepcopy(weights)
         self.weights = copy.deepcopy(weights)
         self.opts = dict(DEFAULTS, **(opts or {}))
@@ -167,6 +168,9 @@ class Tuner:
                  + "".join(f"  fell at {fmt(v)}" for v in bound.values() if v is not None))
         return rec
 
+    def order(self):
+        return [(b, j) for b, j in tunable(self.start) if self.only is None or weight_label(b, j) in self.only]
+
     def run(self, evaluate, on_weight=None):
         """Passes until one changes nothing (or max_passes).  Returns self.weights."""
         base = self.score_of(evaluate, self.weights)[0]
@@ -174,7 +178,7 @@ class Tuner:
             raise RuntimeError("the starting weights fall at a setpoint: nothing to tune from")
         for p in range(self.opts["max_passes"]):
             recs = []
-            for block, j in tunable(self.start):
+            for block, j in self.order():
                 recs.append(self.sweep_weight(evaluate, block, j))
                 if on_weight:
                     on_weight(p, recs[-1])

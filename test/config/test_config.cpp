@@ -388,5 +388,35 @@ TEST(DataFiles, NamesResolveThroughTheSearchPathAndPathsStayAsGiven) {
   unsetenv("CHEETAH_CONFIG_DIR");
 }
 
+// The weight blocks by name (cheetah-run --weight, the gain tuner): the loader's own names and order, one block
+// replaced and nothing else, bad names and values refused with the name in the message.
+TEST(RpcWeights, SetByNameReplacesOneBlockAndRefusesBadInput) {
+  const rpc::RpcConfig c = rpc::load_rpc_config("config/rpc/rpc.yaml");
+  rpc::RpcWeights w = c.weights;
+  int block = 0;
+  for (const char* name : rpc::kRpcWeightNames) {
+    const Eigen::Vector3d v(1.0 + block, 2.0 + block, 3.0 + block);
+    rpc::set_rpc_weight(&w, name, v);
+    EXPECT_EQ(rpc::rpc_weight(w, name), v) << name;
+    ++block;
+  }
+  EXPECT_EQ(w.Q.segment<3>(9), Eigen::Vector3d(4, 5, 6));  // Q_thetadot is Q's 4th block
+  EXPECT_EQ(w.R_force, Eigen::Vector3d(6, 7, 8));
+  rpc::RpcWeights one = c.weights;
+  rpc::set_rpc_weight(&one, "Q_theta", Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(one.Q.segment<3>(3), Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(one.Q.head<3>(), c.weights.Q.head<3>());
+  EXPECT_EQ(one.Q.tail<6>(), c.weights.Q.tail<6>());
+  EXPECT_EQ(one.R_foot, c.weights.R_foot);
+  const std::string unknown = error_of([&](auto) { rpc::set_rpc_weight(&one, "Q_x", Eigen::Vector3d(1, 1, 1)); }, "");
+  EXPECT_NE(unknown.find("'Q_x'"), std::string::npos) << unknown;
+  for (double bad : {-1.0, 2e8, std::nan("")}) {
+    const std::string msg =
+        error_of([&](auto) { rpc::set_rpc_weight(&one, "R_foot", Eigen::Vector3d(1, bad, 1)); }, "");
+    EXPECT_NE(msg.find("'R_foot'"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(one.R_foot, c.weights.R_foot);  // a refused value changes nothing
+}
+
 }  // namespace
 }  // namespace cheetah

@@ -117,6 +117,32 @@ for bad in missing other_robot empty; do
         echo "FAIL cheetah_run_heuristics_file_refuses_$bad (rc $rc)"; sed 's/^/    /' "$WORK/hf.err" | head -3
     fi
 done
+# --weight (the gain tuner's knob, docs/gains.md): the shipped values given explicitly are the default run bit for
+# bit; another yaw-rate weight reaches the solver; a bad name, a wrong count or a negative value is bad usage.
+# The prediction_* metrics (each plan's knots against the truth at their time) are there and plausible.
+if python3 - "$(run_h)" "$(run_h --weight Q_thetadot=100,100,50 --weight R_force=0.03,0.03,0.03)" \
+             "$(run_h --weight Q_thetadot=100,100,500)" <<'PY'
+import json, sys
+default, same_w, other = (json.loads(x) for x in sys.argv[1:4])
+measured = ("real_time_factor", "solve_ms_median", "solve_ms_p99")
+same = lambda a, b: {k: v for k, v in a.items() if k not in measured} == {k: v for k, v in b.items() if k not in measured}
+assert same(default, same_w), (default, same_w)
+assert not same(default, other), other
+n = default["prediction_samples"]
+assert n > 300, n   # plans at up to 100 Hz, their knots due within ~1 s of locomotion after the stand-up
+assert 0 < default["prediction_vel_rmse"] < 0.5 and 0 < default["prediction_tilt_rmse_rad"] < 0.1, default
+assert 0 < default["prediction_yaw_rate_rmse"] < 1.0 and 0 < default["prediction_height_rmse_m"] < 0.05, default
+PY
+then echo "PASS cheetah_run_weight_overrides_reach_the_solver"; else echo "FAIL cheetah_run_weight_overrides_reach_the_solver"; fi
+for bad in "Q_x=1,2,3:expected one of Q_p" "Q_p=1,2:expected NAME=A,B,C" "Q_p=1,2,-3:finite and in \[0, 1e8\]" "=1,2,3:expected NAME"; do
+    arg=${bad%%:*}; want=${bad#*:}
+    "$BUILD_DIR/bin/cheetah-run" --weight "$arg" --duration 0.1 > "$WORK/w.out" 2>"$WORK/w.err"; rc=$?
+    if [[ $rc == 2 ]] && head -1 "$WORK/w.err" | grep -q -- "--weight: .*$want"; then
+        echo "PASS cheetah_run_weight_refuses_${arg//[^A-Za-z0-9]/_}"
+    else
+        echo "FAIL cheetah_run_weight_refuses_${arg//[^A-Za-z0-9]/_} (rc $rc)"; sed 's/^/    /' "$WORK/w.err" | head -3
+    fi
+done
 # ... and with none (the base case 4.20: feet under the hips, level body, nominal height) the robot still stands
 # and trots at 0.5 m/s, 3 seeds each, on the criteria of closed_loop_stands and closed_loop_trots_0.5mps.
 for seed in 1 2 3; do
