@@ -8,7 +8,9 @@ say() { [ $quiet = 1 ] || echo "setup: $*"; }
 
 DEB_PKGS=(g++ make pkg-config libeigen3-dev coinor-libipopt-dev libode-dev libsuitesparse-dev liblcm-dev
   liblcm-bin liblcm-java libglib2.0-dev default-jdk-headless libjchart2d-java libyaml-cpp-dev libgtest-dev nlohmann-json3-dev
-  can-utils libsocketcan-dev qemu-system-x86 busybox-static cpio xz-utils iproute2 kmod)
+  can-utils libsocketcan-dev qemu-system-x86 busybox-static cpio xz-utils iproute2 kmod chromium)
+# npm for the viewer's page (three.js); a Node.js that brings its own npm (nodesource) needs no Debian one.
+command -v npm >/dev/null || DEB_PKGS+=(npm)
 
 missing=()
 for p in "${DEB_PKGS[@]}"; do
@@ -33,7 +35,7 @@ PY=${PYTHON:-python3}
 if ! "$PY" - <<'PYEOF' 2>/dev/null
 import importlib, sys
 mods = ["numpy", "scipy", "matplotlib", "yaml", "lcm", "casadi", "cantools", "can", "msgpack", "pytest", "dask",
-        "distributed", "tqdm"]
+        "distributed", "tqdm", "aiohttp"]
 missing = [m for m in mods if importlib.util.find_spec(m) is None]
 sys.exit(1 if missing else 0)
 PYEOF
@@ -44,5 +46,12 @@ then
     "$PY" -m pip install -q --break-system-packages -r requirements.txt >>/tmp/cheetah-setup-pip.log 2>&1 || {
       echo "setup: error: pip install failed (see /tmp/cheetah-setup-pip.log)" >&2; tail -5 /tmp/cheetah-setup-pip.log >&2; exit 1; }
   fi
+fi
+# The viewer's page libraries (viewer/package.json, versions pinned by its package-lock.json), served from
+# viewer/node_modules by cheetah-viewer: nothing is fetched when the page loads.
+if [ ! -f viewer/node_modules/three/build/three.module.js ] || [ viewer/package-lock.json -nt viewer/node_modules/.package-lock.json ]; then
+  echo "setup: installing the viewer's npm packages (viewer/package.json)"
+  (cd viewer && npm ci --no-audit --no-fund --loglevel=error >/tmp/cheetah-setup-npm.log 2>&1) || {
+    echo "setup: error: npm ci failed (see /tmp/cheetah-setup-npm.log)" >&2; tail -5 /tmp/cheetah-setup-npm.log >&2; exit 1; }
 fi
 say "all dependencies present"
