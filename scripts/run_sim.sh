@@ -22,6 +22,11 @@
 #                        see docs/vcan.md), or a first-bus address such as socketcan:can0 or udp:can4@17610
 #                        (legs FR, FL, BR, BL take it and the next three numbers)
 #   --legboards N        1: one `cheetah-legboard --leg all` (default); 4: one process per leg
+#   --viewer             also start scripts/cheetah-viewer on the bus (the browser view, docs/viewer.md):
+#                        http://127.0.0.1:PORT/, robot and scenario taken from --sim-args
+#   --viewer-control     the viewer with operator controls (--control) is the operator: excludes --script
+#                        and --keyboard; the run goes on until Ctrl-C or --duration
+#   --viewer-port P      the viewer's port (default 8765)
 #   Real time on the wall clock (without --lockstep; docs/multiprocess.md, "Real time on two cores"), the
 #   SCHED_FIFO priority of each process (0: normal priority):
 #   --ctrl-priority N    cheetah-ctrl's 1 kHz loop and its LCM receive thread (default 90)
@@ -78,6 +83,10 @@ SIM_ARGS=""
 LEGBOARD_ARGS=""
 CTRL_ARGS=""
 OPERATOR_ARGS=""
+VIEWER=0
+VIEWER_CONTROL=0
+VIEWER_PORT=8765
+VIEWER_ARGS=""
 
 say() { echo "$PROG: $*" >&2; }
 usage_error() { say "$*"; say "see the head of scripts/run_sim.sh for the options"; exit 2; }
@@ -95,6 +104,10 @@ while [[ $# -gt 0 ]]; do
         --plant-url) need_value "$@"; PLANT_URL="$2"; shift 2 ;;
         --can) need_value "$@"; CAN="$2"; shift 2 ;;
         --legboards) need_value "$@"; LEGBOARDS="$2"; shift 2 ;;
+        --viewer) VIEWER=1; shift ;;
+        --viewer-control) VIEWER=1; VIEWER_CONTROL=1; shift ;;
+        --viewer-port) need_value "$@"; VIEWER_PORT="$2"; shift 2 ;;
+        --viewer-args) need_value "$@"; VIEWER_ARGS="$2"; shift 2 ;;
         --json) JSON=1; shift ;;
         --no-rt) RT=0; shift ;;
         --sim-priority) need_value "$@"; SIM_PRIO="$2"; shift 2 ;;
@@ -120,7 +133,9 @@ while [[ $# -gt 0 ]]; do
 done
 
 [[ -n "$SCRIPT" && $KEYBOARD -eq 1 ]] && usage_error "--script and --keyboard exclude each other"
-[[ -z "$SCRIPT" && $KEYBOARD -eq 0 && -z "$DURATION" ]] && usage_error "give --script FILE, --keyboard or --duration S"
+[[ $VIEWER_CONTROL -eq 1 && ( -n "$SCRIPT" || $KEYBOARD -eq 1 ) ]] && usage_error "--viewer-control excludes --script and --keyboard (one operator at a time)"
+[[ -z "$SCRIPT" && $KEYBOARD -eq 0 && -z "$DURATION" && $VIEWER_CONTROL -eq 0 ]] && usage_error "give --script FILE, --keyboard, --viewer-control or --duration S"
+[[ "$VIEWER_PORT" =~ ^[0-9]+$ ]] && (( VIEWER_PORT <= 65535 )) || usage_error "--viewer-port: '$VIEWER_PORT' is not a port number"
 [[ -n "$SCRIPT" && ! -f "$SCRIPT" ]] && usage_error "--script: no file $SCRIPT"
 [[ -n "$DURATION" ]] && { is_number "$DURATION" && [[ "$DURATION" != "0" ]] || usage_error "--duration: '$DURATION' is not a positive number of seconds"; }
 is_number "$READY_TIMEOUT" || usage_error "--ready-timeout: '$READY_TIMEOUT' is not a number of seconds"
@@ -329,6 +344,24 @@ fi
 start cheetah-ctrl "$CTRL" --can "$CAN_ADDR" --lcm-url "$LCM_URL" "${LOCKSTEP_ARG[@]}" "${CTRL_RT[@]}" $CTRL_ARGS
 wait_ready cheetah-ctrl
 
+if [[ $VIEWER -eq 1 ]]; then
+    # The viewer draws the simulator's robot and terrain: the same files as cheetah-sim's.
+    VIEWER_WORLD=()
+    read -r -a sim_words <<< "$SIM_ARGS"
+    for (( i=0; i<${#sim_words[@]}; i++ )); do
+        case "${sim_words[$i]}" in --robot|--scenario) VIEWER_WORLD+=("${sim_words[$i]}" "${sim_words[$((i + 1))]:-}") ;; esac
+    done
+    VIEWER_CONTROL_ARG=()
+    [[ $VIEWER_CONTROL -eq 1 ]] && VIEWER_CONTROL_ARG=(--control)
+    # shellcheck disable=SC2086
+    VIEWER_BUILD="$BUILD_DIR"; [[ "$VIEWER_BUILD" = /* ]] || VIEWER_BUILD="$ROOT/$VIEWER_BUILD"
+    start cheetah-viewer "${TOOLS_RT[@]}" env CHEETAH_BUILD="$VIEWER_BUILD" "$ROOT/scripts/cheetah-viewer" --lcm-url "$LCM_URL" \
+        --port "$VIEWER_PORT" "${VIEWER_WORLD[@]}" "${VIEWER_CONTROL_ARG[@]}" $VIEWER_ARGS
+    wait_ready cheetah-viewer
+    say "viewer: http://127.0.0.1:$VIEWER_PORT/"
+    [[ $VIEWER_CONTROL -eq 1 ]] && OPERATOR_NAME=cheetah-viewer
+fi
+
 # CPU time the hypervisor took from this machine (steal, all CPUs) during the run: a stalled virtual machine
 # stalls every process at once, whatever their priorities, and the summary says how much of it there was.
 steal_ticks() { awk '/^cpu /{ print $9 + 0; exit }' /proc/stat 2>/dev/null || echo 0; }
@@ -338,7 +371,7 @@ elapsed_over() {  # true once the wall time since start exceeds $1 seconds
     awk -v a="$T_START" -v b="$(date +%s.%N)" -v d="$1" 'BEGIN { exit !((b - a) >= d) }'
 }
 
-OPERATOR_NAME=""
+[[ $VIEWER_CONTROL -eq 1 ]] || OPERATOR_NAME=""
 if [[ -n "$SCRIPT" ]]; then
     SIM_TIME_ARG=()
     [[ $LOCKSTEP -eq 1 ]] && SIM_TIME_ARG=(--sim-time)

@@ -11,6 +11,7 @@ const state = window.viewerState = {
   connected: false, connects: 0, info: null, frames: 0, received: {}, planReceived: false,
   stateReceived: false, truthReceived: false, robotBuilt: false, footstepMarkers: 0, comPathPoints: 0,
   terrainBuilt: false, replay: null, status: null, errors: [], renders: 0,
+  truthSpeed: null, controllerMode: null, controllerGait: null, lastCommand: null,
 };
 
 // --- scene -----------------------------------------------------------------------------------------------
@@ -333,6 +334,7 @@ function handleFrame(f) {
     case 'VIEWER_ERROR': state.errors.push(m.error); if (state.errors.length > 20) state.errors.shift(); showCounts(); break;
     case 'SIM_TRUTH':
       state.truthReceived = true;
+      if (m.v_W[0] !== null) state.truthSpeed = Math.hypot(m.v_W[0], m.v_W[1]);
       onTruth(m, f.legs_B);
       if (m.v_W[0] !== null) plots.v.push('true', f.t, forwardVelocity(m.v_W, yawOfQuat(m.quat_WB)));
       for (let leg = 0; leg < 4; leg++) contactBars[leg].dot.style.background = m.contact[leg] ? '#76ff03' : '#444';
@@ -353,10 +355,12 @@ function handleFrame(f) {
       plots.solve.push('solve', f.t, m.solve_time_ms);
       break;
     case 'OPERATOR_CMD':
+      state.lastCommand = { seq: m.seq, mode: m.mode, gait: m.gait, estop: m.estop, vx: m.v_des_B[0] };
       plots.v.push('cmd', f.t, m.estop || m.mode !== 3 ? 0 : m.v_des_B[0]);
       break;
     case 'CONTROLLER_STATUS':
       lastControllerStatus = m;
+      state.controllerMode = m.mode; state.controllerGait = m.gait;
       document.getElementById('ctrl-status').textContent =
         `${MODE_NAMES[m.mode] || m.mode} ${m.gait} · RPC ${m.rpc_rate_hz.toFixed(0)} Hz · ${m.message || ''}`;
       break;
