@@ -22,6 +22,8 @@ BUILD = os.environ.get("CHEETAH_BUILD", os.path.join(ROOT, "build"))
 sys.path.insert(0, os.path.join(ROOT, "viewer"))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+os.environ.setdefault("CHEETAHRPC_LIB", os.path.join(BUILD, "lib", "libcheetahrpc.so.0"))
 
 aiohttp = pytest.importorskip("aiohttp")
 lcm = pytest.importorskip("lcm")
@@ -139,7 +141,7 @@ def test_leg_points_end_at_the_librarys_foot(name):
     robot = robot_mod.Robot(name)
     try:
         model = cheetahrpc.Model(os.path.join(ROOT, "config", "robots", name + ".yaml"))
-    except Exception as e:  # the library not built or not loadable here
+    except OSError as e:  # the library not built here
         pytest.skip(f"cheetahrpc library unavailable: {e}")
     rng = np.random.default_rng(3)
     for _ in range(20):
@@ -349,6 +351,11 @@ def test_page_in_headless_chromium(replay_viewer, trot_time, tmp_path):
         shutil.copy(out, keep)
 
 
+def brief(state):
+    keys = ("truthTime", "truthSpeed", "controllerMode", "controllerGait", "lastCommand", "errors", "status")
+    return {k: (state or {}).get(k) for k in keys}
+
+
 def test_live_estop_button_stops_the_robot(tmp_path):
     """run_sim.sh --viewer-control: the page in Chromium stands the robot up, trots it through its own buttons
     and slider, then its E-STOP button puts the controller in damping and the robot stops."""
@@ -383,16 +390,18 @@ def test_live_estop_button_stops_the_robot(tmp_path):
                 assert await wait("viewerState.info && viewerState.info.control && viewerState.truthReceived", 30)
                 await b.evaluate("document.querySelector('[data-mode=stand_up]').click()")
                 assert await wait("viewerState.controllerMode === 1 || viewerState.controllerMode === 2", 30)
-                await asyncio.sleep(4.0)
+                # Lockstep runs as fast as the host lets it: wait in simulated time for the stand-up.
+                t_up = await b.evaluate("viewerState.truthTime")
+                assert await wait("viewerState.truthTime > %f" % (t_up + 2.5), 120), brief(await b.viewer_state())
                 await b.evaluate("(() => { const g = document.getElementById('gait'); g.value = 'trot'; g.onchange({target: g});"
                                  " document.querySelector('[data-mode=locomotion]').click();"
                                  " const v = document.getElementById('vx'); v.value = 0.5; v.oninput(); })()")
-                assert await wait("viewerState.controllerMode === 3 && viewerState.truthSpeed > 0.25", 90), \
-                    await b.viewer_state()
+                assert await wait("viewerState.controllerMode === 3 && viewerState.truthSpeed > 0.25", 180), \
+                    brief(await b.viewer_state())
                 await b.evaluate("document.getElementById('estop').click()")
                 assert await wait("viewerState.lastCommand && viewerState.lastCommand.estop"
-                                  " && viewerState.controllerMode === 4", 20), await b.viewer_state()
-                assert await wait("viewerState.truthSpeed < 0.1", 30), await b.viewer_state()
+                                  " && viewerState.controllerMode === 4", 30), brief(await b.viewer_state())
+                assert await wait("viewerState.truthSpeed < 0.1", 60), brief(await b.viewer_state())
                 return await b.viewer_state()
 
         state = asyncio.run(drive())

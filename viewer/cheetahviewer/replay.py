@@ -9,6 +9,8 @@ import cheetah_lcm
 from .frames import STREAMED, FrameEncoder, Throttle, viewer_frame
 
 SPEEDS = (0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
+HISTORY_S = 10.0        # after a seek, the plots' window of history is sent first (the page's PLOT_WINDOW_S)
+HISTORY_RATE_HZ = 20.0  # at most this many frames per second of log time and channel
 
 
 class LogEvents:
@@ -74,6 +76,15 @@ class Player:
         self.t = min(max(0.0, float(t)), self.log.duration)
         self._index = bisect.bisect_right(self.log.times, self.t)
         self.throttle = Throttle()
+        await self.send(viewer_frame("VIEWER_REPLAY", {**self.status(), "seeking": True}))
+        start = bisect.bisect_left(self.log.times, self.t - HISTORY_S)
+        last_sent = {}
+        for event in self.log.events[start:self._index]:
+            t, channel = event[0], event[1]
+            if channel in ("SIM_TRUTH", "STATE_ESTIMATE", "RPC_PLAN", "OPERATOR_CMD") and \
+                    t - last_sent.get(channel, -1e9) >= 1.0 / HISTORY_RATE_HZ:
+                last_sent[channel] = t
+                await self._emit(event, throttled=False)
         for event in self.log.last_before(self.t):
             await self._emit(event, throttled=False)
         await self.send(viewer_frame("VIEWER_REPLAY", {**self.status(), "seeked": True}))

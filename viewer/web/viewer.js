@@ -11,7 +11,7 @@ const state = window.viewerState = {
   connected: false, connects: 0, info: null, frames: 0, received: {}, planReceived: false,
   stateReceived: false, truthReceived: false, robotBuilt: false, footstepMarkers: 0, comPathPoints: 0,
   terrainBuilt: false, replay: null, status: null, errors: [], renders: 0,
-  truthSpeed: null, controllerMode: null, controllerGait: null, lastCommand: null,
+  truthSpeed: null, truthTime: null, controllerMode: null, controllerGait: null, lastCommand: null,
 };
 
 // --- scene -----------------------------------------------------------------------------------------------
@@ -171,11 +171,13 @@ function onEstimate(m) {
 const MAX_SEGMENTS = 64;
 const comPath = new THREE.Line(new THREE.BufferGeometry().setAttribute('position',
   new THREE.BufferAttribute(new Float32Array(3 * (MAX_SEGMENTS + 1)), 3)),
-  new THREE.LineBasicMaterial({ color: 0xffeb3b }));
+  new THREE.LineBasicMaterial({ color: 0xffeb3b, depthTest: false }));
 comPath.frustumCulled = false;
+comPath.renderOrder = 10;              // drawn over the trunk it runs through
 scene.add(comPath);
-const comKnots = new THREE.InstancedMesh(new THREE.SphereGeometry(0.008, 8, 6),
-  new THREE.MeshBasicMaterial({ color: 0xffeb3b }), MAX_SEGMENTS + 1);
+const comKnots = new THREE.InstancedMesh(new THREE.SphereGeometry(0.01, 8, 6),
+  new THREE.MeshBasicMaterial({ color: 0xffeb3b, depthTest: false }), MAX_SEGMENTS + 1);
+comKnots.renderOrder = 10;
 comKnots.count = 0;
 comKnots.frustumCulled = false;
 scene.add(comKnots);
@@ -335,6 +337,7 @@ function handleFrame(f) {
     case 'SIM_TRUTH':
       state.truthReceived = true;
       if (m.v_W[0] !== null) state.truthSpeed = Math.hypot(m.v_W[0], m.v_W[1]);
+      state.truthTime = m.utime * 1e-6;
       onTruth(m, f.legs_B);
       if (m.v_W[0] !== null) plots.v.push('true', f.t, forwardVelocity(m.v_W, yawOfQuat(m.quat_WB)));
       for (let leg = 0; leg < 4; leg++) contactBars[leg].dot.style.background = m.contact[leg] ? '#76ff03' : '#444';
@@ -393,7 +396,7 @@ function onInfo(info) {
 let seeking = false;
 function onReplay(r) {
   state.replay = r;
-  if (r.looped || r.seeked) clearPlots();
+  if (r.looped || r.seeking) clearPlots();
   document.getElementById('play').textContent = r.playing ? 'pause' : 'play';
   document.getElementById('time').textContent = `${r.t.toFixed(1)} / ${r.duration.toFixed(1)} s${r.loops ? ` · loop ${r.loops}` : ''}`;
   if (!seeking) document.getElementById('seek').value = r.t;
