@@ -47,11 +47,11 @@ then
       echo "setup: error: pip install failed (see /tmp/cheetah-setup-pip.log)" >&2; tail -5 /tmp/cheetah-setup-pip.log >&2; exit 1; }
   fi
 fi
-# The viewer's page libraries (viewer/package.json, versions pinned by its package-lock.json), served from
-# viewer/node_modules by cheetah-viewer: nothing is fetched when the page loads.
-if [ ! -f viewer/node_modules/three/build/three.module.js ] || [ viewer/package-lock.json -nt viewer/node_modules/.package-lock.json ]; then
-  echo "setup: installing the viewer's npm packages (viewer/package.json)"
-  (cd viewer && npm ci --no-audit --no-fund --loglevel=error >/tmp/cheetah-setup-npm.log 2>&1) || {
+# The viewer's page libraries (apps/viewer/package.json, versions pinned by its package-lock.json), served from
+# apps/viewer/node_modules by cheetah-viewer: nothing is fetched when the page loads.
+if [ ! -f apps/viewer/node_modules/three/build/three.module.js ] || [ apps/viewer/package-lock.json -nt apps/viewer/node_modules/.package-lock.json ]; then
+  echo "setup: installing the viewer's npm packages (apps/viewer/package.json)"
+  (cd apps/viewer && npm ci --no-audit --no-fund --loglevel=error >/tmp/cheetah-setup-npm.log 2>&1) || {
     echo "setup: error: npm ci failed (see /tmp/cheetah-setup-npm.log)" >&2; tail -5 /tmp/cheetah-setup-npm.log >&2; exit 1; }
 fi
 say "all dependencies present"

@@ -1,4 +1,4 @@
-"""cheetah-viewer (viewer/, docs/viewer.md): the stream, the page in headless Chromium, the operator controls.
+"""cheetah-viewer (apps/viewer/, docs/viewer.md): the stream, the page in headless Chromium, the operator controls.
 
 One lockstep simulation (run_sim.sh --log, a 5 s trot) makes the replay log the module's tests share; the live
 test runs its own simulation afterwards, so at most one runs at a time.  Every server binds 127.0.0.1, every
@@ -19,7 +19,7 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.environ.get("CHEETAH_BUILD", os.path.join(ROOT, "build"))
-sys.path.insert(0, os.path.join(ROOT, "viewer"))
+sys.path.insert(0, os.path.join(ROOT, "apps", "viewer"))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
 sys.path.insert(0, os.path.join(ROOT, "python"))
