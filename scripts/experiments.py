@@ -36,7 +36,7 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "python"))
-from cheetahrpc import sweep  # noqa: E402
+from cheetahrpc import gains, sweep  # noqa: E402
 
 DEFAULT_SEEDS = 5
 INDEX_NAME = "index.json"
@@ -393,12 +393,20 @@ def solve_model_args(cfg, e):
     return ["--rpc-solve-model", f"{cfg.solve_model['base_ms']:g}:{cfg.solve_model['per_iteration_ms']:g}"]
 
 
-def plan_runs(cfg, exps, work, seeds, usage):
+def robot_of(args):
+    try:
+        return args[args.index("--robot") + 1]
+    except (ValueError, IndexError):
+        return "mini_cheetah"   # cheetah-run's default
+
+
+def plan_runs(cfg, exps, work, seeds, usage, weights=None):
     """{name: {"skipped": why} or {"runs": [{seed, azimuth, args, trace, plan_trace}]}}: every experiment over
     seeds 1..seeds (cheetah-run --seed, the sensor-noise and contact-solver seed) and, when it has azimuths,
     over them too.  The first run (seed 1, the first azimuth) is the representative one the figures are drawn
     from; it writes a trace when a figure uses the row, every run does when a criterion or the "ours" column
-    needs a metric derived from the trace."""
+    needs a metric derived from the trace.  weights ({block: [3 values]}, e.g. a tuned set of scripts/gains.py):
+    every Mini Cheetah run gets them as cheetah-run --weight (the other robots keep their own RPC file's)."""
     figs = plotted(cfg)
     plan_for = cfg.plots.get("footsteps", {}).get("experiment") if "--plan-trace" in usage else None
     out = {}
@@ -412,6 +420,8 @@ def plan_runs(cfg, exps, work, seeds, usage):
             for seed in range(1, seeds + 1):
                 args = (push_at_azimuth(e.args, az) if az is not None else list(e.args)) + ["--seed", str(seed)]
                 args += solve_model_args(cfg, e)
+                if weights and robot_of(args) == "mini_cheetah":
+                    args += gains.weight_args(weights)
                 tag = f"{e.name}.s{seed}" + (f".az{az:g}" if az is not None else "")
                 first = not runs
                 trace = _rel(os.path.join(work, "traces", tag + ".csv")) if needs_trace or (
@@ -1212,6 +1222,8 @@ def write_report(cfg, rows, out_md, plots_dir, info):
         f"run on the sweep engine (`cheetahrpc.sweep`, docs/sweeps.md) {info.get('where', '?')}, host "
         f"{info.get('host', '?')}"
         + (f"; the runs took {info['wall_s'] / 60:.1f} min of wall time" if info.get("wall_s") else "") + ".",
+        *([f"- RPC weights of every Mini Cheetah run from `{info['weights']}` (`--weights`, docs/gains.md), not the "
+           "shipped RPC file's."] if info.get("weights") else []),
         f"- Statistics: every row ran over {seeds} seeds (`cheetah-run --seed 1..{seeds}`: the seed of the "
         "simulated sensors' noise, which every shipped scenario has at the Mini Cheetah's level, docs/sim.md), "
         "push rows with `azimuths` also over each push direction. A row "
@@ -1297,7 +1309,16 @@ def main(argv=None):
     ap.add_argument("--work", help="the results store (default BUILD/experiments)")
     ap.add_argument("--strict", action="store_true", help="exit 1 when a row FAILs")
     ap.add_argument("--list", action="store_true")
+    ap.add_argument("--weights", metavar="FILE", help="RPC weights for every Mini Cheetah run (a YAML file with a "
+                    "weights: block, e.g. build/gains/mini_cheetah/weights.yaml; docs/gains.md); use its own --work")
     a = ap.parse_args(argv)
+    weights = None
+    if a.weights:
+        try:
+            weights = gains.load_weights(a.weights)
+        except (OSError, ValueError, TypeError, yaml.YAMLError) as e:
+            print(f"experiments.py: --weights: {e}", file=sys.stderr)
+            return 2
     if a.jobs < 1 or a.seeds < 1:
         ap.error("--jobs and --seeds must be >= 1")
     build = a.build if os.path.isabs(a.build) else os.path.join(ROOT, a.build)
@@ -1322,7 +1343,7 @@ def main(argv=None):
     info = {"date": datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), "commit": git_describe(),
             "binary": os.path.relpath(binary, ROOT) + (time.strftime(" (built %Y-%m-%d %H:%M)", time.localtime(
                 os.path.getmtime(binary))) if os.path.exists(binary) else ""), "where": where, "seeds": a.seeds,
-            "host": socket.gethostname()}
+            "host": socket.gethostname(), **({"weights": a.weights} if a.weights else {})}
     info_path = os.path.join(work, "report_info.json")  # the last sweep's provenance, for --report-only
     if a.report_only and os.path.exists(info_path):
         with open(info_path) as f:
@@ -1333,7 +1354,7 @@ def main(argv=None):
             print(f"experiments.py: {os.path.relpath(binary, ROOT)} is missing (make BUILD={a.build})",
                   file=sys.stderr)
             return 2
-        plan = plan_runs(cfg, exps, work, a.seeds, cheetah_run_usage(binary))
+        plan = plan_runs(cfg, exps, work, a.seeds, cheetah_run_usage(binary), weights)
         n = sum(len(p.get("runs", [])) for p in plan.values())
         if not a.pass_lines:
             print(f"{len(exps)} experiments, {n} runs ({a.seeds} seeds; pushes also over azimuths), {where} "

@@ -49,7 +49,17 @@ def load_weights(rpc_file):
     w = doc.get("weights") if isinstance(doc, dict) else None
     if not isinstance(w, dict) or set(w) != set(BLOCKS):
         raise ValueError(f"{rpc_file}: weights: expected exactly the blocks {', '.join(BLOCKS)}")
-    return {b: [float(x) for x in w[b]] for b in BLOCKS}
+    out = {}
+    for b in BLOCKS:
+        v = w[b]
+        try:  # PyYAML (YAML 1.1) reads 1.0e2 as a string; yaml-cpp, the robot's loader, as a number
+            vals = [float(x) for x in v if not isinstance(x, bool)] if isinstance(v, list) else []
+        except ValueError:
+            vals = []
+        if len(vals) != 3 or not all(0.0 <= x <= MAX_WEIGHT for x in vals):
+            raise ValueError(f"{rpc_file}: weights.{b}: expected 3 numbers in [0, 1e8], got {v!r}")
+        out[b] = vals
+    return out
 
 
 def tunable(weights):

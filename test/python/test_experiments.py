@@ -216,6 +216,27 @@ experiments:
     assert all(r["trace"] for r in plan["spin"]["runs"])   # a derived metric shown: every run writes a trace
 
 
+def test_weights_reach_every_mini_cheetah_run_only(tmp_path):
+    cfg = ex.Config(cfg_file(tmp_path, """
+experiments:
+  - {name: mc, args: --gait trot, pass: ["not fell"]}
+  - {name: mc_named, args: --robot mini_cheetah --gait trot, pass: ["not fell"]}
+  - {name: c3, args: --robot cheetah3 --gait trot, pass: ["not fell"]}
+"""))
+    w = ex.gains.load_weights(os.path.join(ex.ROOT, "config", "rpc", "rpc.yaml"))
+    w["Q_thetadot"][2] = 1.0
+    plan = ex.plan_runs(cfg, cfg.experiments, str(tmp_path / "w"), 2, "usage: cheetah-run", w)
+    for name in ("mc", "mc_named"):
+        for r in plan[name]["runs"]:
+            assert r["args"].count("--weight") == 6 and "Q_thetadot=100,100,1" in r["args"], r["args"]
+    assert all("--weight" not in r["args"] for r in plan["c3"]["runs"])   # Cheetah 3 keeps its own RPC file
+    plain = ex.plan_runs(cfg, cfg.experiments, str(tmp_path / "w"), 2, "usage: cheetah-run")
+    assert all("--weight" not in r["args"] for p in plain.values() for r in p["runs"])
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("weights:\n  Q_p: [1, 1, 1]\n")
+    assert ex.main(["--weights", str(bad), "--list"]) == 2
+
+
 def test_disturbance_times_from_flags_and_scenario(tmp_path):
     scen = tmp_path / "s.yaml"
     scen.write_text("disturbances:\n  - {time_s: 4.125, type: impulse, impulse_W: [0, 10, 0], point_B: [0.19, 0, 0]}\n")
