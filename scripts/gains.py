@@ -88,6 +88,9 @@ def main(argv=None):
     ap.add_argument("--jobs", type=int, default=2, help="runs side by side on a local cluster (default 2)")
     ap.add_argument("--scheduler", help="a Dask scheduler's address, tcp://HOST:PORT (default: a local cluster)")
     ap.add_argument("--report-only", action="store_true", help="run nothing: the report from the stored runs")
+    ap.add_argument("--bounds-decades", type=int, default=4,
+                    help="after the tuning, each weight of the tuned set alone in x10 steps out to 10^N each way "
+                    "until a run falls: its stability bounds, first seed only (default 4; 0: none)")
     ap.add_argument("--no-fig56", action="store_true", help="skip Fig. 5-6's two traced runs")
     ap.add_argument("--publish", metavar="DOCS", help="also write DOCS/gains/ROBOT.json and DOCS/plots/gains/")
     ap.add_argument("--quiet", action="store_true", help="no progress bar (one line per weight still)")
@@ -148,6 +151,14 @@ def main(argv=None):
         held = {"seeds": list(a.held_out_seeds), "score_shipped": s_ship, "score_tuned": s_tuned,
                 "parts_shipped": p_ship, "parts_tuned": p_tuned}
         failed = ev.totals["failed"] + held_ev.totals["failed"]
+        bounds = None
+        if a.bounds_decades > 0:
+            b_opts = dict(opts, seeds=a.seeds[:1])
+            b_ev = gains.engine_evaluator(a.robot, b_opts, setpoints, store_dir, binary, ROOT, client)
+            log("stability bounds of the tuned set:")
+            bounds = {"opts": {"factor": 10.0, "decades": a.bounds_decades, "seeds": list(a.seeds[:1])},
+                      "weights": gains.stability_bounds(b_ev, tuner.weights, only, 10.0, a.bounds_decades, log)}
+            failed += b_ev.totals["failed"]
     except KeyError as e:
         print(f"gains.py: --report-only: {e}", file=sys.stderr)
         return 1
@@ -159,7 +170,7 @@ def main(argv=None):
             bar.close()
         if client is not None:
             sweep.close_client(client)
-    doc = gains.document(tuner, held)
+    doc = gains.document(tuner, held, bounds)
     commit, dirty = sweep.git_commit(ROOT)
     info_path = os.path.join(out, "report_info.json")
     info = {"runs": len(tuner.cache) * len(setpoints) * len(a.seeds), "host": socket.gethostname(),

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <utility>
 #include <fstream>
+#include <limits>
 #include <memory>
 
 #include "apps/hw_bridge/actuator_path.h"
@@ -241,6 +242,8 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     std::array<double, 12> tau{};
     path.start(0.0);
     uint64_t last_plan = 0;
+    std::array<double, 4> last_step_error;
+    last_step_error.fill(std::numeric_limits<double>::quiet_NaN());
     // The adaptation metrics' pitch error counts from the first full gait cycle of locomotion on: the first
     // wrap of the overall phase after locomotion started.
     double prev_phase = -1.0;
@@ -345,8 +348,9 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
           // landing and footstep are compared relative to the CoM, each in its own frame.
           const Eigen::Vector2d land = (tr.p_foot_W[i] - tr.p_W).head<2>();
           const Eigen::Vector2d p_est = ctrl.estimate().p_W.head<2>();
-          metrics.add_step_error((land - (td.nominal_W.head<2>() - p_est)).norm(),
-                                 (land - (td.target_W.head<2>() - p_est)).norm());
+          const double err = (land - (td.nominal_W.head<2>() - p_est)).norm();
+          metrics.add_step_error(err, (land - (td.target_W.head<2>() - p_est)).norm());
+          last_step_error[i] = err;
         }
       }
       double solve_ms = 0.0;
@@ -396,6 +400,7 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
         row.pitch_a0 = tel.adaptation.pitch_a0;
         row.step_a1 = tel.adaptation.step_a1;
         row.step_a0 = tel.adaptation.step_a0;
+        row.step_error = last_step_error;
         on_tick(row);
       }
       if (metrics.fell() && tr.time_s > metrics.summary().time_to_fall_s + 0.5) break;  // nothing more to learn

@@ -30,6 +30,10 @@ struct TraceRow {
   // The adaptation's parameters in force (control/heuristic_adaptation.h; the file's when a law is off).
   double pitch_a1 = 0.0, pitch_a0 = 0.0;
   Eigen::Vector2d step_a1 = Eigen::Vector2d::Zero(), step_a0 = Eigen::Vector2d::Zero();
+  // Per leg, the horizontal landing error of its latest touchdown against the footstep calculated without the
+  // learned shift (step_error_mean_m's samples) [m]; NaN before its first touchdown.  Held between touchdowns,
+  // so a decimated trace still shows every landing.
+  std::array<double, 4> step_error{};
 };
 
 struct ExperimentResult {

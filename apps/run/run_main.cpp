@@ -36,7 +36,9 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 4; ++i)
       trace << ",contact" << i << ",foot_z" << i << ",fz_true" << i << ",foot_x" << i << ",foot_y" << i << ",fx_true"
             << i << ",fy_true" << i;
-    trace << ",pitch_a1,pitch_a0,step_a1_x,step_a1_y,step_a0_x,step_a0_y\n";
+    trace << ",pitch_a1,pitch_a0,step_a1_x,step_a1_y,step_a0_x,step_a0_y";
+    for (int i = 0; i < 4; ++i) trace << ",step_err" << i;
+    trace << "\n";
   }
   long n = 0;
   const ExperimentResult r = run_experiment(opt, [&](const TraceRow& row) {
@@ -55,7 +57,9 @@ int main(int argc, char** argv) {
             << row.foot_W[i].x() << "," << row.foot_W[i].y() << "," << row.f_true_W[i].x() << ","
             << row.f_true_W[i].y();
     trace << "," << row.pitch_a1 << "," << row.pitch_a0 << "," << row.step_a1.x() << "," << row.step_a1.y() << ","
-          << row.step_a0.x() << "," << row.step_a0.y() << "\n";
+          << row.step_a0.x() << "," << row.step_a0.y();
+    for (int i = 0; i < 4; ++i) trace << "," << row.step_error[i];
+    trace << "\n";
   });
   if (!r.error.empty()) {
     std::fprintf(stderr, "cheetah-run: %s\n", r.error.c_str());

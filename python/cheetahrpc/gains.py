@@ -201,6 +201,41 @@ class Tuner:
         return self.weights
 
 
+def stability_bounds(evaluate, weights, labels=None, factor=10.0, decades=4, log=None):
+    """For each weight (all tunable ones, or `labels`), alone moved from `weights` in steps of `factor` up to
+    factor**decades each way: the last value at which every run stayed upright and the first one that fell
+    (None: none fell within the range, or the 1e8 cap).  {label: {"down": [last_ok, fell], "up": [...]}}."""
+    out = {}
+    for b, j in tunable(weights):
+        label = weight_label(b, j)
+        if labels is not None and label not in labels:
+            continue
+        c = weights[b][j]
+        rec = {"down": [c, None], "up": [c, None]}
+        live = {"down": True, "up": True}
+        for step in range(1, decades + 1):
+            cand = [(d, float(fmt(c * factor ** (step if d == "up" else -step)))) for d in ("down", "up") if live[d]]
+            cand = [(d, v) for d, v in cand if v <= MAX_WEIGHT]
+            if not cand:
+                break
+            sets = []
+            for _, v in cand:
+                w = copy.deepcopy(weights)
+                w[b][j] = v
+                sets.append(w)
+            for (d, v), runs in zip(cand, evaluate(sets)):
+                if any(not m or m.get("fell", True) for m in runs):
+                    rec[d][1] = v
+                    live[d] = False
+                else:
+                    rec[d][0] = v
+        out[label] = rec
+        if log:
+            log(f"{label:>16}: upright {fmt(rec['down'][0])}..{fmt(rec['up'][0])}" +
+                "".join(f"  fell at {fmt(rec[d][1])}" for d in ("down", "up") if rec[d][1] is not None))
+    return out
+
+
 def engine_evaluator(robot, opts, setpoints, store_dir, binary, root, client, progress=False, timeout=300.0):
     """evaluate() on the sweep engine: the runs of every set (setpoint-major, seed-minor) as one sweep stage."""
     store = sweep.ResultStore(store_dir)
@@ -233,7 +268,7 @@ def engine_evaluator(robot, opts, setpoints, store_dir, binary, root, client, pr
     return evaluate
 
 
-def document(tuner, held_out=None):
+def document(tuner, held_out=None, bounds=None):
     """docs/gains/<robot>.json: the tuned weights, both scores (on the tuning seeds and, when given, on new
     seeds), every pass."""
     ev = lambda sets: (_ for _ in ()).throw(KeyError("not evaluated"))  # noqa: E731 (cached scores only)
@@ -249,6 +284,8 @@ def document(tuner, held_out=None):
            "passes": tuner.passes}
     if held_out:
         doc["held_out"] = held_out
+    if bounds:
+        doc["stability_bounds"] = bounds
     return doc
 
 
@@ -258,6 +295,14 @@ def rpc_yaml_weights(weights):
     for b in BLOCKS:
         lines.append(f"  {b}: [" + ", ".join(f"{v:.4g}" for v in weights[b]) + "]")
     return "\n".join(lines) + "\n"
+
+
+def _value(weights, label):
+    for b in BLOCKS:
+        for j in range(3):
+            if weight_label(b, j) == label:
+                return weights[b][j]
+    raise KeyError(label)
 
 
 def report_md(doc):
@@ -278,6 +323,16 @@ def report_md(doc):
             lines.append(f"| {name} (new seeds {h['seeds']}) | {h[f'score_{name}']:.4f} | " +
                          " | ".join(f"{h[f'parts_{name}'][s['name']][0]:.4f} / {h[f'parts_{name}'][s['name']][1]:.4f}"
                                     if s["name"] in h[f"parts_{name}"] else "fell" for s in doc["setpoints"]) + " |")
+    b = doc.get("stability_bounds")
+    if b:
+        sb = b["opts"]
+        lines += ["", f"Stability bounds of the tuned set (each weight alone, x{sb['factor']:g} steps out to "
+                  f"x{sb['factor'] ** sb['decades']:g} each way, seeds {sb['seeds']}, every setpoint):", "",
+                  "| weight | tuned | upright from .. to | fell at (down / up) |", "|---|---|---|---|"]
+        for label, r in b["weights"].items():
+            fell = " / ".join(fmt(r[d][1]) if r[d][1] is not None else "-" for d in ("down", "up"))
+            lines.append(f"| {label} | {fmt(_value(doc['weights'], label))} | "
+                         f"{fmt(r['down'][0])} .. {fmt(r['up'][0])} | {fell} |")
     lines += ["", "| pass | moved | score |", "|---|---|---|"]
     for p in doc["passes"]:
         lines.append(f"| {p['pass']} | {', '.join(p['moved']) or '-'} | {p['score']:.4f} |")

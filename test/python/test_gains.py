@@ -105,3 +105,10 @@ def test_weight_args_round_trip_every_block():
     got = {a.split("=")[0]: [float(x) for x in a.split("=")[1].split(",")] for a in args[1::2]}
     assert got == SHIPPED
     assert "R_foot[z]" not in [gains.weight_label(b, j) for b, j in gains.tunable(SHIPPED)]  # a zero weight
+
+
+def test_stability_bounds_find_the_first_fall_each_way():
+    ev = made_up({}, falls_above=600.0, falls_below=4.0)   # Q_thetadot[yaw]: shipped 50
+    b = gains.stability_bounds(ev, SHIPPED, ["Q_thetadot[yaw]", "Q_p[z]"], factor=10.0, decades=4)
+    assert b["Q_thetadot[yaw]"] == {"down": [5.0, 0.5], "up": [500.0, 5000.0]}
+    assert b["Q_p[z]"] == {"down": [0.5, None], "up": [5e7, None]}   # never falls; 5e8 is beyond the 1e8 cap

@@ -13,7 +13,7 @@ BUILD = os.environ.get("CHEETAH_BUILD", os.path.join(ROOT, "build"))
 CHEETAH_RUN = os.path.join(BUILD, "bin", "cheetah-run")
 SCRIPT = os.path.join(ROOT, "scripts", "gains.py")
 TINY = ["--only", "Q_thetadot[yaw]", "--setpoints", "forward", "--seeds", "1", "--held-out-seeds", "2",
-        "--steps", "1", "--passes", "1", "--duration", "2.5", "--no-fig56", "--quiet"]
+        "--steps", "1", "--passes", "1", "--duration", "2.5", "--bounds-decades", "1", "--no-fig56", "--quiet"]
 
 
 def tune(out, *extra):
@@ -48,9 +48,15 @@ def test_tiny_tuning(tmp_path):
     with open(os.path.join(out, "gains.json")) as f:
         doc2 = json.load(f)
     assert doc2["passes"] == doc["passes"] and doc2["held_out"] == doc["held_out"]
-    # 3 values + the held-out runs (shipped and tuned: one run when the tuning kept the shipped value), none twice
-    held = 2 if rec[0]["moved"] else 1
-    assert len([f for f in os.listdir(os.path.join(out, "runs", "jobs")) if f.endswith(".json")]) == 3 + held
+    assert doc2["stability_bounds"] == doc["stability_bounds"]
+    # the stability bounds: the tuned value x10 and /10, seed 1 (upright at 1 m/s both)
+    tuned = doc["weights"]["Q_thetadot"][2]
+    b = doc["stability_bounds"]["weights"]["Q_thetadot[yaw]"]
+    assert b["down"] == [pytest.approx(tuned / 10, rel=1e-5), None] and b["up"] == [pytest.approx(tuned * 10, rel=1e-5), None]
+    # every distinct run once: seed 1 at the values tried and the bounds' values, seed 2 at shipped and tuned
+    seed1 = {float(v) for v in rec[0]["tried"]} | {float(f"{tuned / 10:.6g}"), float(f"{tuned * 10:.6g}")}
+    held = {50.0, tuned}
+    assert len([f for f in os.listdir(os.path.join(out, "runs", "jobs")) if f.endswith(".json")]) == len(seed1) + len(held)
 
 
 def test_bad_usage_is_refused(tmp_path):
