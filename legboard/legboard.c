@@ -16,8 +16,8 @@ typedef struct legboard_motor {
   mc_command cmd;          /* latched command, actuator-output side */
   motor_control ctl;
   motor_thermal thermal;
-  double zero_offset;      /* FE: output position that reads 0 */
-  double q_out, qd_out;    /* last sample, actuator output side, after the zero offset */
+  double set_zero_shift;   /* FE: the encoder reading taken as its new 0 */
+  double q_out, qd_out;    /* last sample, as the encoder reads it (see legboard.h) */
   double tau_out;          /* applied torque, actuator output side */
   double since_command_s;
   int watchdog_tripped;
@@ -26,7 +26,6 @@ typedef struct legboard_motor {
 
 struct legboard {
   legboard_params params;
-  mc_ranges ranges;
   can_transport* bus;
   legboard_motor motor[MC_MOTORS_PER_LEG];
   double q_joint_in[MC_MOTORS_PER_LEG], qd_joint_in[MC_MOTORS_PER_LEG];
@@ -41,14 +40,20 @@ static void zero_command(legboard_motor* m) {
   m->tau_out = 0.0;
 }
 
+/* The latched command survives mode changes, as in the firmware: a command received at rest acts from the
+ * entry into motor mode on (the host driver sends a zero command before FC for that reason). */
 static void on_enter_motor(void* ctx) {
   legboard_motor* m = (legboard_motor*)ctx;
-  zero_command(m);
+  motor_control_reset(&m->ctl);
+  m->tau_out = 0.0;
   m->since_command_s = 0.0;
   m->watchdog_tripped = 0;
 }
-static void on_exit_motor(void* ctx) { zero_command((legboard_motor*)ctx); }
-static void on_enter_rest(void* ctx) { zero_command((legboard_motor*)ctx); }
+static void on_exit_motor(void* ctx) {
+  legboard_motor* m = (legboard_motor*)ctx;
+  motor_control_reset(&m->ctl);
+  m->tau_out = 0.0;
+}
 static void on_enter_fault(void* ctx) {
   legboard_motor* m = (legboard_motor*)ctx;
   zero_command(m);
@@ -57,7 +62,7 @@ static void on_enter_fault(void* ctx) {
 static void on_exit_fault(void* ctx) { ((legboard_motor*)ctx)->fault = LEGBOARD_FAULT_NONE; }
 
 static const motor_fsm_hooks k_hooks = {
-    /* on_enter */ {on_enter_rest, on_enter_motor, on_enter_fault},
+    /* on_enter */ {NULL, on_enter_motor, on_enter_fault},
     /* on_exit  */ {NULL, on_exit_motor, on_exit_fault},
 };
 
@@ -67,14 +72,16 @@ void legboard_params_default(legboard_params* p) {
   int j;
   memset(p, 0, sizeof *p);
   p->leg = 0;
-  p->firmware = MC_FIRMWARE_V2;
-  p->reply_dlc = MC_REPLY_DLC;
+  p->reply_dlc = mc_reply_dlc_for_firmware(MC_FIRMWARE_V2);
   p->watchdog_timeout_s = 0.025;
   p->tau_ff_cutoff_hz = 500.0;
   for (j = 0; j < MC_MOTORS_PER_LEG; ++j) {
     legboard_motor_params* m = &p->motor[j];
+    mc_ranges_for_firmware(MC_FIRMWARE_V2, &m->ranges);
     m->gear_ratio = gear[j];
     m->output_ratio = gear[j] / 6.0;
+    m->sign = 1.0;
+    m->zero_offset_rad = 0.0;
     m->tau_max_joint_Nm = tau_max[j];
     m->bus_voltage_V = 24.0;
     m->thermal.kt_Nm_per_A = 0.08;
@@ -99,9 +106,6 @@ void legboard_params_default(legboard_params* p) {
 
 int legboard_params_check(const legboard_params* p, char* err, size_t err_len) {
   int j;
-  mc_ranges r;
-  CHECK(mc_ranges_for_firmware(p->firmware, &r) == 0, "legboard: unknown firmware generation %d",
-        (int)p->firmware);
   CHECK(p->reply_dlc == MC_REPLY_DLC || p->reply_dlc == MC_REPLY_DLC_EXT, "legboard: reply_dlc must be 6 or 7, not %d",
         p->reply_dlc);
   CHECK(isfinite(p->watchdog_timeout_s) && p->watchdog_timeout_s > 0.0, "legboard: watchdog_timeout_s must be > 0");
@@ -109,6 +113,13 @@ int legboard_params_check(const legboard_params* p, char* err, size_t err_len) {
   for (j = 0; j < MC_MOTORS_PER_LEG; ++j) {
     const legboard_motor_params* m = &p->motor[j];
     const motor_thermal_params* t = &m->thermal;
+    const mc_ranges* r = &m->ranges;
+    CHECK(r->p_max > r->p_min && r->v_max > r->v_min && r->kp_max > r->kp_min && r->kd_max > r->kd_min &&
+              r->t_max > r->t_min && isfinite(r->p_max - r->p_min) && isfinite(r->v_max - r->v_min) &&
+              isfinite(r->kp_max - r->kp_min) && isfinite(r->kd_max - r->kd_min) && isfinite(r->t_max - r->t_min),
+          "legboard: motor %d ranges must be finite with min < max", j + 1);
+    CHECK(m->sign == 1.0 || m->sign == -1.0, "legboard: motor %d sign must be 1 or -1", j + 1);
+    CHECK(isfinite(m->zero_offset_rad), "legboard: motor %d zero_offset_rad must be finite", j + 1);
     CHECK(isfinite(m->gear_ratio) && m->gear_ratio > 0.0, "legboard: motor %d gear_ratio must be > 0", j + 1);
     CHECK(isfinite(m->output_ratio) && m->output_ratio > 0.0, "legboard: motor %d output_ratio must be > 0", j + 1);
     CHECK(isfinite(m->tau_max_joint_Nm) && m->tau_max_joint_Nm > 0.0, "legboard: motor %d tau_max must be > 0", j + 1);
@@ -139,7 +150,6 @@ int legboard_create(const legboard_params* p, can_transport* bus, legboard** out
     return -1;
   }
   b->params = *p;
-  mc_ranges_for_firmware(p->firmware, &b->ranges);
   b->bus = bus;
   b->st.leg = p->leg;
   for (j = 0; j < MC_MOTORS_PER_LEG; ++j) {
@@ -170,8 +180,9 @@ static void sample(legboard* b) {
   int j;
   for (j = 0; j < MC_MOTORS_PER_LEG; ++j) {
     legboard_motor* m = &b->motor[j];
-    m->q_out = b->q_joint_in[j] * m->p.output_ratio - m->zero_offset;
-    m->qd_out = b->qd_joint_in[j] * m->p.output_ratio;
+    const double k = m->p.sign * m->p.output_ratio;
+    m->q_out = k * b->q_joint_in[j] + m->p.zero_offset_rad - m->set_zero_shift;
+    m->qd_out = k * b->qd_joint_in[j];
   }
 }
 
@@ -205,7 +216,7 @@ static int transmit(legboard* b) {
     rep.t = (float)m->tau_out;
     rep.has_headroom = b->params.reply_dlc == MC_REPLY_DLC_EXT;
     rep.headroom_V = (float)headroom_V(m);
-    mc_pack_reply(&rep, &b->ranges, b->params.reply_dlc, &f);
+    mc_pack_reply_unclamped(&rep, &m->p.ranges, b->params.reply_dlc, &f);
     can_frame_from_mc(&f, &cf);
     if (can_transport_send(b->bus, &cf) == 0) b->st.replies_tx++;
     else {
@@ -217,11 +228,12 @@ static int transmit(legboard* b) {
   return rc;
 }
 
-/* One received frame through the FSM.  Returns 1 when it earns a reply. */
+/* One received frame through the FSM.  Returns 1 when it earns a reply (every frame to ids 1..3). */
 static int handle_frame(legboard* b, const struct can_frame* cf) {
   mc_frame f;
   legboard_motor* m;
   mc_special sp;
+  int i;
   b->st.frames_rx++;
   if ((cf->can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) || cf->can_id < MC_ID_ABAD ||
       cf->can_id > MC_ID_KNEE) {
@@ -229,10 +241,13 @@ static int handle_frame(legboard* b, const struct can_frame* cf) {
     return 0;
   }
   can_frame_to_mc(cf, &f);
-  if (f.dlc != MC_COMMAND_DLC) {
+  /* The firmware reads the eight data bytes whatever the DLC; what a real receive mailbox holds past the
+   * DLC is not defined, we read 0. */
+  if (f.dlc < MC_COMMAND_DLC) {
     b->st.frames_bad++;
-    return 0;
+    for (i = f.dlc; i < MC_COMMAND_DLC; ++i) f.data[i] = 0;
   }
+  f.dlc = MC_COMMAND_DLC;
   m = &b->motor[f.id - MC_ID_ABAD];
   sp = mc_classify_special(&f);
   switch (sp) {
@@ -241,20 +256,16 @@ static int handle_frame(legboard* b, const struct can_frame* cf) {
       motor_fsm_handle(&m->fsm, MOTOR_EV_EXIT_MOTOR, motor_thermal_fault_clearable(&m->thermal, &m->p.thermal));
       break;
     case MC_SET_ZERO:
-      /* like the real controller, zeroing is accepted only at rest */
-      if (m->fsm.mode == MOTOR_REST) {
-        m->zero_offset += m->q_out;
-        m->q_out = 0.0;
-      }
+      /* like the real controller: zeroing only at rest, and this frame's reply still carries the sample taken
+       * before it (q_out changes at the next sample) */
+      if (m->fsm.mode == MOTOR_REST) m->set_zero_shift += m->q_out;
       break;
-    case MC_SPECIAL_UNKNOWN: b->st.frames_bad++; return 0;
+    case MC_SPECIAL_UNKNOWN: /* FF x7 and another last byte: an ordinary command to the firmware */
     case MC_NOT_SPECIAL:
-      if (m->fsm.mode == MOTOR_MOTOR_MODE) {
-        mc_unpack_command(&f, &b->ranges, &m->cmd);
-        m->since_command_s = 0.0;
-        m->watchdog_tripped = 0;
-        b->st.commands++;
-      }
+      mc_unpack_command(&f, &m->p.ranges, &m->cmd);
+      m->since_command_s = 0.0;
+      m->watchdog_tripped = 0;
+      b->st.commands++;
       break;
   }
   return 1;
@@ -326,7 +337,8 @@ int legboard_step(legboard* b, double dt) {
 
 void legboard_joint_torque(const legboard* b, double tau_joint[3]) {
   int j;
-  for (j = 0; j < MC_MOTORS_PER_LEG; ++j) tau_joint[j] = b->motor[j].tau_out * b->motor[j].p.output_ratio;
+  for (j = 0; j < MC_MOTORS_PER_LEG; ++j)
+    tau_joint[j] = b->motor[j].tau_out * b->motor[j].p.sign * b->motor[j].p.output_ratio;
 }
 
 void legboard_get_status(const legboard* b, legboard_status* out) {
@@ -338,8 +350,12 @@ void legboard_get_status(const legboard* b, legboard_status* out) {
     out->fault[j] = m->fault;
     out->winding_C[j] = m->thermal.winding_C;
     out->torque_limit_joint_Nm[j] = torque_limit_out(m) * m->p.output_ratio;
-    out->tau_joint_Nm[j] = m->tau_out * m->p.output_ratio;
+    out->tau_joint_Nm[j] = m->tau_out * m->p.sign * m->p.output_ratio;
   }
 }
 
-const mc_ranges* legboard_ranges(const legboard* b) { return &b->ranges; }
+const mc_ranges* legboard_motor_ranges(const legboard* b, int motor) {
+  if (motor < 0) motor = 0;
+  if (motor >= MC_MOTORS_PER_LEG) motor = MC_MOTORS_PER_LEG - 1;
+  return &b->motor[motor].p.ranges;
+}

@@ -4,22 +4,23 @@
 #include <string.h>
 
 int mc_ranges_for_firmware(mc_firmware fw, mc_ranges* out) {
-  out->p_min = -12.5f;
-  out->p_max = 12.5f;
-  out->v_min = -65.0f;
-  out->v_max = 65.0f;
+  mc_ranges_symmetric(12.5f, fw == MC_FIRMWARE_V1 ? 45.0f : 65.0f, 500.0f, 5.0f, 18.0f, out);
+  return (fw == MC_FIRMWARE_V1 || fw == MC_FIRMWARE_V2) ? 0 : -1;
+}
+
+int mc_reply_dlc_for_firmware(mc_firmware fw) { return fw == MC_FIRMWARE_V1 ? MC_REPLY_DLC : MC_REPLY_DLC_EXT; }
+
+void mc_ranges_symmetric(float p_max, float v_max, float kp_max, float kd_max, float t_max, mc_ranges* out) {
+  out->p_min = -p_max;
+  out->p_max = p_max;
+  out->v_min = -v_max;
+  out->v_max = v_max;
   out->kp_min = 0.0f;
-  out->kp_max = 500.0f;
+  out->kp_max = kp_max;
   out->kd_min = 0.0f;
-  out->kd_max = 5.0f;
-  out->t_min = -18.0f;
-  out->t_max = 18.0f;
-  if (fw == MC_FIRMWARE_V1) {
-    out->v_min = -45.0f;
-    out->v_max = 45.0f;
-    return 0;
-  }
-  return fw == MC_FIRMWARE_V2 ? 0 : -1;
+  out->kd_max = kd_max;
+  out->t_min = -t_max;
+  out->t_max = t_max;
 }
 
 int mc_firmware_parse(const char* text, mc_firmware* out) {
@@ -55,6 +56,17 @@ float mc_uint_to_float(uint32_t u, float min, float max, int bits) {
   const float span = max - min;
   if (u > max_count(bits)) u = max_count(bits);
   return (float)u * span / (float)max_count(bits) + min;
+}
+
+int32_t mc_float_to_int_unclamped(float x, float min, float max, int bits) {
+  const float span = max - min;
+  float scaled;
+  if (!(span > 0.0f)) return 0;
+  scaled = (x - min) * (float)max_count(bits) / span;
+  if (!(scaled == scaled)) return 0; /* NaN */
+  if (scaled > 1073741824.0f) scaled = 1073741824.0f;
+  if (scaled < -1073741824.0f) scaled = -1073741824.0f;
+  return (int32_t)scaled;
 }
 
 float mc_quantum(float min, float max, int bits) { return (max - min) / (float)max_count(bits); }
@@ -117,21 +129,35 @@ mc_special mc_classify_special(const mc_frame* f) {
   }
 }
 
-void mc_pack_reply(const mc_reply* rep, const mc_ranges* r, int dlc, mc_frame* out) {
-  const uint32_t p = mc_float_to_uint(rep->p, r->p_min, r->p_max, MC_P_BITS);
-  const uint32_t v = mc_float_to_uint(rep->v, r->v_min, r->v_max, MC_V_BITS);
-  const uint32_t t = mc_float_to_uint(rep->t, r->t_min, r->t_max, MC_T_BITS);
+/* The reply layout on counts as the firmware writes it: with counts in range the sum in byte 4 is the OR of
+ * two nibbles; out of range, every byte keeps the low 8 bits of its expression (two's complement, so the
+ * unsigned shifts give the same low bits as the firmware's signed ones). */
+static void put_reply(uint8_t motor_id, int32_t p, int32_t v, int32_t t, int dlc, int32_t headroom, mc_frame* out) {
+  const uint32_t up = (uint32_t)p, uv = (uint32_t)v, ut = (uint32_t)t;
   out->id = MC_ID_MASTER;
   out->dlc = (dlc == MC_REPLY_DLC_EXT) ? MC_REPLY_DLC_EXT : MC_REPLY_DLC;
   memset(out->data, 0, sizeof out->data);
-  out->data[0] = rep->motor_id;
-  out->data[1] = (uint8_t)(p >> 8);
-  out->data[2] = (uint8_t)(p & 0xFF);
-  out->data[3] = (uint8_t)(v >> 4);
-  out->data[4] = (uint8_t)(((v & 0xF) << 4) | (t >> 8));
-  out->data[5] = (uint8_t)(t & 0xFF);
-  if (out->dlc == MC_REPLY_DLC_EXT)
-    out->data[6] = (uint8_t)mc_float_to_uint(rep->headroom_V, 0.0f, 255.0f * MC_HEADROOM_V_PER_COUNT, 8);
+  out->data[0] = motor_id;
+  out->data[1] = (uint8_t)((up >> 8) & 0xFF);
+  out->data[2] = (uint8_t)(up & 0xFF);
+  out->data[3] = (uint8_t)((uv >> 4) & 0xFF);
+  out->data[4] = (uint8_t)((((uv & 0xF) << 4) + (ut >> 8)) & 0xFF);
+  out->data[5] = (uint8_t)(ut & 0xFF);
+  if (out->dlc == MC_REPLY_DLC_EXT) out->data[6] = (uint8_t)((uint32_t)headroom & 0xFF);
+}
+
+void mc_pack_reply(const mc_reply* rep, const mc_ranges* r, int dlc, mc_frame* out) {
+  put_reply(rep->motor_id, (int32_t)mc_float_to_uint(rep->p, r->p_min, r->p_max, MC_P_BITS),
+            (int32_t)mc_float_to_uint(rep->v, r->v_min, r->v_max, MC_V_BITS),
+            (int32_t)mc_float_to_uint(rep->t, r->t_min, r->t_max, MC_T_BITS), dlc,
+            (int32_t)mc_float_to_uint(rep->headroom_V, 0.0f, MC_HEADROOM_V_MAX, 8), out);
+}
+
+void mc_pack_reply_unclamped(const mc_reply* rep, const mc_ranges* r, int dlc, mc_frame* out) {
+  put_reply(rep->motor_id, mc_float_to_int_unclamped(rep->p, r->p_min, r->p_max, MC_P_BITS),
+            mc_float_to_int_unclamped(rep->v, r->v_min, r->v_max, MC_V_BITS),
+            mc_float_to_int_unclamped(rep->t, r->t_min, r->t_max, MC_T_BITS), dlc,
+            mc_float_to_int_unclamped(rep->headroom_V, 0.0f, MC_HEADROOM_V_MAX, 8), out);
 }
 
 int mc_unpack_reply(const mc_frame* f, const mc_ranges* r, mc_reply* out) {
@@ -146,6 +172,6 @@ int mc_unpack_reply(const mc_frame* f, const mc_ranges* r, mc_reply* out) {
   out->v = mc_uint_to_float(v, r->v_min, r->v_max, MC_V_BITS);
   out->t = mc_uint_to_float(t, r->t_min, r->t_max, MC_T_BITS);
   out->has_headroom = (f->dlc == MC_REPLY_DLC_EXT);
-  out->headroom_V = out->has_headroom ? (float)d[6] * MC_HEADROOM_V_PER_COUNT : 0.0f;
+  out->headroom_V = out->has_headroom ? mc_uint_to_float(d[6], 0.0f, MC_HEADROOM_V_MAX, 8) : 0.0f;
   return 0;
 }

@@ -39,8 +39,9 @@ enum {
   MC_T_BITS = 12
 };
 
-/* Voltage headroom byte of the 7-byte reply: volts per count, 0 .. 255 counts. */
-#define MC_HEADROOM_V_PER_COUNT 0.2f
+/* Voltage headroom byte of the 7-byte reply: the firmware packs it over 0 .. 40 V (40/255 V a count). */
+#define MC_HEADROOM_V_MAX 40.0f
+#define MC_HEADROOM_V_PER_COUNT (MC_HEADROOM_V_MAX / 255.0f)
 
 /* A classic CAN frame as the protocol sees it (the transports carry it as struct can_frame). */
 typedef struct mc_frame {
@@ -49,10 +50,10 @@ typedef struct mc_frame {
   uint8_t data[8];
 } mc_frame;
 
-/* Firmware generations differ in the velocity range. */
+/* Firmware generations differ in the published velocity range and the reply's length. */
 typedef enum mc_firmware {
-  MC_FIRMWARE_V1 = 1, /* older firmware: v +-45 rad/s */
-  MC_FIRMWARE_V2 = 2  /* newer firmware: v +-65 rad/s */
+  MC_FIRMWARE_V1 = 1, /* older firmware: v +-45 rad/s, 6-byte reply */
+  MC_FIRMWARE_V2 = 2  /* newer firmware: v +-65 rad/s, 7-byte reply with the voltage headroom */
 } mc_firmware;
 
 /* Field ranges; master and motor must agree. */
@@ -68,6 +69,13 @@ typedef struct mc_ranges {
  * Returns 0, or -1 for an unknown generation (ranges then hold the V2 values). */
 int mc_ranges_for_firmware(mc_firmware fw, mc_ranges* out);
 
+/* The reply length a generation sends: MC_REPLY_DLC for v1, MC_REPLY_DLC_EXT for v2. */
+int mc_reply_dlc_for_firmware(mc_firmware fw);
+
+/* Ranges as a motor's settings give them: p +-p_max, v +-v_max, kp 0..kp_max, kd 0..kd_max, t +-t_max (the
+ * firmware derives t_max = I_MAX KT GR from its flash settings). */
+void mc_ranges_symmetric(float p_max, float v_max, float kp_max, float kd_max, float t_max, mc_ranges* out);
+
 /* Parses "v1" / "v2"; returns 0 or -1. */
 int mc_firmware_parse(const char* text, mc_firmware* out);
 
@@ -75,6 +83,10 @@ int mc_firmware_parse(const char* text, mc_firmware* out);
  * min); bits in 1..16. */
 uint32_t mc_float_to_uint(float x, float min, float max, int bits);
 float mc_uint_to_float(uint32_t u, float min, float max, int bits);
+/* The firmware's own conversion: no clamping, so a value outside [min, max] gives a count outside
+ * 0 .. 2^bits - 1 that wraps when its bits are packed (the reply of a real motor does that).  The float is
+ * bounded to +-2^30 before the integer cast (NaN gives 0) so the cast is always defined. */
+int32_t mc_float_to_int_unclamped(float x, float min, float max, int bits);
 /* One quantum of a field: (max - min) / (2^bits - 1). */
 float mc_quantum(float min, float max, int bits);
 
@@ -110,11 +122,17 @@ void mc_pack_command(uint32_t id, const mc_command* cmd, const mc_ranges* r, mc_
 /* Returns 0, or -1 when the frame is not a DLC-8 frame. */
 int mc_unpack_command(const mc_frame* f, const mc_ranges* r, mc_command* out);
 void mc_pack_special(uint32_t id, uint8_t code, mc_frame* out);
-/* Classifies a DLC-8 frame: MC_NOT_SPECIAL for an ordinary command. */
+/* Classifies a DLC-8 frame: MC_NOT_SPECIAL for an ordinary command; MC_SPECIAL_UNKNOWN for seven FF bytes
+ * and a last byte none of FC/FD/FE (the firmware takes that one for an ordinary command). */
 mc_special mc_classify_special(const mc_frame* f);
 
-/* Reply to the master; dlc is MC_REPLY_DLC or MC_REPLY_DLC_EXT (any other value packs 6 bytes). */
+/* Reply to the master; dlc is MC_REPLY_DLC or MC_REPLY_DLC_EXT (any other value packs 6 bytes).  Values
+ * are clamped to the ranges (a reply tool's choice); */
 void mc_pack_reply(const mc_reply* rep, const mc_ranges* r, int dlc, mc_frame* out);
+/* the same layout packed as the firmware packs it: out-of-range values are not clamped and wrap in their
+ * bit fields (a torque count above 4095 also spills into the velocity's low nibble, as the firmware's
+ * `((v & 0xF) << 4) + (t >> 8)` does). */
+void mc_pack_reply_unclamped(const mc_reply* rep, const mc_ranges* r, int dlc, mc_frame* out);
 /* Returns 0, or -1 when the frame is not a reply (id != master or DLC not 6/7). */
 int mc_unpack_reply(const mc_frame* f, const mc_ranges* r, mc_reply* out);
 

@@ -15,8 +15,9 @@ Kinds: command, special (enter/exit/zero/unknown), reply, malformed (a DLC the p
 other (remote or extended frames, error frames).  Commands for ids other than 1..3 are decoded but marked
 `(no motor on a leg bus)`.
 
---summary   counts per kind and per motor, and the pairing of commands with replies (every command or
-            special frame to a motor 1..3 should be followed by one reply from it)
+--summary   counts per kind and per motor, and the pairing of commands with replies (every frame to a
+            motor 1..3 should be followed by one reply from it: the firmware answers short frames and
+            unknown special frames too, as the ordinary commands they are to it)
 --compare-dbc  decodes every frame a second time with cantools and the DBC (--dbc FILE; default
             docs/mini_cheetah_motor.dbc, or docs/mini_cheetah_motor_v1.dbc for --firmware v1) and compares
             every field; exit status 1 when a field differs by more than 1e-4 of a quantum
@@ -41,7 +42,8 @@ MASTER_ID = 0
 MOTOR_IDS = (1, 2, 3)
 MOTOR_NAMES = {1: "abad", 2: "hip", 3: "knee"}
 SPECIAL = {0xFC: "enter", 0xFD: "exit", 0xFE: "zero"}
-HEADROOM_V_PER_COUNT = 0.2
+HEADROOM_V_MAX = 40.0  # the firmware packs the headroom byte over 0..40 V
+HEADROOM_V_PER_COUNT = HEADROOM_V_MAX / 255
 RANGES = {  # field: (min, max, bits)
     "v2": {"p": (-12.5, 12.5, 16), "v": (-65.0, 65.0, 12), "kp": (0.0, 500.0, 12), "kd": (0.0, 5.0, 12),
            "t": (-18.0, 18.0, 12)},
@@ -335,9 +337,9 @@ class Summary:
     def add(self, dec):
         k = dec["kind"]
         self.kinds[k] = self.kinds.get(k, 0) + 1
-        if k in ("command", "special") and dec["known_motor"]:
-            if k == "special" and dec["name"] == "unknown":
-                return  # a motor ignores an unknown special frame: no reply due
+        # The firmware answers every frame to its id: a short frame and an unknown special frame are
+        # ordinary commands to it.
+        if k in ("command", "special", "malformed") and dec["id"] in MOTOR_IDS:
             m = dec["id"]
             self.per_motor[m]["commands" if k == "command" else "specials"] += 1
             self.pending[m] += 1

@@ -59,12 +59,13 @@ CanLegs::CanLegs(const RobotModel& model, const std::vector<std::string>& addres
   opt.filter_ids[0] = MC_ID_MASTER;  // replies only
   opt.num_filter_ids = 1;
   opt.mem_hub = mem_hub;
+  const hw::ActuatorConfig config = hw::load_actuator_config(model, actuators);
   try {
     for (int leg = 0; leg < kLegs; ++leg) {
       char err[256];
       if (can_transport_open(addresses[leg].c_str(), &opt, &buses_[leg], err, sizeof err) != 0)
         throw std::runtime_error(std::string("--can: leg ") + hw::leg_name(leg) + ": " + err);
-      drivers_[leg] = std::make_unique<hw::LegCanDriver>(buses_[leg], hw::leg_can_config_for_leg(model.legs[leg], actuators));
+      drivers_[leg] = std::make_unique<hw::LegCanDriver>(buses_[leg], hw::leg_can_config_for_leg(model.legs[leg], leg, config));
     }
   } catch (...) {
     for (auto& d : drivers_) d.reset();

@@ -3,6 +3,7 @@
 
 #include "apps/common/cli_args.h"
 #include "apps/common/realtime.h"
+#include "apps/hw_bridge/actuator_cli.h"
 #include "apps/controller/can_legs.h"
 
 #include <stdexcept>
@@ -37,7 +38,7 @@ const char* const kCtrlUsage =
     "  --heartbeat-timeout-s S  operator silence before stop-and-stand (default 0.5)\n"
     "  --leg-silent-ms N      a leg without replies this long -> damping (default 20, at most 50)\n"
     "  --imu-timeout-ms N     no IMU sample this long -> damping (default 50)\n"
-    "  --firmware v1|v2       motor-controller ranges (default v2)\n"
+    "  --firmware v1|v2       motor-controller firmware generation (default: the robot's actuator file, v2)\n"
     "  --duration S           stop after S s of controller time\n"
     "  -h, --help             print this help and exit\n"
     "Prints READY when running; SIGINT/SIGTERM stop it (damping, then motor mode off).\n";
@@ -72,9 +73,7 @@ NodeOptions parse_ctrl_options(int argc, const char* const* argv) {
   o.core.heartbeat_timeout_s = args.number("--heartbeat-timeout-s", 0.5, 0.05, 60.0);
   o.core.leg_silent_s = args.number("--leg-silent-ms", 20.0, 2.0, 50.0) * 1e-3;
   o.core.imu_timeout_s = args.number("--imu-timeout-ms", 50.0, 2.0, 10000.0) * 1e-3;
-  if (const auto fw = args.value("--firmware")) {
-    if (mc_firmware_parse(fw->c_str(), &o.actuators.firmware) != 0) throw apps::CliError("--firmware " + *fw + ": expected v1 or v2");
-  }
+  o.actuators = hw::parse_actuator_options(args, false);
   o.duration_s = args.number("--duration", 0.0, 0.0, 1e6);
   args.finish();
   return o;

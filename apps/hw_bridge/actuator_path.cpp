@@ -19,6 +19,7 @@ ActuatorPath::ActuatorPath(const RobotModel& model, const ActuatorPathOptions& o
     for (int j = 0; j < kMotorsPerLeg; ++j) tau_max_[3 * l + j] = model.legs[l].tau_max[j];
   data_.valid.fill(opt_.ideal);
   if (opt_.ideal) return;
+  const ActuatorConfig actuators = load_actuator_config(model, opt_.actuators);
   hub_ = can_mem_hub_create(num_legs_, 2, kQueueFrames);
   if (!hub_) throw std::runtime_error("ActuatorPath: out of memory");
   can_transport_options board_opt, host_opt;
@@ -38,11 +39,11 @@ ActuatorPath::ActuatorPath(const RobotModel& model, const ActuatorPathOptions& o
       board_bus_.push_back(b);
       if (can_transport_open(addr.c_str(), &host_opt, &h, err, sizeof err) != 0) throw std::runtime_error(err);
       host_bus_.push_back(h);
-      const legboard_params p = legboard_params_for_leg(model.legs[l], l, opt_.actuators);
+      const legboard_params p = legboard_params_for_leg(model.legs[l], l, actuators);
       legboard* board = nullptr;
       if (legboard_create(&p, b, &board, err, sizeof err) != 0) throw std::invalid_argument(err);
       boards_.push_back(board);
-      hosts_.push_back(std::make_unique<LegCanDriver>(h, leg_can_config_for_leg(model.legs[l], opt_.actuators)));
+      hosts_.push_back(std::make_unique<LegCanDriver>(h, leg_can_config_for_leg(model.legs[l], l, actuators)));
     }
   } catch (...) {
     release();

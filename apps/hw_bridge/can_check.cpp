@@ -30,19 +30,21 @@ double wall_now_s() {
 
 class Checker {
  public:
-  Checker(can_transport* bus, const CanCheckOptions& opt, std::FILE* out) : bus_(bus), opt_(opt), out_(out) {
-    mc_ranges_for_firmware(opt.firmware, &r_);
-  }
+  Checker(can_transport* bus, const CanCheckOptions& opt, std::FILE* out) : bus_(bus), opt_(opt), out_(out) {}
 
+  // A motor keeps the last command it received at rest and applies it in motor mode, so the check starts
+  // and ends with a zero command at rest.
   int run() {
+    check("zero_command_at_rest", [&] { return zero_all(); });
     check("enter_motor_mode", [&] { return special_all(MC_SPECIAL_ENTER_MOTOR); });
     check("shaft_state", [&] { return read_shaft(); });
     check("command_sweep", [&] { return sweep(); });
     check("other_ids_ignored", [&] { return others_ignored(); });
-    check("malformed_ignored", [&] { return malformed_ignored(); });
     check("watchdog_zeroes_command", [&] { return watchdog(); });
     check("exit_motor_mode", [&] { return special_all(MC_SPECIAL_EXIT_MOTOR); });
-    check("rest_ignores_commands", [&] { return rest_ignores(); });
+    check("rest_applies_no_command", [&] { return rest_ignores(); });
+    check("every_frame_answered_at_rest", [&] { return odd_frames_answered(); });
+    check("zero_command_at_rest", [&] { return zero_all(); });
     std::fprintf(out_, "%d checks, %d failed\n", checks_, failures_);
     return failures_;
   }
@@ -93,11 +95,12 @@ class Checker {
     if (f.id != MC_ID_MASTER) return fail("frame with id " + std::to_string(f.id) + " where a reply was due");
     if (f.dlc != opt_.reply_dlc)
       return fail("reply DLC " + std::to_string(f.dlc) + ", expected " + std::to_string(opt_.reply_dlc));
-    if (mc_unpack_reply(&f, &r_, rep) != 0) return fail("undecodable reply");
-    if (rep->motor_id != id)
-      return fail("reply names motor " + std::to_string(rep->motor_id) + ", expected " + std::to_string(id));
+    if (f.data[0] != id) return fail("reply names motor " + std::to_string(f.data[0]) + ", expected " + std::to_string(id));
+    if (mc_unpack_reply(&f, &r(id), rep) != 0) return fail("undecodable reply");
     return true;
   }
+
+  const mc_ranges& r(uint32_t id) const { return opt_.ranges[id - 1]; }
 
   bool no_frame(int timeout_ms, const char* what) {
     mc_frame f;
@@ -123,15 +126,26 @@ class Checker {
       if (!send(f) || !reply_from(id, &rep)) return false;
       p0_[id - 1] = rep.p;
       v0_[id - 1] = rep.v;
-      if (std::fabs(rep.t) > tq()) return fail("motor " + std::to_string(id) + " applies torque with no command");
+      if (std::fabs(rep.t) > tq(id)) return fail("motor " + std::to_string(id) + " applies torque with no command");
     }
     return true;
   }
 
-  double tq() const { return mc_quantum(r_.t_min, r_.t_max, MC_T_BITS); }
+  bool zero_all() {
+    const mc_command zero{0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    for (uint32_t id = 1; id <= 3; ++id) {
+      mc_frame f;
+      mc_pack_command(id, &zero, &r(id), &f);
+      mc_reply rep;
+      if (!send(f) || !reply_from(id, &rep)) return false;
+    }
+    return true;
+  }
+
+  double tq(uint32_t id) const { return mc_quantum(r(id).t_min, r(id).t_max, MC_T_BITS); }
 
   // Deterministic sweep: small gains in range, saturating gains and clamped (out-of-range) values.
-  mc_command sweep_command(int k) const {
+  mc_command sweep_command(int k, const mc_ranges& rr) const {
     const double s = std::sin(1.7 * k + 0.3), c = std::cos(0.9 * k + 1.1);
     mc_command m;
     switch (k % 4) {
@@ -140,10 +154,10 @@ class Checker {
                        static_cast<float>(0.2 + 0.1 * (1 + c)), static_cast<float>(3.0 * c)};
         break;
       case 1:  // pure feed-forward over the whole torque range
-        m = mc_command{0.0f, 0.0f, 0.0f, 0.0f, static_cast<float>(r_.t_max * s)};
+        m = mc_command{0.0f, 0.0f, 0.0f, 0.0f, static_cast<float>(rr.t_max * s)};
         break;
       case 2:  // velocity damping
-        m = mc_command{0.0f, static_cast<float>(r_.v_max * 0.2 * c), 0.0f, static_cast<float>(2.5 * (1 + s)), 0.0f};
+        m = mc_command{0.0f, static_cast<float>(rr.v_max * 0.2 * c), 0.0f, static_cast<float>(2.5 * (1 + s)), 0.0f};
         break;
       default:  // beyond every range: the motor must clamp at its torque limit
         m = mc_command{static_cast<float>(40.0 * (s >= 0 ? 1 : -1)), static_cast<float>(200.0 * c), 900.0f, 9.0f,
@@ -158,17 +172,18 @@ class Checker {
     for (int k = 0; k < opt_.sweep_per_motor; ++k) {
       for (uint32_t id = 1; id <= 3; ++id) {
         const int j = static_cast<int>(id) - 1;
-        const mc_command want = sweep_command(k + 7 * j);
+        const mc_ranges& rr = r(id);
+        const mc_command want = sweep_command(k + 7 * j, rr);
         mc_frame f;
-        mc_pack_command(id, &want, &r_, &f);
+        mc_pack_command(id, &want, &rr, &f);
         mc_command sent;
-        mc_unpack_command(&f, &r_, &sent);  // what the motor sees after quantization and clamping
+        mc_unpack_command(&f, &rr, &sent);  // what the motor sees after quantization and clamping
         const double p = p0_[j], v = v0_[j];
         double tau = sent.kp * (sent.p_des - p) + sent.kd * (sent.v_des - v) + sent.t_ff;
-        const double lim = std::min(opt_.torque_limit_frame[j], static_cast<double>(r_.t_max));
+        const double lim = std::min(opt_.torque_limit_frame[j], static_cast<double>(rr.t_max));
         tau = std::clamp(tau, -lim, lim);
-        const double tol = 2.0 * tq() + sent.kp * mc_quantum(r_.p_min, r_.p_max, MC_P_BITS) +
-                           sent.kd * mc_quantum(r_.v_min, r_.v_max, MC_V_BITS) + 1e-4 * std::fabs(sent.t_ff);
+        const double tol = 2.0 * tq(id) + sent.kp * mc_quantum(rr.p_min, rr.p_max, MC_P_BITS) +
+                           sent.kd * mc_quantum(rr.v_min, rr.v_max, MC_V_BITS) + 1e-4 * std::fabs(sent.t_ff);
         // The reply carries the torque of the motor's last control tick.  Repeat the command every settle
         // time (well inside the watchdog time) until the torque has settled on it.
         mc_reply rep;
@@ -182,10 +197,10 @@ class Checker {
         if (!match) {
           char buf[200];
           std::snprintf(buf, sizeof buf, "motor %u sweep %d: torque %.4f, expected %.4f +- %.4f", id, k, rep.t, tau, tol);
-          return fail(buf);
+          return fail(buf + torque_range_probe(id));
         }
-        if (std::fabs(rep.p - p) > mc_quantum(r_.p_min, r_.p_max, MC_P_BITS) ||
-            std::fabs(rep.v - v) > mc_quantum(r_.v_min, r_.v_max, MC_V_BITS))
+        if (std::fabs(rep.p - p) > mc_quantum(rr.p_min, rr.p_max, MC_P_BITS) ||
+            std::fabs(rep.v - v) > mc_quantum(rr.v_min, rr.v_max, MC_V_BITS))
           return fail("motor " + std::to_string(id) + " position/velocity moved during the sweep");
         ++checked;
       }
@@ -198,21 +213,58 @@ class Checker {
     const mc_command c{0.0f, 0.0f, 1.0f, 0.1f, 0.0f};
     for (uint32_t id : {0u, 4u, 5u, 0x7Fu}) {
       mc_frame f;
-      mc_pack_command(id, &c, &r_, &f);
+      mc_pack_command(id, &c, &r(1), &f);
       if (!send(f)) return false;
     }
     return no_frame(opt_.timeout_ms / 2, "frames for other ids");
   }
 
-  bool malformed_ignored() {
+  // A pure damping command whose law asks 40 % of the configured torque range (inside the clamp): the
+  // firmware scales the reply's torque by its own range, so the ratio of the law to the reply gives that
+  // range.  Damping alone because a feed-forward term is unpacked with the same wrong range and cancels out.
+  std::string torque_range_probe(uint32_t id) {
+    const mc_ranges& rr = r(id);
+    const double kd = 0.5 * rr.kd_max, law = 0.4 * rr.t_max;
+    const int j = static_cast<int>(id) - 1;
+    const mc_command probe{0.0f, static_cast<float>(v0_[j] + law / kd), 0.0f, static_cast<float>(kd), 0.0f};
     mc_frame f;
-    const mc_command c{0.0f, 0.0f, 1.0f, 0.1f, 0.0f};
-    mc_pack_command(1, &c, &r_, &f);
+    mc_pack_command(id, &probe, &rr, &f);
+    mc_command sent;
+    mc_unpack_command(&f, &rr, &sent);
+    const double expect = sent.kd * (sent.v_des - v0_[j]);
+    mc_reply rep{};
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      if (!send(f) || !reply_from(id, &rep)) return "";
+      sleep_ms(opt_.settle_ms);
+    }
+    char buf[260];
+    if (!(std::fabs(rep.t) > 10.0 * tq(id))) {
+      std::snprintf(buf, sizeof buf, "; a damping probe asking %.2f N m got %.3f N m", expect, rep.t);
+      return buf;
+    }
+    const double ratio = expect / rep.t;
+    if (std::fabs(ratio - 1.0) < 0.02) return "";
+    std::snprintf(buf, sizeof buf,
+                  "; a damping probe's reply torque is %.3f x its law: the motor's torque range looks like +-%.1f N m, "
+                  "configured +-%.1f (I_MAX KT GR in the actuator file)",
+                  1.0 / ratio, rr.t_max * ratio, rr.t_max);
+    return buf;
+  }
+
+  // The firmware answers every frame to its id: a short frame and seven FF bytes with another last byte are
+  // ordinary commands to it.  Sent at rest only (in motor mode they would act), and followed by a zero
+  // command so nothing stays latched.
+  bool odd_frames_answered() {
+    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    mc_frame f;
+    mc_reply rep;
+    mc_pack_command(1, &c, &r(1), &f);
     f.dlc = 4;
-    if (!send(f)) return false;
+    if (!send(f) || !reply_from(1, &rep)) return fail(why_ + " (a 4-byte frame at rest)");
     mc_pack_special(2, 0xA0, &f);
-    if (!send(f)) return false;
-    return no_frame(opt_.timeout_ms / 2, "malformed frames");
+    if (!send(f) || !reply_from(2, &rep)) return fail(why_ + " (FF x7 A0 at rest)");
+    if (std::fabs(rep.t) > tq(2)) return fail("motor 2 acts at rest");
+    return no_frame(opt_.timeout_ms / 2, "the replies to those frames");
   }
 
   bool watchdog() {
@@ -220,14 +272,14 @@ class Checker {
     mc_frame f;
     mc_reply rep;
     for (uint32_t id = 1; id <= 3; ++id) {
-      mc_pack_command(id, &c, &r_, &f);
+      mc_pack_command(id, &c, &r(id), &f);
       if (!send(f) || !reply_from(id, &rep)) return false;
     }
     sleep_ms(static_cast<int>(opt_.watchdog_wait_s * 1000));
     for (uint32_t id = 1; id <= 3; ++id) {
       mc_pack_special(id, MC_SPECIAL_SET_ZERO, &f);
       if (!send(f) || !reply_from(id, &rep)) return false;
-      if (std::fabs(rep.t) > tq())
+      if (std::fabs(rep.t) > tq(id))
         return fail("motor " + std::to_string(id) + " still applies " + std::to_string(rep.t) + " N m after silence");
     }
     return true;
@@ -238,14 +290,14 @@ class Checker {
     mc_frame f;
     mc_reply rep;
     for (uint32_t id = 1; id <= 3; ++id) {
-      mc_pack_command(id, &c, &r_, &f);
+      mc_pack_command(id, &c, &r(id), &f);
       if (!send(f) || !reply_from(id, &rep)) return false;
     }
     sleep_ms(opt_.settle_ms);
     for (uint32_t id = 1; id <= 3; ++id) {
-      mc_pack_command(id, &c, &r_, &f);
+      mc_pack_command(id, &c, &r(id), &f);
       if (!send(f) || !reply_from(id, &rep)) return false;
-      if (std::fabs(rep.t) > tq()) return fail("motor " + std::to_string(id) + " acts on a command at rest");
+      if (std::fabs(rep.t) > tq(id)) return fail("motor " + std::to_string(id) + " acts on a command at rest");
     }
     return true;
   }
@@ -253,13 +305,18 @@ class Checker {
   can_transport* bus_;
   CanCheckOptions opt_;
   std::FILE* out_;
-  mc_ranges r_{};
   std::array<double, 3> p0_{}, v0_{};
   std::string why_;
   int checks_ = 0, failures_ = 0;
 };
 
 }  // namespace
+
+std::array<mc_ranges, 3> CanCheckOptions::default_ranges() {
+  std::array<mc_ranges, 3> r;
+  for (mc_ranges& m : r) mc_ranges_for_firmware(MC_FIRMWARE_V2, &m);
+  return r;
+}
 
 void write_candump_line(std::FILE* f, double wall_s, const std::string& iface, const struct can_frame& cf) {
   const long long usec = static_cast<long long>(wall_s * 1e6);

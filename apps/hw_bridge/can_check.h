@@ -1,7 +1,9 @@
 // Host-side conformance check of the motors on one CAN bus: enters motor mode, sweeps commands over ids
-// 1..3 and checks that every reply decodes to what a Mini Cheetah motor controller must answer.  Prints
-// `PASS name` / `FAIL name: why` lines.  Assumes still shafts (a board without a simulator, or a motor on
-// the bench held still) and a cold motor (no thermal derating).
+// 1..3 and checks that every reply decodes to what a Mini Cheetah motor controller must answer with the
+// configured ranges (a reply whose torque does not follow the impedance law is measured against a pure
+// damping probe, and a motor whose torque range differs from the configured one is named with the range
+// it appears to have).  Prints `PASS name` / `FAIL name: why` lines.  Assumes still shafts (a board without
+// a simulator, or a motor on the bench held still) and a cold motor (no thermal derating).
 #pragma once
 
 #include <array>
@@ -16,8 +18,8 @@ extern "C" {
 namespace cheetah::hw {
 
 struct CanCheckOptions {
-  mc_firmware firmware = MC_FIRMWARE_V2;
-  int reply_dlc = MC_REPLY_DLC;
+  std::array<mc_ranges, 3> ranges = default_ranges();  // per motor, as configured
+  int reply_dlc = MC_REPLY_DLC_EXT;
   std::array<double, 3> torque_limit_frame{17.0, 17.0, 26.0 / (9.33 / 6.0)};  // actuator-output side [N m]
   int timeout_ms = 200;       // per reply
   int settle_ms = 2;          // between repeats of a command until its torque settled (feed-forward filter)
@@ -25,6 +27,8 @@ struct CanCheckOptions {
   double watchdog_wait_s = 0.06;
   std::FILE* log = nullptr;            // when set: every frame sent and received, in `candump -L` format
   std::string log_interface = "can0";  // interface name written in the log
+
+  static std::array<mc_ranges, 3> default_ranges();  // the v2 firmware's
 };
 
 // One `candump -L` line: "(sec.usec) iface III#DDDD..." for a standard frame.

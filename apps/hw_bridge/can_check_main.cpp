@@ -5,7 +5,7 @@
 
 #include "config/data_files.h"
 #include "apps/common/cli_args.h"
-#include "apps/hw_bridge/actuator_config.h"
+#include "apps/hw_bridge/actuator_cli.h"
 #include "apps/hw_bridge/can_check.h"
 #include "model/robot_model.h"
 
@@ -14,9 +14,12 @@ namespace {
 const char* const kUsage =
     "usage: cheetah-can-check --can ADDR [options]\n"
     "  --can ADDR             the bus to check: socketcan:<ifname> (e.g. socketcan:vcan0) or udp:<bus>\n"
-    "  --firmware v1|v2       motor-controller firmware ranges (default v2)\n"
-    "  --reply-dlc 6|7        expected reply frame length (default 6)\n"
-    "  --robot FILE           robot parameter file for the torque limits (default config/robots/mini_cheetah.yaml)\n"
+    "  --firmware v1|v2       motor-controller firmware generation (default: the robot's actuator file, v2)\n"
+    "  --reply-dlc 6|7        expected reply frame length (default: the generation's, 6 for v1, 7 for v2)\n"
+    "  --robot FILE           robot parameter file; its actuator file gives the ranges and torque limits\n"
+    "                         (default config/robots/mini_cheetah.yaml)\n"
+    "  --torque-limit joint_limits|current_limit  where the motors clamp their torque (default: the actuator\n"
+    "                         file's emulator.torque_limit; a real motor: current_limit, I_MAX KT GR)\n"
     "  --leg NAME             which leg's motors: FR, FL, BR or BL (default FR)\n"
     "  --timeout-ms N         wait at most N ms for each reply (default 200)\n"
     "  --sweep N              commands per motor in the sweep (default 12)\n"
@@ -37,9 +40,10 @@ int main(int argc, char** argv) {
   try {
     cheetah::apps::CliArgs args(argc, argv);
     const auto can = args.value("--can");
-    if (const auto fw = args.value("--firmware"))
-      if (mc_firmware_parse(fw->c_str(), &opt.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
-    opt.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
+    const cheetah::hw::ActuatorOptions overrides = cheetah::hw::parse_actuator_options(args, true);
+    const auto limit = args.value("--torque-limit");
+    if (limit && *limit != "joint_limits" && *limit != "current_limit")
+      throw CliError("--torque-limit " + *limit + ": expected joint_limits or current_limit");
     opt.timeout_ms = static_cast<int>(args.integer("--timeout-ms", opt.timeout_ms, 1, 60000));
     opt.sweep_per_motor = static_cast<int>(args.integer("--sweep", opt.sweep_per_motor, 1, 10000));
     log_path = args.value("--log").value_or("");
@@ -56,8 +60,21 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       throw CliError("--robot: " + std::string(e.what()));
     }
-    const legboard_params p = cheetah::hw::legboard_params_for_leg(model.legs.at(leg), leg, cheetah::hw::ActuatorOptions{});
-    for (int j = 0; j < 3; ++j) opt.torque_limit_frame[j] = p.motor[j].tau_max_joint_Nm / p.motor[j].output_ratio;
+    cheetah::hw::ActuatorConfig actuators;
+    try {
+      actuators = cheetah::hw::load_actuator_config(model, overrides);
+    } catch (const std::exception& e) {
+      throw CliError("--robot: " + std::string(e.what()));
+    }
+    if (limit)
+      actuators.board_torque_limit = *limit == "joint_limits" ? cheetah::hw::BoardTorqueLimit::kJointLimits
+                                                              : cheetah::hw::BoardTorqueLimit::kCurrentLimit;
+    const legboard_params p = cheetah::hw::legboard_params_for_leg(model.legs.at(leg), leg, actuators);
+    opt.reply_dlc = actuators.reply_dlc;
+    for (int j = 0; j < 3; ++j) {
+      opt.ranges[j] = p.motor[j].ranges;
+      opt.torque_limit_frame[j] = p.motor[j].tau_max_joint_Nm / p.motor[j].output_ratio;
+    }
   } catch (const CliError& e) {
     return cheetah::apps::usage_error("cheetah-can-check", e.what(), kUsage);
   } catch (const std::exception& e) {

@@ -6,32 +6,44 @@
 
 namespace cheetah::hw {
 
+std::array<mc_ranges, kMotorsPerLeg> LegCanConfig::default_ranges() {
+  std::array<mc_ranges, kMotorsPerLeg> r;
+  for (mc_ranges& m : r) mc_ranges_for_firmware(MC_FIRMWARE_V2, &m);
+  return r;
+}
+
 LegCanDriver::LegCanDriver(can_transport* bus, const LegCanConfig& config) : bus_(bus), cfg_(config) {
   if (bus_ == nullptr) throw std::invalid_argument("LegCanDriver: bus is required");
-  if (mc_ranges_for_firmware(cfg_.firmware, &ranges_) != 0)
-    throw std::invalid_argument("LegCanDriver: unknown firmware generation");
+  for (const mc_ranges& r : cfg_.ranges)
+    if (!(r.p_max > r.p_min && r.v_max > r.v_min && r.kp_max > r.kp_min && r.kd_max > r.kd_min && r.t_max > r.t_min))
+      throw std::invalid_argument("LegCanDriver: every range needs min < max");
   for (double r : cfg_.output_ratio)
     if (!(r > 0.0) || !std::isfinite(r)) throw std::invalid_argument("LegCanDriver: output_ratio must be > 0");
+  for (double s : cfg_.sign)
+    if (s != 1.0 && s != -1.0) throw std::invalid_argument("LegCanDriver: sign must be 1 or -1");
+  for (double o : cfg_.zero_offset_rad)
+    if (!std::isfinite(o)) throw std::invalid_argument("LegCanDriver: zero_offset_rad must be finite");
   if (!(cfg_.reply_timeout_s > 0.0) || !(cfg_.stale_after_s > 0.0))
     throw std::invalid_argument("LegCanDriver: reply_timeout_s and stale_after_s must be > 0");
 }
 
 mc_command LegCanDriver::to_frame(int j, const JointCommand& c) const {
-  const double r = cfg_.output_ratio[j];
+  const double r = cfg_.output_ratio[j], s = cfg_.sign[j];
+  const double gain_scale = cfg_.gains == GainConvention::kJoint ? 1.0 / (r * r) : 1.0;
   mc_command m;
-  m.p_des = static_cast<float>(c.q_des * r);
-  m.v_des = static_cast<float>(c.qd_des * r);
-  m.kp = static_cast<float>(c.kp / (r * r));
-  m.kd = static_cast<float>(c.kd / (r * r));
-  m.t_ff = static_cast<float>(c.tau_ff / r);
+  m.p_des = static_cast<float>(s * r * c.q_des + cfg_.zero_offset_rad[j]);
+  m.v_des = static_cast<float>(s * r * c.qd_des);
+  m.kp = static_cast<float>(c.kp * gain_scale);
+  m.kd = static_cast<float>(c.kd * gain_scale);
+  m.t_ff = static_cast<float>(s * c.tau_ff / r);
   return m;
 }
 
 void LegCanDriver::from_frame(int j, const mc_reply& rep, double* q, double* qd, double* tau) const {
-  const double r = cfg_.output_ratio[j];
-  *q = rep.p / r;
-  *qd = rep.v / r;
-  *tau = rep.t * r;
+  const double r = cfg_.output_ratio[j], s = cfg_.sign[j];
+  *q = s * (rep.p - cfg_.zero_offset_rad[j]) / r;
+  *qd = s * rep.v / r;
+  *tau = s * rep.t * r;
 }
 
 bool LegCanDriver::send_frame(const mc_frame& f) {
@@ -51,12 +63,18 @@ bool LegCanDriver::send_command(const LegCommand& cmd, double now_s) {
       error_ = "refused a non-finite joint command";
       return false;
     }
+  mc_frame frames[kMotorsPerLeg];
+  for (int j = 0; j < kMotorsPerLeg; ++j) {
+    const mc_command m = to_frame(j, cmd[j]);
+    mc_pack_command(static_cast<uint32_t>(MC_ID_ABAD + j), &m, &cfg_.ranges[j], &frames[j]);
+  }
+  return send_all(frames, now_s);
+}
+
+bool LegCanDriver::send_all(const mc_frame (&frames)[kMotorsPerLeg], double now_s) {
   bool ok = true;
   for (int j = 0; j < kMotorsPerLeg; ++j) {
-    mc_frame f;
-    const mc_command m = to_frame(j, cmd[j]);
-    mc_pack_command(static_cast<uint32_t>(MC_ID_ABAD + j), &m, &ranges_, &f);
-    if (!send_frame(f)) {
+    if (!send_frame(frames[j])) {
       ok = false;
       continue;
     }
@@ -70,11 +88,11 @@ void LegCanDriver::handle(const struct can_frame& cf, double now_s) {
   mc_frame f;
   mc_reply rep;
   can_frame_to_mc(&cf, &f);
-  if (mc_unpack_reply(&f, &ranges_, &rep) != 0 || rep.motor_id < MC_ID_ABAD || rep.motor_id > MC_ID_KNEE) {
+  const int j = f.dlc >= 1 ? f.data[0] - MC_ID_ABAD : -1;  // the reply names its motor, whose ranges decode it
+  if (j < 0 || j >= kMotorsPerLeg || mc_unpack_reply(&f, &cfg_.ranges[j], &rep) != 0) {
     fb_.unexpected_frames++;
     return;
   }
-  const int j = rep.motor_id - MC_ID_ABAD;
   MotorFeedback& m = fb_.motor[j];
   from_frame(j, rep, &m.q, &m.qd, &m.tau);
   m.last_reply_s = now_s;
@@ -124,13 +142,9 @@ void LegCanDriver::update_status(double now_s) {
 }
 
 bool LegCanDriver::special_all(uint8_t code, double now_s, int timeout_ms) {
-  for (int j = 0; j < kMotorsPerLeg; ++j) {
-    mc_frame f;
-    mc_pack_special(static_cast<uint32_t>(MC_ID_ABAD + j), code, &f);
-    if (!send_frame(f)) return false;
-    fb_.motor[j].awaiting = true;
-    sent_at_s_[j] = now_s;
-  }
+  mc_frame frames[kMotorsPerLeg];
+  for (int j = 0; j < kMotorsPerLeg; ++j) mc_pack_special(static_cast<uint32_t>(MC_ID_ABAD + j), code, &frames[j]);
+  if (!send_all(frames, now_s)) return false;
   receive(now_s, timeout_ms);
   for (const MotorFeedback& m : fb_.motor)
     if (m.awaiting || m.timed_out) return false;
@@ -138,6 +152,10 @@ bool LegCanDriver::special_all(uint8_t code, double now_s, int timeout_ms) {
 }
 
 bool LegCanDriver::enter_motor_mode(double now_s, int timeout_ms) {
+  // Overwrite whatever command the motors latched at rest.  Its replies are awaited only when there is a
+  // timeout to wait: with 0 (the in-process path) both sets of replies come at the boards' next tick.
+  if (!send_command(LegCommand{}, now_s)) return false;
+  if (timeout_ms > 0) receive(now_s, timeout_ms);
   return special_all(MC_SPECIAL_ENTER_MOTOR, now_s, timeout_ms);
 }
 bool LegCanDriver::exit_motor_mode(double now_s, int timeout_ms) {

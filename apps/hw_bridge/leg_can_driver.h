@@ -1,6 +1,8 @@
 // Host side of one leg's CAN bus: three command frames out and three replies in per control tick, motor
 // mode on start/stop, per-motor reply timeouts and stale-data detection.  Joint-side values in and out;
-// the frames carry the actuator output side (see legboard/legboard.h).
+// the frames carry the motor's output side, with r the linkage after the actuator, s its sign, o its zero
+// offset:  q_frame = s r q + o,  qd_frame = s r qd,  tau_frame = s tau / r,  and kp, kd divided by r^2
+// (GainConvention::kJoint) or sent as they are (kMotor, MIT Cheetah-Software's convention).
 #pragma once
 
 #include <array>
@@ -40,11 +42,23 @@ struct LegFeedback {
   uint64_t unexpected_frames = 0;  // frames that are not replies of motors 1..3
 };
 
+// How the kp and kd of a joint command reach the motor.
+enum class GainConvention {
+  kJoint,  // joint-side gains: kp / r^2, kd / r^2 (the joint gets the stiffness asked for)
+  kMotor,  // motor-side gains, sent unscaled (MIT Cheetah-Software): the joint gets kp r^2
+};
+
 struct LegCanConfig {
-  mc_firmware firmware = MC_FIRMWARE_V2;
+  std::array<mc_ranges, kMotorsPerLeg> ranges = default_ranges();       // each motor's bus ranges
   std::array<double, kMotorsPerLeg> output_ratio{1.0, 1.0, 9.33 / 6.0};  // joint -> frame linkage
+  std::array<double, kMotorsPerLeg> sign{1.0, 1.0, 1.0};
+  std::array<double, kMotorsPerLeg> zero_offset_rad{0.0, 0.0, 0.0};     // frame position at joint 0
+  GainConvention gains = GainConvention::kJoint;
   double reply_timeout_s = 0.002;  // a command unanswered this long counts as a timeout
   double stale_after_s = 0.010;    // data older than this is stale
+
+  // The v2 firmware's published ranges for every motor.
+  static std::array<mc_ranges, kMotorsPerLeg> default_ranges();
 };
 
 class LegCanDriver {
@@ -53,6 +67,8 @@ class LegCanDriver {
   LegCanDriver(can_transport* bus, const LegCanConfig& config);
 
   // FC / FD to motors 1..3; waits up to timeout for the three replies.  Returns true when all answered.
+  // Entering sends a zero command (kp = kd = 0, no torque) at rest first: the firmware keeps the last
+  // command it received, also at rest, and applies it in motor mode.
   bool enter_motor_mode(double now_s, int timeout_ms);
   bool exit_motor_mode(double now_s, int timeout_ms);
   bool set_zero(double now_s, int timeout_ms);
@@ -66,7 +82,7 @@ class LegCanDriver {
 
   const LegFeedback& feedback() const { return fb_; }
   const LegCanConfig& config() const { return cfg_; }
-  const mc_ranges& ranges() const { return ranges_; }
+  const mc_ranges& ranges(int motor) const { return cfg_.ranges.at(motor); }
   const std::string& last_error() const { return error_; }
 
   // Joint <-> frame conversion of one motor (index 0..2).
@@ -79,9 +95,10 @@ class LegCanDriver {
   bool awaiting_any() const;
   void handle(const struct can_frame& cf, double now_s);
 
+  bool send_all(const mc_frame (&frames)[kMotorsPerLeg], double now_s);
+
   can_transport* bus_;
   LegCanConfig cfg_;
-  mc_ranges ranges_{};
   LegFeedback fb_;
   std::array<double, kMotorsPerLeg> sent_at_s_{};
   std::string error_;

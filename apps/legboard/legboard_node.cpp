@@ -181,6 +181,12 @@ Node::Node(const NodeOptions& opt) : impl_(std::make_unique<Impl>()) {
   can_transport_options_default(&topt);
   for (int j = 0; j < 3; ++j) topt.filter_ids[j] = static_cast<uint32_t>(MC_ID_ABAD + j);
   topt.num_filter_ids = 3;
+  hw::ActuatorConfig actuators;
+  try {
+    actuators = hw::load_actuator_config(model, opt.actuators);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("--robot: ") + e.what());
+  }
   I.boards.reserve(opt.legs.size());
   for (size_t k = 0; k < opt.legs.size(); ++k) {
     Board b;
@@ -189,7 +195,7 @@ Node::Node(const NodeOptions& opt) : impl_(std::make_unique<Impl>()) {
     if (can_transport_open(opt.can[k].c_str(), &topt, &b.bus, err, sizeof err) != 0) throw std::runtime_error(err);
     legboard_params p;
     try {
-      p = hw::legboard_params_for_leg(model.legs[b.leg], b.leg, opt.actuators);
+      p = hw::legboard_params_for_leg(model.legs[b.leg], b.leg, actuators);
     } catch (const std::exception& e) {
       can_transport_close(b.bus);
       throw std::runtime_error(std::string("--robot: ") + e.what());

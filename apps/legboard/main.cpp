@@ -5,7 +5,7 @@
 
 #include "apps/common/cli_args.h"
 #include "apps/common/stop_signals.h"
-#include "apps/hw_bridge/actuator_config.h"
+#include "apps/hw_bridge/actuator_cli.h"
 #include "apps/legboard/legboard_node.h"
 
 namespace {
@@ -20,8 +20,9 @@ const char* const kUsage =
     "                         none: no simulator, the motors hold their state)\n"
     "  --plant-url URL        the simulator's link, SIM_LEG_* and LEG_TORQUE_*, when it is not the --lcm-url\n"
     "                         (which then carries only LEGBOARD_STATUS_*; default: the --lcm-url)\n"
-    "  --firmware v1|v2       motor-controller firmware ranges (default v2)\n"
-    "  --reply-dlc 6|7        reply frame length (default 6; 7 adds the voltage headroom byte)\n"
+    "  --firmware v1|v2       motor-controller firmware generation (default: the robot's actuator file, v2)\n"
+    "  --reply-dlc 6|7        reply frame length (default: the generation's, 6 for v1, 7 for v2 with the\n"
+    "                         voltage headroom byte)\n"
     "  --lockstep             answer each simulator step after the controller's commands for it\n"
     "  --lockstep-wait-ms N   with --lockstep: wait at most N ms for those commands (default 50)\n"
     "  -h, --help             print this help and exit\n"
@@ -34,10 +35,7 @@ cheetah::legboard_app::NodeOptions parse(int argc, char** argv) {
   const auto leg = args.value("--leg");
   const auto can = args.value("--can");
   if (const auto r = args.value("--robot")) o.robot_file = *r;
-  if (const auto fw = args.value("--firmware")) {
-    if (mc_firmware_parse(fw->c_str(), &o.actuators.firmware) != 0) throw CliError("--firmware " + *fw + ": expected v1 or v2");
-  }
-  o.actuators.reply_dlc = static_cast<int>(args.integer("--reply-dlc", 6, 6, 7));
+  o.actuators = cheetah::hw::parse_actuator_options(args, true);
   // --lockstep: answer each simulator step after the controller's commands for it (see legboard_node.h).
   const bool lockstep = args.flag("--lockstep");
   const double wait_ms = args.number("--lockstep-wait-ms", 50.0, 1.0, 10000.0);

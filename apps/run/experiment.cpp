@@ -181,8 +181,9 @@ ExperimentResult run_experiment(const RunOptions& o, const std::function<void(co
     hw::ActuatorPathOptions apo;
     apo.ideal = o.ideal_actuators;
     std::string why;
-    for (const LegParams& leg : robot.legs)
-      if (!apo.ideal && !hw::motor_protocol_carries(leg, apo.actuators, &why)) {
+    const hw::ActuatorConfig actuators = hw::load_actuator_config(robot, apo.actuators);
+    for (int l = 0; l < robot.num_legs(); ++l)
+      if (!apo.ideal && !hw::motor_protocol_carries(robot.legs[l], l, actuators, &why)) {
         std::fprintf(stderr, "cheetah-run: %s (%s): ideal actuators instead of the leg boards\n", robot.name.c_str(),
                      why.c_str());
         apo.ideal = true;

@@ -8,6 +8,7 @@
 # Link inertias are given for the LEFT legs in each link's own frame (origin at its joint); the loader mirrors
 # y for the right legs (side = -1).  Units SI.
 name: mini_cheetah
+actuators: ../actuators/mini_cheetah.yaml   # motor-controller settings and mounting (CAN host side, leg boards)
 
 lumped:                       # the controller's single-rigid-body model (thesis Table 2.2)
   mass: 9.0                   # [kg]

@@ -227,7 +227,7 @@ struct Rig {
       addr.push_back("mem:can" + std::to_string(l));
       char err[256];
       EXPECT_EQ(can_transport_open(addr.back().c_str(), &opt, &board_bus[l], err, sizeof err), 0) << err;
-      const legboard_params p = hw::legboard_params_for_leg(model.legs[l], l, hw::ActuatorOptions{});
+      const legboard_params p = hw::legboard_params_for_leg(model.legs[l], l, hw::load_actuator_config(model));
       EXPECT_EQ(legboard_create(&p, board_bus[l], &boards[l], err, sizeof err), 0) << err;
     }
     legs = std::make_unique<CanLegs>(model, addr, hw::ActuatorOptions{}, hub);

@@ -70,8 +70,8 @@ TEST(LegCanDriver, CommandsAndRepliesThroughABoard) {
   ASSERT_TRUE(fb.valid);
   double tau_board[3];
   legboard_joint_torque(board, tau_board);
-  const mc_ranges& r = host.ranges();
   for (int j = 0; j < 3; ++j) {
+    const mc_ranges& r = host.ranges(j);
     const double ratio = host.config().output_ratio[j];
     EXPECT_NEAR(fb.motor[j].q, q[j], mc_quantum(r.p_min, r.p_max, MC_P_BITS) / ratio * 1.01);
     EXPECT_NEAR(fb.motor[j].qd, qd[j], mc_quantum(r.v_min, r.v_max, MC_V_BITS) / ratio * 1.01);
@@ -100,8 +100,7 @@ TEST(LegCanDriver, SilentMotorTimesOutAndGoesStale) {
   cfg.reply_timeout_s = 0.002;
   cfg.stale_after_s = 0.010;
   LegCanDriver host(bus.host_side, cfg);
-  mc_ranges r;
-  mc_ranges_for_firmware(cfg.firmware, &r);
+  const mc_ranges r = cfg.ranges[0];
   // a responder standing in for motors 1 and 2 only
   auto answer = [&](double) {
     struct can_frame cf;
@@ -241,8 +240,8 @@ TEST(ActuatorPath, BoardPathQuantizesLikeTheFrames) {
     if (!ideal) {
       for (int l = 0; l < 4; ++l) {
         const legboard_status s = path.board_status(l);
-        EXPECT_EQ(s.commands, 80u * 3) << "three command frames per leg per tick";
-        EXPECT_EQ(s.replies_tx, 80u * 3 + 3) << "one reply each, and one per enter-motor-mode frame";
+        EXPECT_EQ(s.commands, 80u * 3 + 3) << "three command frames per leg per tick, and the zero command before FC";
+        EXPECT_EQ(s.replies_tx, 80u * 3 + 6) << "one reply each, and one per zero-command and enter-motor-mode frame";
         for (int j = 0; j < 3; ++j) EXPECT_EQ(s.mode[j], MOTOR_MOTOR_MODE);
       }
       path.stop(0.08);

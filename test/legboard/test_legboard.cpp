@@ -1,6 +1,8 @@
-// Leg-board behaviour through its CAN interface: modes, law, watchdog, replies, malformed frames, thermal.
+// Leg-board behaviour through its CAN interface: modes, law, watchdog, replies, the firmware's handling of
+// special, short and latched frames, wrapping replies, thermal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -27,7 +29,7 @@ class Board : public ::testing::Test {
     ASSERT_EQ(can_transport_open("mem:leg", &opt, &board_bus_, err, sizeof err), 0) << err;
     ASSERT_EQ(can_transport_open("mem:leg", &opt, &host_, err, sizeof err), 0) << err;
     ASSERT_EQ(legboard_create(&params_, board_bus_, &board_, err, sizeof err), 0) << err;
-    mc_ranges_for_firmware(params_.firmware, &r_);
+    r_ = params_.motor[0].ranges;
   }
   void close() {
     legboard_destroy(board_);
@@ -117,14 +119,21 @@ TEST_F(Board, SpecialFramesSwitchModes) {
   EXPECT_EQ(replies().size(), 1u);
 }
 
+// As the firmware: the set-zero frame's own reply carries the position sampled before it, the next reads 0.
 TEST_F(Board, SetZeroAtRestOnly) {
+  const double p_q = mc_quantum(r_.p_min, r_.p_max, MC_P_BITS);
   shaft(0.3, 0.0, 0.0);
   legboard_step(board_, 0.001);
   special(1, MC_SPECIAL_SET_ZERO);
   legboard_step(board_, 0.001);
   auto rep = replies();
   ASSERT_EQ(rep.size(), 1u);
-  EXPECT_NEAR(rep[0].p, 0.0, mc_quantum(r_.p_min, r_.p_max, MC_P_BITS));
+  EXPECT_NEAR(rep[0].p, 0.3, p_q) << "the reply to FE: the position before zeroing";
+  command(1, mc_command{0.0f, 0.0f, 0.0f, 0.0f, 0.0f});
+  legboard_step(board_, 0.001);
+  rep = replies();
+  ASSERT_EQ(rep.size(), 1u);
+  EXPECT_NEAR(rep[0].p, 0.0, p_q) << "zeroed from the next sample on";
   shaft(0.5, 0.0, 0.0);
   special(1, MC_SPECIAL_ENTER_MOTOR);
   legboard_step(board_, 0.001);
@@ -133,23 +142,34 @@ TEST_F(Board, SetZeroAtRestOnly) {
   EXPECT_NEAR(rep[0].p, 0.2, 2 * mc_quantum(r_.p_min, r_.p_max, MC_P_BITS));
 }
 
-TEST_F(Board, CommandsActOnlyInMotorMode) {
+// As the firmware: a command at rest is answered and latched, not applied; entering motor mode applies it
+// without a new command (why the host sends a zero command before FC).
+TEST_F(Board, CommandsAtRestAreLatchedAndActOnEnteringMotorMode) {
   shaft(0.0, 0.0, 0.0);
   const mc_command c{1.0f, 0.0f, 5.0f, 0.0f, 0.0f};
   command(1, c);
   legboard_step(board_, 0.001);
   EXPECT_EQ(replies().size(), 1u) << "a command at rest still gets a reply";
   EXPECT_EQ(torque()[0], 0.0);
-  EXPECT_EQ(status().commands, 0u);
+  EXPECT_EQ(status().commands, 1u);
+  const double kp_q = mc_quantum(r_.kp_min, r_.kp_max, MC_KP_BITS);
+  const double p_q = mc_quantum(r_.p_min, r_.p_max, MC_P_BITS);
   enter_all();
+  EXPECT_NEAR(torque()[0], 5.0, kp_q + 5.0 * p_q) << "the latched command acts on FC";
   command(1, c);
   legboard_step(board_, 0.001);
   auto rep = replies();
   ASSERT_EQ(rep.size(), 1u);
-  const double kp_q = mc_quantum(r_.kp_min, r_.kp_max, MC_KP_BITS);
-  const double p_q = mc_quantum(r_.p_min, r_.p_max, MC_P_BITS);
   EXPECT_NEAR(torque()[0], 5.0, kp_q + 5.0 * p_q);
   EXPECT_NEAR(rep[0].t, torque()[0], mc_quantum(r_.t_min, r_.t_max, MC_T_BITS)) << "reply carries the applied torque";
+  // exit and re-enter after a zero command at rest: nothing acts
+  special(1, MC_SPECIAL_EXIT_MOTOR);
+  command(1, mc_command{0.0f, 0.0f, 0.0f, 0.0f, 0.0f});
+  legboard_step(board_, 0.001);
+  EXPECT_EQ(torque()[0], 0.0);
+  EXPECT_EQ(replies().size(), 2u);
+  enter_all();
+  EXPECT_LE(std::fabs(torque()[0]), mc_quantum(r_.t_min, r_.t_max, MC_T_BITS));
 }
 
 TEST_F(Board, ImpedanceLawAndFeedForwardLowPass) {
@@ -240,32 +260,121 @@ TEST_F(Board, EveryFrameGetsExactlyOneReplyAndOtherIdsAreIgnored) {
   EXPECT_EQ(s.replies_tx, static_cast<uint64_t>(sent + 3));
 }
 
-TEST_F(Board, MalformedFramesCountedAndIgnored) {
+// The firmware never checks the DLC: a short frame is a command whose missing bytes read 0 here (on the
+// real controller, whatever its receive mailbox holds).  It is answered and counted.
+TEST_F(Board, ShortFramesAreCommandsWithTheMissingBytesZero) {
+  legboard_params p = params_;
+  p.tau_ff_cutoff_hz = 0.0;  // the feed-forward acts at once
+  reopen(p);
   enter_all();
+  shaft(0.0, 0.0, 0.0);
   mc_frame f;
-  const mc_command c{1.0f, 0.0f, 100.0f, 0.0f, 0.0f};
+  const mc_command c{1.0f, 0.0f, 10.0f, 0.5f, 4.0f};
   mc_pack_command(1, &c, &r_, &f);
+  mc_frame padded = f;
   f.dlc = 6;
-  send(f);
-  mc_pack_special(2, 0xA5, &f);
+  padded.data[6] = padded.data[7] = 0;  // kd's low nibble, the whole torque field
+  mc_command expect;
+  mc_unpack_command(&padded, &r_, &expect);
+  ASSERT_NEAR(expect.t_ff, r_.t_min, 1e-6) << "a zero torque count is the bottom of the range";
   send(f);
   legboard_step(board_, 0.001);
-  EXPECT_EQ(replies().size(), 0u);
-  EXPECT_EQ(status().frames_bad, 2u);
-  EXPECT_EQ(torque()[0], 0.0);
-  EXPECT_EQ(status().mode[1], MOTOR_MOTOR_MODE);
+  EXPECT_EQ(replies().size(), 1u);
+  EXPECT_EQ(status().frames_bad, 1u);
+  const double law = expect.kp * expect.p_des + expect.kd * expect.v_des + expect.t_ff;
+  EXPECT_NEAR(torque()[0], std::clamp(law, -17.0, 17.0), 1e-5);
+  // a frame of no data at all is a command too
+  f.dlc = 0;
+  send(f);
+  legboard_step(board_, 0.001);
+  EXPECT_EQ(replies().size(), 1u);
+  EXPECT_NEAR(torque()[0], -17.0, 1e-9) << "p_des -12.5, kp 0, t_ff -18: clamped";
 }
 
-TEST_F(Board, SevenByteReplyCarriesHeadroom) {
+// Every FF x7 pattern: FC, FD, FE are the special frames; any other last byte is an ordinary command.
+TEST_F(Board, SpecialFrameRoutingOfEveryFFPattern) {
   legboard_params p = params_;
-  p.reply_dlc = MC_REPLY_DLC_EXT;
+  p.tau_ff_cutoff_hz = 0.0;
+  reopen(p);
+  shaft(0.0, 0.0, 0.0);
+  enter_all();
+  for (int last = 0; last < 256; ++last) {
+    const uint64_t before = status().commands;
+    mc_frame f;
+    mc_pack_special(2, static_cast<uint8_t>(last), &f);
+    send(f);
+    legboard_step(board_, 0.001);
+    ASSERT_EQ(replies().size(), 1u) << "pattern " << last;
+    const legboard_status s = status();
+    if (last == MC_SPECIAL_ENTER_MOTOR || last == MC_SPECIAL_SET_ZERO) {
+      EXPECT_EQ(s.commands, before) << last;
+      EXPECT_EQ(s.mode[1], MOTOR_MOTOR_MODE) << last;
+    } else if (last == MC_SPECIAL_EXIT_MOTOR) {
+      EXPECT_EQ(s.commands, before);
+      EXPECT_EQ(s.mode[1], MOTOR_REST);
+      special(2, MC_SPECIAL_ENTER_MOTOR);
+      legboard_step(board_, 0.001);
+      (void)replies();
+    } else {
+      EXPECT_EQ(s.commands, before + 1) << "pattern " << last << " is a command";
+      mc_command got;
+      mc_unpack_command(&f, &r_, &got);
+      const double law = got.kp * got.p_des + got.kd * got.v_des + got.t_ff;
+      EXPECT_NEAR(torque()[1], std::clamp(law, -17.0, 17.0), 1e-4) << last;
+    }
+  }
+  EXPECT_EQ(status().frames_bad, 0u);
+}
+
+// Reply values beyond a range are not saturated: the firmware's packing wraps them in their bit fields.
+TEST_F(Board, OutOfRangeReplyValuesWrapAsTheFirmwarePacksThem) {
+  enter_all();
+  shaft(0.0, 0.0, 0.0, 70.0, 0.0, 0.0);  // abad at 70 rad/s, beyond the +-65 of the v2 velocity field
+  special(1, MC_SPECIAL_SET_ZERO);       // ignored in motor mode, answered
+  legboard_step(board_, 0.001);
+  struct can_frame cf;
+  ASSERT_EQ(can_transport_recv(host_, &cf, 0), 1);
+  mc_frame got;
+  can_frame_to_mc(&cf, &got);
+  mc_reply want{};
+  want.motor_id = 1;
+  want.v = 70.0f;
+  want.has_headroom = 1;
+  want.headroom_V = 0.0f;
+  mc_frame expect;
+  mc_pack_reply_unclamped(&want, &r_, params_.reply_dlc, &expect);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(got.data[i], expect.data[i]) << "byte " << i;
+  mc_reply rep;
+  ASSERT_EQ(mc_unpack_reply(&got, &r_, &rep), 0);
+  EXPECT_LT(rep.v, 0.0f) << "wrapped to the other end, not held at +65";
+  const int32_t count = mc_float_to_int_unclamped(70.0f, r_.v_min, r_.v_max, MC_V_BITS);
+  EXPECT_GT(count, 4095);
+  EXPECT_EQ(((got.data[3] << 4) | (got.data[4] >> 4)), count & 0xFFF);
+}
+
+// v2 firmware: every reply has 7 bytes, the last the voltage headroom over 0..40 V; v1: 6 bytes.
+TEST_F(Board, SevenByteReplyCarriesHeadroom) {
+  EXPECT_EQ(params_.reply_dlc, MC_REPLY_DLC_EXT) << "the default is the v2 firmware's";
+  special(1, MC_SPECIAL_ENTER_MOTOR);
+  legboard_step(board_, 0.001);
+  struct can_frame cf;
+  ASSERT_EQ(can_transport_recv(host_, &cf, 0), 1);
+  ASSERT_EQ(cf.can_dlc, 7);
+  const double headroom = 24.0 / std::sqrt(3.0);
+  EXPECT_EQ(cf.data[6], static_cast<int>(headroom * 255.0 / 40.0)) << "40/255 V a count";
+  mc_frame f;
+  can_frame_to_mc(&cf, &f);
+  mc_reply rep;
+  ASSERT_EQ(mc_unpack_reply(&f, &r_, &rep), 0);
+  EXPECT_TRUE(rep.has_headroom);
+  EXPECT_NEAR(rep.headroom_V, headroom, 40.0 / 255.0);
+  legboard_params p = params_;
+  p.reply_dlc = mc_reply_dlc_for_firmware(MC_FIRMWARE_V1);
   reopen(p);
   special(1, MC_SPECIAL_ENTER_MOTOR);
   legboard_step(board_, 0.001);
-  auto rep = replies();
-  ASSERT_EQ(rep.size(), 1u);
-  EXPECT_TRUE(rep[0].has_headroom);
-  EXPECT_NEAR(rep[0].headroom_V, 24.0 / std::sqrt(3.0), MC_HEADROOM_V_PER_COUNT);
+  ASSERT_EQ(can_transport_recv(host_, &cf, 0), 1);
+  EXPECT_EQ(cf.can_dlc, 6);
 }
 
 TEST_F(Board, NonFiniteShaftStateRefused) {

@@ -81,7 +81,7 @@ TEST(McProtocol, ReplyFieldsRoundTripWithinOneQuantum) {
       rep.p = r.p_min + s * (r.p_max - r.p_min);
       rep.v = r.v_max - s * (r.v_max - r.v_min);
       rep.t = r.t_min + s * (r.t_max - r.t_min);
-      rep.headroom_V = s * 50.0f;
+      rep.headroom_V = s * MC_HEADROOM_V_MAX;
       mc_frame f;
       mc_pack_reply(&rep, &r, dlc, &f);
       ASSERT_EQ(f.id, static_cast<uint32_t>(MC_ID_MASTER));
@@ -99,6 +99,94 @@ TEST(McProtocol, ReplyFieldsRoundTripWithinOneQuantum) {
         ASSERT_FALSE(back.has_headroom);
       }
     }
+  }
+}
+
+// The firmware packs the headroom over 0..40 V: 40/255 V a count, 255 at 40 V.
+TEST(McProtocol, HeadroomByteIsFortyVoltsOver255Counts) {
+  mc_ranges r;
+  mc_ranges_for_firmware(MC_FIRMWARE_V2, &r);
+  const struct { float volts; int count; } cases[] = {{0.0f, 0}, {10.0f, 63}, {13.8564f, 88}, {20.0f, 127}, {40.0f, 255}, {55.0f, 255}};
+  for (const auto& c : cases) {
+    mc_reply rep{};
+    rep.motor_id = 1;
+    rep.headroom_V = c.volts;
+    mc_frame f;
+    mc_pack_reply(&rep, &r, MC_REPLY_DLC_EXT, &f);
+    EXPECT_EQ(f.data[6], c.count) << c.volts << " V";
+    mc_reply back;
+    ASSERT_EQ(mc_unpack_reply(&f, &r, &back), 0);
+    EXPECT_NEAR(back.headroom_V, c.count * 40.0 / 255.0, 1e-5);
+  }
+  EXPECT_NEAR(MC_HEADROOM_V_PER_COUNT, 40.0 / 255.0, 1e-7);
+}
+
+// The firmware's packing without clamping: in range it is byte-identical to the clamping one; beyond a
+// range the count wraps in its field, and a torque count past 4095 spills into the velocity's low nibble.
+TEST(McProtocol, UnclampedReplyMatchesInRangeAndWrapsBeyond) {
+  mc_ranges r;
+  mc_ranges_for_firmware(MC_FIRMWARE_V2, &r);
+  for (int k = 0; k <= 50; ++k) {
+    const float s = k / 50.0f;
+    mc_reply rep{};
+    rep.motor_id = 2;
+    rep.p = r.p_min + s * (r.p_max - r.p_min);
+    rep.v = r.v_max - s * (r.v_max - r.v_min);
+    rep.t = r.t_min + s * (r.t_max - r.t_min);
+    rep.headroom_V = s * 40.0f;
+    mc_frame a, b;
+    mc_pack_reply(&rep, &r, MC_REPLY_DLC_EXT, &a);
+    mc_pack_reply_unclamped(&rep, &r, MC_REPLY_DLC_EXT, &b);
+    for (int i = 0; i < 7; ++i) ASSERT_EQ(a.data[i], b.data[i]) << "k " << k << " byte " << i;
+  }
+  mc_reply rep{};
+  rep.motor_id = 1;
+  rep.p = 13.0f;   // beyond +12.5
+  rep.v = 0.0f;
+  rep.t = 19.0f;   // beyond +18
+  mc_frame f;
+  mc_pack_reply_unclamped(&rep, &r, MC_REPLY_DLC, &f);
+  const int32_t p = mc_float_to_int_unclamped(13.0f, r.p_min, r.p_max, 16);
+  const int32_t v = mc_float_to_int_unclamped(0.0f, r.v_min, r.v_max, 12);
+  const int32_t t = mc_float_to_int_unclamped(19.0f, r.t_min, r.t_max, 12);
+  ASSERT_GT(p, 65535);
+  ASSERT_GT(t, 4095);
+  EXPECT_EQ(f.data[1], (p >> 8) & 0xFF);
+  EXPECT_EQ(f.data[2], p & 0xFF);
+  EXPECT_EQ(f.data[4], (((v & 0xF) << 4) + (t >> 8)) & 0xFF) << "the firmware's sum, spilling into v";
+  EXPECT_EQ(f.data[5], t & 0xFF);
+  mc_reply back;
+  ASSERT_EQ(mc_unpack_reply(&f, &r, &back), 0);
+  EXPECT_LT(back.p, 0.0f) << "+13 rad wraps to the bottom of the field";
+  // negative counts wrap too
+  rep.p = -13.0f;
+  mc_pack_reply_unclamped(&rep, &r, MC_REPLY_DLC, &f);
+  ASSERT_EQ(mc_unpack_reply(&f, &r, &back), 0);
+  EXPECT_GT(back.p, 0.0f);
+  EXPECT_EQ(mc_float_to_int_unclamped(NAN, r.p_min, r.p_max, 16), 0);
+}
+
+// A torque field of +-40 N m (I_MAX KT GR of a motor at other flash values) round-trips within a quantum.
+TEST(McProtocol, ConfiguredTorqueRangeRoundTripsWithinAQuantum) {
+  mc_ranges r;
+  mc_ranges_symmetric(12.5f, 65.0f, 500.0f, 5.0f, 40.0f, &r);
+  const float q = mc_quantum(r.t_min, r.t_max, MC_T_BITS);
+  EXPECT_NEAR(q, 80.0f / 4095.0f, 1e-7f);
+  for (int k = 0; k <= 400; ++k) {
+    const float t = -40.0f + k * 0.2f;
+    mc_command c{0.0f, 0.0f, 0.0f, 0.0f, t};
+    mc_frame f;
+    mc_pack_command(1, &c, &r, &f);
+    mc_command back;
+    ASSERT_EQ(mc_unpack_command(&f, &r, &back), 0);
+    ASSERT_LE(std::fabs(back.t_ff - t), q * 1.001f) << t;
+    mc_reply rep{};
+    rep.motor_id = 1;
+    rep.t = t;
+    mc_pack_reply(&rep, &r, MC_REPLY_DLC_EXT, &f);
+    mc_reply rb;
+    ASSERT_EQ(mc_unpack_reply(&f, &r, &rb), 0);
+    ASSERT_LE(std::fabs(rb.t - t), q * 1.001f) << t;
   }
 }
 

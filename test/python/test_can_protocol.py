@@ -155,7 +155,7 @@ def test_replies_packed_by_c_decode_identically_everywhere(dbs, firmware, dlc):
             for x in probe_values(*r[key], rng):
                 vals = {f: rng.uniform(r[k][0], r[k][1]) for f, k in REPLY_FIELDS}
                 vals[field] = x
-                vals["headroom"] = rng.choice([0.0, 51.0, 60.0, -3.0, rng.uniform(0, 51)])
+                vals["headroom"] = rng.choice([0.0, 40.0, 51.0, -3.0, rng.uniform(0, 40)])
                 cases.append((motor, vals))
     extra = lambda v: " %r" % v["headroom"] if dlc == 7 else ""
     reqs = ["reply %d %r %r %r%s" % (m, v["p"], v["v"], v["t"], extra(v)) for m, v in cases]
@@ -177,9 +177,9 @@ def test_replies_packed_by_c_decode_identically_everywhere(dbs, firmware, dlc):
             want = clamp(vals[field], lo, hi)
             assert abs(d[field] - want) <= q * 1.0001, (field, vals[field], d[field])
         if dlc == 7:
-            h = clamp(vals["headroom"], 0.0, 51.0)
+            h = clamp(vals["headroom"], 0.0, 40.0)
             assert d["headroom"] == pytest.approx(py["headroom"]) == pytest.approx(c["headroom"], abs=1e-5)
-            assert abs(d["headroom"] - h) <= 0.2 * 1.0001
+            assert abs(d["headroom"] - h) <= 40.0 / 255 * 1.0001
         else:
             assert "headroom" not in d and "headroom" not in py and "headroom" not in c
         sig = {f: py[f] for f, _ in REPLY_FIELDS}

@@ -50,10 +50,12 @@ double RobotModel::multibody_mass() const {
 namespace {
 
 RobotModel parse_document(const config::Document& doc) {
-  const config::Map root = doc.root({"name", "lumped", "trunk", "leg_geometry", "links", "joints", "nominal", "legs"});
+  const config::Map root =
+      doc.root({"name", "lumped", "trunk", "leg_geometry", "links", "joints", "nominal", "legs", "actuators"});
   RobotModel m;
   m.source_file = doc.origin();
   m.name = root.text("name");
+  if (root.has("actuators")) m.actuator_file = root.file_path("actuators");
 
   const config::Map lumped = root.map("lumped", {"mass", "inertia_B", "body_length", "body_width", "body_height"});
   m.mass = lumped.number("mass", 1e-3, 1e4);

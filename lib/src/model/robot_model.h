@@ -61,6 +61,9 @@ struct RobotModel {
   Eigen::Vector3d trunk_size = Eigen::Vector3d::Zero();  // collision box [m]
   std::vector<LegParams> legs;
   double nominal_body_height = 0.0;                       // [m]
+  // The actuator file (motor-controller settings, mounting; read by the CAN host side and the leg boards,
+  // apps/hw_bridge/actuator_config.h), resolved against the robot file's folder; "" when the file names none.
+  std::string actuator_file;
 
   int num_legs() const { return static_cast<int>(legs.size()); }
   // Sum of trunk and link masses of the multibody description [kg].
