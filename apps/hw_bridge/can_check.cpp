@@ -144,10 +144,23 @@ class Checker {
 
   double tq(uint32_t id) const { return mc_quantum(r(id).t_min, r(id).t_max, MC_T_BITS); }
 
-  // Deterministic sweep: small gains in range, saturating gains and clamped (out-of-range) values.
-  mc_command sweep_command(int k, const mc_ranges& rr) const {
+  // Deterministic sweep: small gains in range, saturating gains and clamped (out-of-range) values; gentle:
+  // at most gentle_torque_Nm around the present position p0.
+  mc_command sweep_command(int k, const mc_ranges& rr, double p0) const {
     const double s = std::sin(1.7 * k + 0.3), c = std::cos(0.9 * k + 1.1);
     mc_command m;
+    if (opt_.gentle_torque_Nm > 0.0) {
+      const double T = opt_.gentle_torque_Nm;
+      switch (k % 3) {
+        case 0:  // stiffness around the present position: |kp (p_des - p0)| <= T / 4, |t_ff| <= T / 4
+          return mc_command{static_cast<float>(p0 + 0.1 * s), 0.0f, static_cast<float>(2.5 * T * std::fabs(s)),
+                            static_cast<float>(0.02 * T), static_cast<float>(0.25 * T * c)};
+        case 1:  // feed-forward
+          return mc_command{0.0f, 0.0f, 0.0f, 0.0f, static_cast<float>(0.9 * T * s)};
+        default:  // damping towards +-0.5 rad/s
+          return mc_command{0.0f, static_cast<float>(0.5 * c), 0.0f, static_cast<float>(0.2 * T * (1 + s) / 2), 0.0f};
+      }
+    }
     switch (k % 4) {
       case 0:  // moderate impedance around the still shaft
         m = mc_command{static_cast<float>(0.5 * s), static_cast<float>(2.0 * c), static_cast<float>(5.0 + 4.0 * (1 + s)),
@@ -173,17 +186,24 @@ class Checker {
       for (uint32_t id = 1; id <= 3; ++id) {
         const int j = static_cast<int>(id) - 1;
         const mc_ranges& rr = r(id);
-        const mc_command want = sweep_command(k + 7 * j, rr);
+        const mc_command want = sweep_command(k + 7 * j, rr, p0_[j]);
         mc_frame f;
         mc_pack_command(id, &want, &rr, &f);
         mc_command sent;
         mc_unpack_command(&f, &rr, &sent);  // what the motor sees after quantization and clamping
-        const double p = p0_[j], v = v0_[j];
-        double tau = sent.kp * (sent.p_des - p) + sent.kd * (sent.v_des - v) + sent.t_ff;
+        const bool gentle = opt_.gentle_torque_Nm > 0.0;
         const double lim = std::min(opt_.torque_limit_frame[j], static_cast<double>(rr.t_max));
-        tau = std::clamp(tau, -lim, lim);
-        const double tol = 2.0 * tq(id) + sent.kp * mc_quantum(rr.p_min, rr.p_max, MC_P_BITS) +
-                           sent.kd * mc_quantum(rr.v_min, rr.v_max, MC_V_BITS) + 1e-4 * std::fabs(sent.t_ff);
+        // The law on a shaft state: still shafts p0, v0; gentle: the state the reply reports (the torque of
+        // the motor's last tick, on a state up to a tick older: kp |v| dt of slack).
+        auto law = [&](double p, double v) {
+          return std::clamp(sent.kp * (sent.p_des - p) + sent.kd * (sent.v_des - v) + sent.t_ff, -lim, lim);
+        };
+        auto tolerance = [&](double v) {
+          return 2.0 * tq(id) + sent.kp * mc_quantum(rr.p_min, rr.p_max, MC_P_BITS) +
+                 sent.kd * mc_quantum(rr.v_min, rr.v_max, MC_V_BITS) + 1e-4 * std::fabs(sent.t_ff) +
+                 (gentle ? sent.kp * std::fabs(v) * 0.002 + 0.02 * opt_.gentle_torque_Nm : 0.0);
+        };
+        double tau = law(p0_[j], v0_[j]), tol = tolerance(0.0);
         // The reply carries the torque of the motor's last control tick.  Repeat the command every settle
         // time (well inside the watchdog time) until the torque has settled on it.
         mc_reply rep;
@@ -192,6 +212,10 @@ class Checker {
         for (int attempt = 0; attempt < kSettleAttempts && !match; ++attempt) {
           sleep_ms(opt_.settle_ms);
           if (!send(f) || !reply_from(id, &rep)) return false;
+          if (gentle) {
+            tau = law(rep.p, rep.v);
+            tol = tolerance(rep.v);
+          }
           match = std::fabs(rep.t - tau) <= tol;
         }
         if (!match) {
@@ -199,8 +223,8 @@ class Checker {
           std::snprintf(buf, sizeof buf, "motor %u sweep %d: torque %.4f, expected %.4f +- %.4f", id, k, rep.t, tau, tol);
           return fail(buf + torque_range_probe(id));
         }
-        if (std::fabs(rep.p - p) > mc_quantum(rr.p_min, rr.p_max, MC_P_BITS) ||
-            std::fabs(rep.v - v) > mc_quantum(rr.v_min, rr.v_max, MC_V_BITS))
+        if (!gentle && (std::fabs(rep.p - p0_[j]) > mc_quantum(rr.p_min, rr.p_max, MC_P_BITS) ||
+                        std::fabs(rep.v - v0_[j]) > mc_quantum(rr.v_min, rr.v_max, MC_V_BITS)))
           return fail("motor " + std::to_string(id) + " position/velocity moved during the sweep");
         ++checked;
       }
@@ -224,19 +248,21 @@ class Checker {
   // range.  Damping alone because a feed-forward term is unpacked with the same wrong range and cancels out.
   std::string torque_range_probe(uint32_t id) {
     const mc_ranges& rr = r(id);
-    const double kd = 0.5 * rr.kd_max, law = 0.4 * rr.t_max;
+    const double law = opt_.gentle_torque_Nm > 0.0 ? std::min(0.4 * rr.t_max, opt_.gentle_torque_Nm) : 0.4 * rr.t_max;
+    const double kd = opt_.gentle_torque_Nm > 0.0 ? std::min(0.5 * rr.kd_max, law) : 0.5 * rr.kd_max;
     const int j = static_cast<int>(id) - 1;
     const mc_command probe{0.0f, static_cast<float>(v0_[j] + law / kd), 0.0f, static_cast<float>(kd), 0.0f};
     mc_frame f;
     mc_pack_command(id, &probe, &rr, &f);
     mc_command sent;
     mc_unpack_command(&f, &rr, &sent);
-    const double expect = sent.kd * (sent.v_des - v0_[j]);
+    double expect = sent.kd * (sent.v_des - v0_[j]);
     mc_reply rep{};
-    for (int attempt = 0; attempt < 5; ++attempt) {
+    for (int attempt = 0; attempt < (opt_.gentle_torque_Nm > 0.0 ? 2 : 5); ++attempt) {
       if (!send(f) || !reply_from(id, &rep)) return "";
       sleep_ms(opt_.settle_ms);
     }
+    if (opt_.gentle_torque_Nm > 0.0) expect = sent.kd * (sent.v_des - rep.v);  // the shaft speeds up under it
     char buf[260];
     if (!(std::fabs(rep.t) > 10.0 * tq(id))) {
       std::snprintf(buf, sizeof buf, "; a damping probe asking %.2f N m got %.3f N m", expect, rep.t);
@@ -267,8 +293,13 @@ class Checker {
     return no_frame(opt_.timeout_ms / 2, "the replies to those frames");
   }
 
+  // A feed-forward torque the check can see: 5 N m, or half the gentle limit.
+  float test_torque() const {
+    return static_cast<float>(opt_.gentle_torque_Nm > 0.0 ? 0.5 * opt_.gentle_torque_Nm : 5.0);
+  }
+
   bool watchdog() {
-    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, 5.0f};
+    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, test_torque()};
     mc_frame f;
     mc_reply rep;
     for (uint32_t id = 1; id <= 3; ++id) {
@@ -286,7 +317,7 @@ class Checker {
   }
 
   bool rest_ignores() {
-    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, 5.0f};
+    const mc_command c{0.0f, 0.0f, 0.0f, 0.0f, test_torque()};
     mc_frame f;
     mc_reply rep;
     for (uint32_t id = 1; id <= 3; ++id) {

@@ -24,6 +24,10 @@ struct CanCheckOptions {
   int timeout_ms = 200;       // per reply
   int settle_ms = 2;          // between repeats of a command until its torque settled (feed-forward filter)
   int sweep_per_motor = 12;
+  // > 0: the gentle check for motors on a robot (legs in the air): every command asks at most this torque
+  // [N m at the actuator], stays near the present position, nothing saturates, and the law is checked on
+  // the position and velocity each reply reports (the shafts may move).  0: the full check (still shafts).
+  double gentle_torque_Nm = 0.0;
   double watchdog_wait_s = 0.06;
   std::FILE* log = nullptr;            // when set: every frame sent and received, in `candump -L` format
   std::string log_interface = "can0";  // interface name written in the log

@@ -23,6 +23,10 @@ const char* const kUsage =
     "  --leg NAME             which leg's motors: FR, FL, BR or BL (default FR)\n"
     "  --timeout-ms N         wait at most N ms for each reply (default 200)\n"
     "  --sweep N              commands per motor in the sweep (default 12)\n"
+    "  --gentle N_M           the check for motors on a robot, legs in the air: every command asks at most\n"
+    "                         N_M N m at the actuator near the present position, nothing saturates, and the\n"
+    "                         law is checked on the state each reply reports (default: the full check, which\n"
+    "                         drives the torque limit and needs still shafts: an emulator or a clamped motor)\n"
     "  --log FILE             write every frame sent and received as a candump log\n"
     "  -h, --help             print this help and exit\n"
     "Prints PASS/FAIL lines; exits 0 when every check passed, 1 when one failed, 2 on bad usage.\n";
@@ -46,6 +50,7 @@ int main(int argc, char** argv) {
       throw CliError("--torque-limit " + *limit + ": expected joint_limits or current_limit");
     opt.timeout_ms = static_cast<int>(args.integer("--timeout-ms", opt.timeout_ms, 1, 60000));
     opt.sweep_per_motor = static_cast<int>(args.integer("--sweep", opt.sweep_per_motor, 1, 10000));
+    opt.gentle_torque_Nm = args.number("--gentle", 0.0, 0.1, 18.0);
     log_path = args.value("--log").value_or("");
     const std::string robot = cheetah::config::find_data_file("robots", args.value("--robot").value_or("mini_cheetah"));
     const std::string leg_name = args.value("--leg").value_or("FR");

@@ -226,7 +226,10 @@ TEST(ActuatorConfig, SignsZeroOffsetsAndGainConventions) {
 
 // cheetah-can-check against a board in a thread on a private UDP bus: it passes with the board's own
 // configuration, and against a motor whose torque range is +-40 N m (I_MAX KT GR) it fails and names it.
-std::string run_check_against(const ActuatorConfig& board_cfg, const ActuatorConfig& check_cfg, int port, int* failed) {
+// With `gentle_Nm` > 0 the shafts move: each joint is an inertia with damping driven by the board's torque
+// (a leg in the air, without gravity), and the check runs gently.
+std::string run_check_against(const ActuatorConfig& board_cfg, const ActuatorConfig& check_cfg, int port, int* failed,
+                              double gentle_Nm = 0.0) {
   const std::string addr = "udp:check@" + std::to_string(port);
   can_transport_options bo;
   can_transport_options_default(&bo);
@@ -245,15 +248,25 @@ std::string run_check_against(const ActuatorConfig& board_cfg, const ActuatorCon
   EXPECT_EQ(legboard_create(&p, board_bus, &board, err, sizeof err), 0) << err;
   std::atomic<bool> stop{false};
   std::thread ticker([&] {
+    double q[3] = {0.1, -0.8, 1.6}, qd[3] = {0, 0, 0}, tau[3];
     while (!stop) {
+      legboard_set_shaft_state(board, q, qd);
       legboard_step(board, 0.001);
+      if (gentle_Nm > 0.0) {
+        legboard_joint_torque(board, tau);
+        for (int j = 0; j < 3; ++j) {
+          qd[j] += 0.001 * (tau[j] - 0.3 * qd[j]) / 0.02;  // J = 0.02 kg m^2, b = 0.3 N m s/rad
+          q[j] += 0.001 * qd[j];
+        }
+      }
       usleep(1000);
     }
   });
   CanCheckOptions opt;
   const legboard_params q = legboard_params_for_leg(model().legs[0], 0, check_cfg);
   opt.reply_dlc = check_cfg.reply_dlc;
-  opt.sweep_per_motor = 4;
+  opt.sweep_per_motor = gentle_Nm > 0.0 ? 6 : 4;
+  opt.gentle_torque_Nm = gentle_Nm;
   for (int j = 0; j < 3; ++j) {
     opt.ranges[j] = q.motor[j].ranges;
     opt.torque_limit_frame[j] = q.motor[j].tau_max_joint_Nm / q.motor[j].output_ratio;
@@ -286,6 +299,23 @@ TEST(CanCheck, PassesOnTheEmulatorAndNamesAWrongTorqueRange) {
   const size_t at = report.find("torque range looks like +-");
   ASSERT_NE(at, std::string::npos) << report;
   EXPECT_NEAR(std::stod(report.substr(at + 26)), 40.0, 0.4) << report;
+  std::printf("%s", report.c_str());
+}
+
+// The gentle check (legs in the air): passes on shafts that move under its commands, and still names a
+// wrong torque range.
+TEST(CanCheck, GentleCheckPassesOnMovingShaftsAndNamesAWrongTorqueRange) {
+  const ActuatorConfig shipped = load_actuator_config(model());
+  int failed = -1;
+  std::string report = run_check_against(shipped, shipped, 17963, &failed, 2.0);
+  EXPECT_EQ(failed, 0) << report;
+  const ActuatorConfig forty = parse_actuator_config(
+      "motors: {abad: {i_max: 83.3333333}, hip: {i_max: 83.3333333}, knee: {i_max: 83.3333333}}\n", "act.yaml", model());
+  report = run_check_against(forty, shipped, 17964, &failed, 2.0);
+  EXPECT_GT(failed, 0) << report;
+  const size_t at = report.find("torque range looks like +-");
+  ASSERT_NE(at, std::string::npos) << report;
+  EXPECT_NEAR(std::stod(report.substr(at + 26)), 40.0, 2.0) << report;
   std::printf("%s", report.c_str());
 }
 
