@@ -60,6 +60,11 @@ CanLegs::CanLegs(const RobotModel& model, const std::vector<std::string>& addres
   opt.num_filter_ids = 1;
   opt.mem_hub = mem_hub;
   const hw::ActuatorConfig config = hw::load_actuator_config(model, actuators);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    std::string why;
+    if (!hw::motor_protocol_carries(model.legs[leg], leg, config, &why))
+      throw std::runtime_error("the motors' ranges do not carry the robot: " + why);
+  }
   try {
     for (int leg = 0; leg < kLegs; ++leg) {
       char err[256];
