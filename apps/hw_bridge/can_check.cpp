@@ -343,12 +343,6 @@ class Checker {
 
 }  // namespace
 
-std::array<mc_ranges, 3> CanCheckOptions::default_ranges() {
-  std::array<mc_ranges, 3> r;
-  for (mc_ranges& m : r) mc_ranges_for_firmware(MC_FIRMWARE_V2, &m);
-  return r;
-}
-
 void write_candump_line(std::FILE* f, double wall_s, const std::string& iface, const struct can_frame& cf) {
   const long long usec = static_cast<long long>(wall_s * 1e6);
   std::fprintf(f, "(%lld.%06lld) %s %03X#", usec / 1000000, usec % 1000000, iface.c_str(),

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <string>
 
+#include "apps/hw_bridge/leg_can_driver.h"
+
 extern "C" {
 #include "legboard/can_transport.h"
 #include "legboard/mc_protocol.h"
@@ -18,7 +20,7 @@ extern "C" {
 namespace cheetah::hw {
 
 struct CanCheckOptions {
-  std::array<mc_ranges, 3> ranges = default_ranges();  // per motor, as configured
+  std::array<mc_ranges, 3> ranges = LegCanConfig::default_ranges();  // per motor, as configured
   int reply_dlc = MC_REPLY_DLC_EXT;
   std::array<double, 3> torque_limit_frame{17.0, 17.0, 26.0 / (9.33 / 6.0)};  // actuator-output side [N m]
   int timeout_ms = 200;       // per reply
@@ -31,8 +33,6 @@ struct CanCheckOptions {
   double watchdog_wait_s = 0.06;
   std::FILE* log = nullptr;            // when set: every frame sent and received, in `candump -L` format
   std::string log_interface = "can0";  // interface name written in the log
-
-  static std::array<mc_ranges, 3> default_ranges();  // the v2 firmware's
 };
 
 // One `candump -L` line: "(sec.usec) iface III#DDDD..." for a standard frame.

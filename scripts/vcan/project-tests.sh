@@ -29,16 +29,16 @@ else
   # Enter motor mode on motor 1: the board answers to the master id 0 with a
   # reply whose first byte is the motor id.
   if dump_until vcan0 "$work/enter.log" 000:7FF 20 cansend vcan0 001#FFFFFFFFFFFFFFFC &&
-     grep -Eq '^\([0-9.]+\) vcan0 000#01[0-9A-F]{10}$' "$work/enter.log"; then
+     grep -Eq '^\([0-9.]+\) vcan0 000#01[0-9A-F]{12}$' "$work/enter.log"; then
     report PASS legboard_enter_motor_mode
   else
     report FAIL legboard_enter_motor_mode \
-      "no 6-byte reply to id 0 with first byte 01 (candump: $(head -c 120 "$work/enter.log"); legboard: $(tail -n 3 "$work/legboard.log" | tr '\n' ' '))"
+      "no 7-byte reply (the v2 firmware's) to id 0 with first byte 01 (candump: $(head -c 120 "$work/enter.log"); legboard: $(tail -n 3 "$work/legboard.log" | tr '\n' ' '))"
   fi
   ok=1
   for m in 2 3; do
     if ! dump_until vcan0 "$work/enter$m.log" "000:7FF" 10 cansend vcan0 00$m#FFFFFFFFFFFFFFFC ||
-       ! grep -Eq "^\([0-9.]+\) vcan0 000#0$m[0-9A-F]{10}\$" "$work/enter$m.log"; then ok=0; fi
+       ! grep -Eq "^\([0-9.]+\) vcan0 000#0$m[0-9A-F]{12}\$" "$work/enter$m.log"; then ok=0; fi
   done
   check legboard_replies_all_motors "motor 2 or 3 gave no reply" test $ok = 1
   # A frame for an id the board does not own gets no reply.
@@ -101,7 +101,7 @@ if [[ -x $legboard ]]; then
   ok=1 why=""
   for n in 0 1 2 3; do
     kill "${dpid[$n]}" 2>/dev/null
-    grep -Eq "^\([0-9.]+\) vcan$n 000#01[0-9A-F]{10}\$" "$work/all$n.log" || { ok=0 why+="no reply on vcan$n; "; }
+    grep -Eq "^\([0-9.]+\) vcan$n 000#01[0-9A-F]{12}\$" "$work/all$n.log" || { ok=0 why+="no reply on vcan$n; "; }
   done
   kill -0 "$all_pid" 2>/dev/null || why+="cheetah-legboard ended: $(tail -n 2 "$work/legboard_all.log" | tr '\n' ' ')"
   check legboard_all_legs_four_buses "$why" test $ok = 1
