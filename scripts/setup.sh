@@ -8,7 +8,8 @@ say() { [ $quiet = 1 ] || echo "setup: $*"; }
 
 DEB_PKGS=(g++ make pkg-config libeigen3-dev coinor-libipopt-dev libode-dev libsuitesparse-dev liblcm-dev
   liblcm-bin liblcm-java libglib2.0-dev default-jdk-headless libjchart2d-java libyaml-cpp-dev libgtest-dev nlohmann-json3-dev
-  can-utils libsocketcan-dev qemu-system-x86 busybox-static cpio xz-utils iproute2 kmod)
+  can-utils libsocketcan-dev qemu-system-x86 busybox-static cpio xz-utils iproute2 kmod
+  clang libclang-rt-14-dev)
 
 missing=()
 for p in "${DEB_PKGS[@]}"; do
