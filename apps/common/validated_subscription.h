@@ -14,6 +14,7 @@
 // Fixed-size types decode without allocation; types with strings or arrays reuse the scratch's storage.
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <string>
 #include <utility>
@@ -60,7 +61,14 @@ public:
     // The decode-validate-dispatch step on raw bytes (what the LCM callback runs; also usable directly).
     void deliver(const void* data, int size) {
         ++counters_.received;
-        const int used = scratch_.decode(data, 0, size);
+        int used = -1;
+        try {
+            used = scratch_.decode(data, 0, size);
+        } catch (const std::exception&) {
+            // LCM's generated decoders check a string's length against the buffer but not its sign: a negative
+            // length throws std::length_error from std::string::assign.  Undecodable, like any other.
+            used = -1;
+        }
         if (used < 0 || used != size) {
             ++counters_.bad_decode;
             counters_.last_problem = "does not decode as the channel's type";

@@ -25,6 +25,12 @@ struct Ramp {
     }
 };
 
+// A name given as a plain scalar (a map or a list there is refused, not converted).
+std::string name_field(const std::string& file, const YAML::Node& node, const char* key) {
+    if (!node.IsScalar()) throw ConfigError(field_error(file, node, key, "expected a name"));
+    return node.Scalar();
+}
+
 ScriptEntry parse_entry(const std::string& file, const YAML::Node& node, double previous_t) {
     if (!node.IsMap()) throw ConfigError(field_error(file, node, "timeline", "each entry must be a map with t: ..."));
     static const char* const kKeys[] = {"t", "ramp", "vx", "vy", "yaw_rate", "body_height", "gait", "mode", "estop", nullptr};
@@ -47,7 +53,7 @@ ScriptEntry parse_entry(const std::string& file, const YAML::Node& node, double 
         if (*e.body_height_m < 0.0) throw ConfigError(field_error(file, node["body_height"], "body_height", "must be >= 0 (0 = nominal)"));
     }
     if (node["gait"]) {
-        const std::string g = node["gait"].as<std::string>();
+        const std::string g = name_field(file, node["gait"], "gait");
         if (gait_index(g) < 0) {
             throw ConfigError(field_error(file, node["gait"], "gait",
                                           "unknown gait '" + g + "' (stand, amble, walking_trot, trot, running_trot, pace, "
@@ -57,7 +63,7 @@ ScriptEntry parse_entry(const std::string& file, const YAML::Node& node, double 
     }
     if (node["mode"]) {
         Mode m;
-        const std::string name = node["mode"].as<std::string>();
+        const std::string name = name_field(file, node["mode"], "mode");
         if (!parse_mode(name, &m)) {
             throw ConfigError(field_error(file, node["mode"], "mode",
                                           "unknown mode '" + name + "' (passive, stand_up, stand, locomotion, damping)"));

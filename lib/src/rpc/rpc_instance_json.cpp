@@ -42,8 +42,9 @@ bool parse(const std::string& text, Json* root, std::string* error) {
   try {
     *root = Json::parse(text);
     return true;
-  } catch (const Json::parse_error& e) {
-    // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 5: ..."; keep from "parse".
+  } catch (const Json::exception& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 5: ..." (or out_of_range.406
+    // "number overflow parsing '1E999'": a number no double holds); keep what follows the bracket.
     std::string what = e.what();
     const size_t at = what.find("] ");
     *error = "JSON: " + (at == std::string::npos ? what : what.substr(at + 2));
