@@ -5,6 +5,7 @@ BINS += $(BUILD)/bin/cheetah-sim
 $(BUILD)/obj/sim_ode/cheetah_sim_main.o: | $(LCM_STAMP)
 $(BUILD)/obj/sim_ode/cheetah_sim_main.o: CXXFLAGS += $(call PKG_CFLAGS,$(PKGS_CORE) $(PKGS_SIM) $(PKGS_LCM))
 $(BUILD)/bin/cheetah-sim: $(BUILD)/obj/sim_ode/cheetah_sim_main.o $(BUILD)/obj/apps/common/cli_args.o \
+                          $(BUILD)/obj/apps/common/lcm_validate.o $(BUILD)/obj/apps/common/rate_limited_log.o \
                           $(BUILD)/obj/apps/common/lateness_histogram.o $(SIM_A) $(LIB_A)
 	$(link_cxx) $(LINK_SIM) $(LINK_INTERNAL) $(LINK_LCM)
 BENCH_NAMES += sim_solver

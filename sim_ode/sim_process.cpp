@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "apps/common/lateness_histogram.h"
+#include "apps/common/validated_subscription.h"
 
 #include "cheetah/imu_t.hpp"
 #include "cheetah/motor_state_t.hpp"
@@ -45,6 +46,11 @@ struct SimProcess::Impl {
   bool paused = false, quit = false, reset_requested = false;
   int64_t truth_every = 10;
   apps::LatenessHistogram lateness;  // realtime: each step's start after its time on the pacing grid
+  // Every message is decoded and checked by apps/common's validated subscription (the one decode-and-validate
+  // path of the processes); what it refuses is counted there, what the handlers refuse in own_malformed.
+  std::unique_ptr<apps::ValidatedSubscription<motor_torque_t>> torque_sub[4];
+  std::unique_ptr<apps::ValidatedSubscription<sim_control_t>> control_sub;
+  int64_t own_malformed = 0;
   Clock::time_point rtf_wall0 = Clock::now();
   double rtf_sim0 = 0.0;
 
@@ -58,26 +64,22 @@ struct SimProcess::Impl {
     for (int l = 0; l < 4; ++l) {
       leg_state_channel[l] = std::string("SIM_LEG_") + kLegNames[l];
       leg_torque_channel[l] = std::string("LEG_TORQUE_") + kLegNames[l];
-      plant->subscribe(leg_torque_channel[l], &Impl::on_torque, this);
+      torque_sub[l] = std::make_unique<apps::ValidatedSubscription<motor_torque_t>>(
+          *plant, leg_torque_channel[l], [this, l](const motor_torque_t& m) { on_torque(l, m); });
     }
-    lcm.subscribe("SIM_CONTROL", &Impl::on_control, this);
+    control_sub = std::make_unique<apps::ValidatedSubscription<sim_control_t>>(
+        lcm, "SIM_CONTROL", [this](const sim_control_t& c) { on_control(c); });
     truth_every = std::max<int64_t>(1, std::llround(1.0 / (opt.truth_rate_hz * sim.dt_s())));
   }
 
-  void on_torque(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    int leg = -1;
-    for (int l = 0; l < 4; ++l)
-      if (channel == leg_torque_channel[l]) leg = l;
-    motor_torque_t m{};
-    if (leg < 0 || m.decode(rbuf->data, 0, rbuf->data_size) < 0) {
-      ++stats.malformed;
-      return;
-    }
-    for (double t : m.tau)
-      if (!std::isfinite(t)) {
-        ++stats.malformed;
-        return;
-      }
+  // Messages refused: by the subscriptions (undecodable, non-finite, out of range) and by the handlers.
+  int64_t malformed_total() const {
+    int64_t n = own_malformed + control_sub->counters().bad_total();
+    for (const auto& sub : torque_sub) n += sub->counters().bad_total();
+    return n;
+  }
+
+  void on_torque(int leg, const motor_torque_t& m) {
     if (opt.lockstep && m.step != sim.step_count()) {
       ++stats.stale;
       return;
@@ -91,12 +93,7 @@ struct SimProcess::Impl {
     ever_answered[leg] = true;
   }
 
-  void on_control(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    sim_control_t c{};
-    if (c.decode(rbuf->data, 0, rbuf->data_size) < 0) {
-      ++stats.malformed;
-      return;
-    }
+  void on_control(const sim_control_t& c) {
     switch (c.command) {
       case sim_control_t::CMD_PAUSE: paused = true; break;
       case sim_control_t::CMD_RESUME: paused = false; break;
@@ -105,8 +102,8 @@ struct SimProcess::Impl {
       case sim_control_t::CMD_PUSH: {
         const Eigen::Vector3d J(c.impulse_W[0], c.impulse_W[1], c.impulse_W[2]);
         const Eigen::Vector3d p(c.point_B[0], c.point_B[1], c.point_B[2]);
-        if (!J.allFinite() || !p.allFinite() || J.norm() > 1e3 || p.norm() > 2.0) {
-          ++stats.malformed;
+        if (J.norm() > 1e3 || p.norm() > 2.0) {
+          ++own_malformed;
           return;
         }
         try {
@@ -116,7 +113,7 @@ struct SimProcess::Impl {
         }
         break;
       }
-      default: ++stats.malformed;
+      default: ++own_malformed;
     }
   }
 
@@ -309,10 +306,13 @@ SimProcess::SimProcess(Simulator& sim, const ProcessOptions& options)
     : impl_(std::make_unique<Impl>(sim, options)) {}
 SimProcess::~SimProcess() = default;
 int SimProcess::run(int stop_fd) { return impl_->run(stop_fd); }
-const ProcessStats& SimProcess::stats() const { return impl_->stats; }
+const ProcessStats& SimProcess::stats() const {
+  impl_->stats.malformed = impl_->malformed_total();
+  return impl_->stats;
+}
 
 std::string SimProcess::stats_json() const {
-  const ProcessStats& s = impl_->stats;
+  const ProcessStats& s = stats();
   const apps::LatenessHistogram& h = impl_->lateness;
   char lateness[160] = "\"lateness_us_p50\": null, \"lateness_us_p99\": null, \"lateness_us_max\": null";
   if (!impl_->opt.lockstep)

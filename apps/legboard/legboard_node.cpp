@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "apps/common/clock.h"
+#include "apps/common/validated_subscription.h"
 #include "cheetah/legboard_status_t.hpp"
 #include "cheetah/motor_state_t.hpp"
 #include "cheetah/motor_torque_t.hpp"
@@ -71,14 +72,9 @@ struct Node::Impl {
   std::unique_ptr<lcm::LCM> lcm;        // LEGBOARD_STATUS_<leg>, and the simulator link without a plant URL
   std::unique_ptr<lcm::LCM> plant_own;  // the simulator link on its own URL
   lcm::LCM* plant = nullptr;            // where SIM_LEG_<leg> arrive and LEG_TORQUE_<leg> go
-  struct SimHandler {
-    Impl* impl;
-    Board* board;
-    void handle(const lcm::ReceiveBuffer*, const std::string&, const cheetah::motor_state_t* m) {
-      impl->on_sim(*board, *m);
-    }
-  };
-  std::vector<std::unique_ptr<SimHandler>> handlers;
+  // SIM_LEG_<leg> per board, decoded and checked by apps/common's validated subscription (declared after the
+  // LCM objects, so destroyed before them).
+  std::vector<std::unique_ptr<apps::ValidatedSubscription<cheetah::motor_state_t>>> sim_subs;
 
   ~Impl() {
     for (Board& b : boards) {
@@ -221,8 +217,10 @@ Node::Node(const NodeOptions& opt) : impl_(std::make_unique<Impl>()) {
   }
   if (I.plant) {
     for (Board& b : I.boards) {
-      I.handlers.push_back(std::make_unique<Impl::SimHandler>(Impl::SimHandler{&I, &b}));
-      I.plant->subscribe("SIM_LEG_" + std::string(hw::leg_name(b.leg)), &Impl::SimHandler::handle, I.handlers.back().get());
+      Board* board = &b;  // boards no longer grows: the address is stable
+      I.sim_subs.push_back(std::make_unique<apps::ValidatedSubscription<cheetah::motor_state_t>>(
+          *I.plant, "SIM_LEG_" + std::string(hw::leg_name(b.leg)),
+          [&I, board](const cheetah::motor_state_t& m) { I.on_sim(*board, m); }));
     }
   }
 }
