@@ -25,10 +25,7 @@ Range read_range(const config::Map& parent, const std::string& key, Range fallba
     return r;
 }
 
-}  // namespace
-
-OperatorConfig load_operator_config(const std::string& path) {
-    const config::Document doc = config::Document::load(path, kRaise);
+OperatorConfig parse_document(const config::Document& doc) {
     OperatorConfig c;
     if (doc.empty()) return c;
     const config::Map root = doc.root({"vx", "vy", "yaw_rate", "body_height", "publish_rate_hz", "keyboard", "gamepad"});
@@ -61,6 +58,16 @@ OperatorConfig load_operator_config(const std::string& path) {
         if (m.deadband >= 1.0) g->fail("deadband", "must be within [0, 1)");
     }
     return c;
+}
+
+}  // namespace
+
+OperatorConfig load_operator_config(const std::string& path) {
+    return parse_document(config::Document::load(path, kRaise));
+}
+
+OperatorConfig parse_operator_config(const std::string& yaml_text, const std::string& origin) {
+    return parse_document(config::Document::parse(yaml_text, origin, kRaise));
 }
 
 std::string clamp_command(const OperatorConfig& config, OperatorCommand* cmd, bool* clamped) {

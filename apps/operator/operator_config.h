@@ -50,6 +50,8 @@ struct OperatorConfig {
 
 // Loads and checks the file; throws ConfigError naming file, line and key.  Missing keys keep the defaults.
 OperatorConfig load_operator_config(const std::string& path);
+// Same, from YAML text; `origin` names the source in error messages.
+OperatorConfig parse_operator_config(const std::string& yaml_text, const std::string& origin);
 
 // Clamps the command to the configured ranges.  Returns an empty string when the command may be sent, else
 // why it is refused (a non-finite field, an unknown gait); `clamped` says whether any value was changed.
