@@ -70,6 +70,9 @@ void to_request(const cheetah_rpc* h, const cheetah_rpc_input* in, rpc::RpcReque
   require_finite(in->v_W, 3, "input.v_W");
   require_finite(in->rpy_rate, 3, "input.rpy_rate");
   require_finite(in->leg_phase, in->num_legs, "input.leg_phase");
+  for (int i = 0; i < in->num_legs; ++i)
+    require(in->leg_phase[i] >= 0.0 && in->leg_phase[i] < 1.0, CHEETAH_ERR_INVALID_ARGUMENT,
+            "input.leg_phase[" + std::to_string(i) + "] must be in [0, 1)");
   require_finite(&in->p_foot_W[0][0], 3 * in->num_legs, "input.p_foot_W");
   require_finite(&in->f_applied_W[0][0], 3 * in->num_legs, "input.f_applied_W");
   require_finite(in->v_des_B, 3, "input.v_des_B");
