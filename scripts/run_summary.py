@@ -28,7 +28,15 @@ Metrics (keys of the JSON):
   host_steal_ms        (report --host-steal-ms) CPU time the hypervisor took from this machine during the
                        run, all CPUs; a virtual machine stalled that way stalls every process at once
   nan_messages         messages with a NaN or infinite field; bad_messages: bytes that did not decode
-  operator_seq_gaps    missing operator sequence numbers; counts: messages per channel
+  operator_seq_gaps    missing operator sequence numbers in the log (or what the listener received); counts:
+                       messages per channel
+  operator_seq_gaps_robot  the same as the controller counted it over the logged span (CONTROLLER_STATUS
+                       operator_seq_gaps, last minus first; null without it): the robot's loss
+  log_loss             what the log itself lost, not the robot: sim_truth_missing (SIM_TRUTH steps missing
+                       from the simulator's regular stride), operator_seq_missing (log gaps the controller did
+                       receive: the log's count minus the robot's; without the controller's count, the gaps
+                       inside drop windows), drop_windows (times where two or more channels from different
+                       processes have a gap at once: the logger fell behind), lossy (any of these)
   processes_ok         (report) every process exited with status 0
 """
 import argparse
@@ -67,6 +75,12 @@ class RunCollector:
         self.nan_channels = set()
         self.cmd, self.cmd_vx_since = None, None
         self.last_seq, self.seq_gaps, self.seq_restarts = None, 0, 0
+        self.last_seq_t = None
+        # Gaps seen in the log, as (channel, t_before, t_after, missing): the material to tell the log's loss
+        # from the robot's.
+        self.gap_windows = []
+        self.last_step, self.last_step_t, self.step_diffs = None, None, []
+        self.first_status = None
         self.was_up, self.fell, self.fall_reason = False, False, ""
         self.first_p, self.last_p, self.path = None, None, 0.0
         self.truth_t0, self.truth_t1, self.rtf = None, None, []
@@ -94,14 +108,18 @@ class RunCollector:
         if self.last_seq is not None:
             if m.seq > self.last_seq + 1:
                 self.seq_gaps += m.seq - self.last_seq - 1
+                self.gap_windows.append(("OPERATOR_CMD", self.last_seq_t, t_s, m.seq - self.last_seq - 1))
             elif m.seq <= self.last_seq:
                 self.seq_restarts += 1
-        self.last_seq = m.seq
+        self.last_seq, self.last_seq_t = m.seq, t_s
         if self.cmd is None or abs(self.cmd.v_des_B[0] - m.v_des_B[0]) > 1e-9 or self.cmd.mode != m.mode:
             self.cmd_vx_since = t_s
         self.cmd = m
 
     def _on_sim_truth(self, m, t_s):
+        if self.last_step is not None and m.step > self.last_step:
+            self.step_diffs.append((self.last_step_t, t_s, m.step - self.last_step))
+        self.last_step, self.last_step_t = m.step, t_s
         p, q = m.p_W, m.quat_WB
         if self.first_p is None:
             self.first_p, self.truth_t0 = p, m.utime
@@ -129,6 +147,8 @@ class RunCollector:
             self.eyaw.append(m.omega_B[2] - c.yaw_rate_des)
 
     def _on_controller_status(self, m, t_s):
+        if self.first_status is None:
+            self.first_status = m
         self.status = m
         self.rpc_rate_all.append(m.rpc_rate_hz)
         if m.mode == MODE_LOCOMOTION:
@@ -137,6 +157,41 @@ class RunCollector:
 
     def _on_rpc_plan(self, m, t_s):
         self.solve_ms.append(m.solve_time_ms)
+
+    def truth_gap_windows(self):
+        """SIM_TRUTH gaps: step differences over the simulator's stride (the most common difference)."""
+        if not self.step_diffs:
+            return []
+        diffs = [d for _, _, d in self.step_diffs]
+        stride = max(set(diffs), key=lambda d: (diffs.count(d), -d))
+        return [("SIM_TRUTH", t0, t1, d // stride - 1) for t0, t1, d in self.step_diffs if d >= 2 * stride]
+
+    def log_loss(self):
+        """What the log lost, told apart from what the robot lost (see the module doc, log_loss)."""
+        truth = self.truth_gap_windows()
+        operator = [w for w in self.gap_windows if w[0] == "OPERATOR_CMD"]
+        overlaps = lambda a, b: a[1] <= b[2] and b[1] <= a[2]  # noqa: E731
+        in_drop = [o for o in operator if any(overlaps(o, t) for t in truth)]
+        drop_windows = len(in_drop)  # two publishers of different processes missing at the same moment
+        robot = self.robot_operator_gaps()
+        if robot is not None:
+            operator_missing = max(0, self.seq_gaps - robot)
+        else:
+            operator_missing = sum(o[3] for o in in_drop)
+        truth_missing = sum(t[3] for t in truth)
+        return {
+            "sim_truth_missing": truth_missing,
+            "operator_seq_missing": operator_missing,
+            "drop_windows": drop_windows,
+            "lossy": bool(truth_missing or operator_missing or drop_windows),
+        }
+
+    def robot_operator_gaps(self):
+        """Operator sequence gaps the controller itself counted over the logged span, or None."""
+        first, last = self.first_status, self.status
+        if first is None or not hasattr(last, "operator_seq_gaps") or last is first:
+            return None
+        return max(0, last.operator_seq_gaps - first.operator_seq_gaps)
 
     def metrics(self):
         rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v)) if v else None  # noqa: E731
@@ -166,6 +221,8 @@ class RunCollector:
             "nan_channels": sorted(self.nan_channels),
             "bad_messages": self.bad,
             "operator_seq_gaps": self.seq_gaps,
+            "operator_seq_gaps_robot": self.robot_operator_gaps(),
+            "log_loss": self.log_loss(),
             "operator_seq_restarts": self.seq_restarts,
             "counts": dict(sorted(self.counts.items())),
         }
@@ -236,6 +293,20 @@ def timing_from_stats(ctrl, sim):
     return out
 
 
+def operator_gaps_text(out):
+    """The operator gaps as the robot saw them, with the log's own loss said apart."""
+    log_gaps, robot = out["operator_seq_gaps"], out.get("operator_seq_gaps_robot")
+    if robot is None:
+        missing = (out.get("log_loss") or {}).get("operator_seq_missing", 0)
+        if missing:
+            return "operator seq gaps %d in the log (%d of them in log drop windows)" % (log_gaps, missing)
+        return "operator seq gaps %d" % log_gaps
+    if robot == log_gaps:
+        return "operator seq gaps %d (as the controller counted)" % robot
+    return "operator seq gaps %d at the controller (the log misses %d: the log's loss)" % (robot, log_gaps - robot) \
+        if log_gaps > robot else "operator seq gaps %d at the controller (%d in the log)" % (robot, log_gaps)
+
+
 def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_ms=None):
     out = dict(metrics)
     stats = stats or {}
@@ -276,9 +347,14 @@ def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_m
             print("  simulator pacing:   %s steps, %s over 5 ms late; lateness p50 %s us, p99 %s us, max %s us" % (
                 fmt(out["sim_steps"], "d"), fmt(out["sim_behind"], "d"), fmt(out["sim_lateness_us_p50"], ".0f"),
                 fmt(out["sim_lateness_us_p99"], ".0f"), fmt(out["sim_lateness_us_max"], ".0f")))
-    print("  NaN messages:       %d%s, undecodable %d, operator seq gaps %d" % (
+    print("  NaN messages:       %d%s, undecodable %d, %s" % (
         out["nan_messages"], " on " + ",".join(out["nan_channels"]) if out["nan_channels"] else "",
-        out["bad_messages"], out["operator_seq_gaps"]))
+        out["bad_messages"], operator_gaps_text(out)))
+    loss = out.get("log_loss") or {}
+    if loss.get("lossy"):
+        print("  log:                LOSSY, the recording dropped messages the robot received: %d SIM_TRUTH, %d "
+              "OPERATOR_CMD missing (%d drop windows); rates and gaps from it are the log's, not the robot's" % (
+                  loss["sim_truth_missing"], loss["operator_seq_missing"], loss["drop_windows"]))
     print("  processes:          %s -> %s" % (
         " ".join("%s=%d" % kv for kv in processes.items()) or "none", "ok" if out["processes_ok"] else "NOT OK"))
     return out

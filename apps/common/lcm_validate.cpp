@@ -154,7 +154,10 @@ const char* message_problem(const controller_status_t& m) {
     }
     if (m.mode < operator_command_t::MODE_PASSIVE || m.mode > operator_command_t::MODE_DAMPING) return "mode out of range";
     if (m.fallback_fraction < 0.0 || m.fallback_fraction > 1.0) return "fraction outside [0, 1]";
-    if (m.deadline_misses < 0 || m.rpc_failures < 0 || m.can_timeouts < 0 || m.bad_messages < 0) return "negative counter";
+    if (m.deadline_misses < 0 || m.rpc_failures < 0 || m.can_timeouts < 0 || m.bad_messages < 0 ||
+        m.operator_messages < 0 || m.operator_seq_gaps < 0) {
+        return "negative counter";
+    }
     return nullptr;
 }
 

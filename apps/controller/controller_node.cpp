@@ -192,6 +192,8 @@ struct ControllerNode::Impl {
     in.can_timeouts = static_cast<int64_t>(cs.timeouts);
     for (int l = 0; l < kLegs; ++l) in.leg_ok[l] = legs->answering(l);
     in.bad_messages = imu_sub->counters().bad_total() + op_sub->counters().bad_total();
+    in.operator_messages = static_cast<int64_t>(core->operator_link().stats().messages);
+    in.operator_seq_gaps = static_cast<int64_t>(core->operator_link().stats().seq_gaps);
     if (!core->started()) {
       std::string waiting = imu.have ? "" : " IMU";
       for (int l = 0; l < kLegs; ++l)

@@ -114,6 +114,8 @@ void StatusAccumulator::build(const control::ControllerTelemetry& tel, const Sta
   out->can_timeouts = in.can_timeouts;
   for (int l = 0; l < 4; ++l) out->leg_ok[l] = in.leg_ok[l] ? 1 : 0;
   out->bad_messages = in.bad_messages;
+  out->operator_messages = in.operator_messages;
+  out->operator_seq_gaps = in.operator_seq_gaps;
   out->message = in.message;
   t_first_ = t_last_ = -1.0;
   ticks_ = balancing_ticks_ = fallback_ticks_ = 0;

@@ -36,6 +36,8 @@ struct StatusInputs {
   int64_t can_timeouts = 0;
   std::array<bool, 4> leg_ok{};
   int64_t bad_messages = 0;
+  int64_t operator_messages = 0;  // the operator link's counts (operator_link.h)
+  int64_t operator_seq_gaps = 0;
   std::string message;
 };
 
