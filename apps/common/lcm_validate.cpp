@@ -1,6 +1,7 @@
 #include "apps/common/lcm_validate.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 namespace cheetah {
@@ -42,6 +43,16 @@ bool is_known_gait(const char* name) {
         if (std::strcmp(g, name) == 0) return true;
     }
     return false;
+}
+
+const char* raw_problem(const operator_command_t*, const void* data, int size) {
+    // Fingerprint, utime, seq, v_des_B[2], yaw_rate_des, body_height: 56 bytes, then gait's big-endian length.
+    constexpr int kGaitLengthAt = 8 + 8 + 8 + 16 + 8 + 8;
+    if (size < kGaitLengthAt + 4) return nullptr;  // too short: the decoder refuses it itself
+    const auto* b = static_cast<const unsigned char*>(data) + kGaitLengthAt;
+    const uint32_t len = (uint32_t{b[0]} << 24) | (uint32_t{b[1]} << 16) | (uint32_t{b[2]} << 8) | uint32_t{b[3]};
+    if (len == 0 || len > static_cast<uint32_t>(size)) return "string length out of range";
+    return nullptr;
 }
 
 const char* message_problem(const operator_command_t& m) {

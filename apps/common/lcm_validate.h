@@ -52,5 +52,12 @@ const char* message_problem(const rpc_plan_t& msg);
 const char* message_problem(const controller_status_t& msg);
 const char* message_problem(const legboard_status_t& msg);
 
+// Checks on the raw bytes before LCM's generated decoder runs, for what that decoder gets wrong: it reads a
+// string's int32 length and computes length - 1 without checking the sign (INT_MIN overflows, and the result
+// is used as a size: a 2 GB read).  nullptr when the bytes may be decoded.  Types without strings need none.
+template <class Msg>
+const char* raw_problem(const Msg*, const void*, int) { return nullptr; }
+const char* raw_problem(const operator_command_t*, const void* data, int size);
+
 }  // namespace apps
 }  // namespace cheetah

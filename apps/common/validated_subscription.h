@@ -63,7 +63,7 @@ public:
         ++counters_.received;
         int used = -1;
         try {
-            used = scratch_.decode(data, 0, size);
+            if (!raw_problem(&scratch_, data, size)) used = scratch_.decode(data, 0, size);
         } catch (const std::exception&) {
             // LCM's generated decoders check a string's length against the buffer but not its sign: a negative
             // length throws std::length_error from std::string::assign.  Undecodable, like any other.
