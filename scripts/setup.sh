@@ -8,7 +8,8 @@ say() { [ $quiet = 1 ] || echo "setup: $*"; }
 
 DEB_PKGS=(g++ make pkg-config libeigen3-dev coinor-libipopt-dev libode-dev libsuitesparse-dev liblcm-dev
   liblcm-bin liblcm-java libglib2.0-dev default-jdk-headless libjchart2d-java libyaml-cpp-dev libgtest-dev nlohmann-json3-dev
-  can-utils libsocketcan-dev qemu-system-x86 busybox-static cpio xz-utils iproute2 kmod chromium)
+  can-utils libsocketcan-dev qemu-system-x86 busybox-static cpio xz-utils iproute2 kmod chromium
+  clang libclang-rt-14-dev)
 # npm for the viewer's page (three.js); a Node.js that brings its own npm (nodesource) needs no Debian one.
 command -v npm >/dev/null || DEB_PKGS+=(npm)
 

@@ -1,6 +1,7 @@
 #include "apps/common/lcm_validate.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 namespace cheetah {
@@ -42,6 +43,16 @@ bool is_known_gait(const char* name) {
         if (std::strcmp(g, name) == 0) return true;
     }
     return false;
+}
+
+const char* raw_problem(const operator_command_t*, const void* data, int size) {
+    // Fingerprint, utime, seq, v_des_B[2], yaw_rate_des, body_height: 56 bytes, then gait's big-endian length.
+    constexpr int kGaitLengthAt = 8 + 8 + 8 + 16 + 8 + 8;
+    if (size < kGaitLengthAt + 4) return nullptr;  // too short: the decoder refuses it itself
+    const auto* b = static_cast<const unsigned char*>(data) + kGaitLengthAt;
+    const uint32_t len = (uint32_t{b[0]} << 24) | (uint32_t{b[1]} << 16) | (uint32_t{b[2]} << 8) | uint32_t{b[3]};
+    if (len == 0 || len > static_cast<uint32_t>(size)) return "string length out of range";
+    return nullptr;
 }
 
 const char* message_problem(const operator_command_t& m) {
@@ -154,7 +165,10 @@ const char* message_problem(const controller_status_t& m) {
     }
     if (m.mode < operator_command_t::MODE_PASSIVE || m.mode > operator_command_t::MODE_DAMPING) return "mode out of range";
     if (m.fallback_fraction < 0.0 || m.fallback_fraction > 1.0) return "fraction outside [0, 1]";
-    if (m.deadline_misses < 0 || m.rpc_failures < 0 || m.can_timeouts < 0 || m.bad_messages < 0) return "negative counter";
+    if (m.deadline_misses < 0 || m.rpc_failures < 0 || m.can_timeouts < 0 || m.bad_messages < 0 ||
+        m.operator_messages < 0 || m.operator_seq_gaps < 0) {
+        return "negative counter";
+    }
     return nullptr;
 }
 
