@@ -2,6 +2,8 @@
 
   cheetah-viewer                                  live on the default LCM URL, http://127.0.0.1:8765/
   cheetah-viewer --log runs/RUN/run.lcmlog        replay an lcm-logger log (plays and loops on connect)
+  cheetah-viewer --trace T.csv --plan-trace P.jsonl --robot R --terrain S
+                                                  replay a cheetah-run --trace/--plan-trace pair the same way
   cheetah-viewer --control                        live, with operator controls publishing OPERATOR_CMD
 """
 import argparse
@@ -36,16 +38,25 @@ def parse(argv):
                     help="another page origin allowed to open /ws (default: only the viewer's own)")
     ap.add_argument("--lcm-url", default=DEFAULT_LCM_URL, help=f"live mode's LCM URL (default {DEFAULT_LCM_URL})")
     ap.add_argument("--log", metavar="FILE", help="replay this lcm-logger log instead of listening")
+    ap.add_argument("--trace", metavar="FILE.csv", help="replay this cheetah-run --trace CSV instead of listening")
+    ap.add_argument("--plan-trace", metavar="FILE.jsonl", help="with --trace: the same run's cheetah-run --plan-trace")
     ap.add_argument("--robot", default="mini_cheetah", help="robot NAME or FILE (config/robots; default mini_cheetah)")
-    ap.add_argument("--scenario", default="flat", help="scenario NAME or FILE, for the terrain (default flat)")
+    ap.add_argument("--terrain", metavar="NAME", help="scenario NAME, as cheetah-run takes it (default flat)")
+    ap.add_argument("--scenario", metavar="NAME|FILE",
+                    help="scenario NAME or FILE, for the terrain (overrides --terrain, as in cheetah-run)")
     ap.add_argument("--control", action="store_true",
                     help="operator controls in the page, published on OPERATOR_CMD (live only)")
     ap.add_argument("--limits", default="limits", help="operator limits NAME or FILE (default limits)")
     a = ap.parse_args(argv)
     if not 0 <= a.port <= 65535:
         ap.error(f"--port: {a.port} is not a port number")
-    if a.control and a.log:
+    if a.control and (a.log or a.trace):
         ap.error("--control is for live mode (a replay has no robot to command)")
+    if a.log and a.trace:
+        ap.error("--log and --trace: one replay at a time")
+    if a.plan_trace and not a.trace:
+        ap.error("--plan-trace goes with --trace (the run's per-tick CSV)")
+    a.scenario = a.scenario or a.terrain or "flat"
     return a
 
 
@@ -58,11 +69,21 @@ def main(argv=None):
         if a.log:
             from .replay import LogEvents
             log = LogEvents.from_lcm_log(a.log)
+        elif a.trace:
+            from .trace import TraceError, run_events
+            try:
+                log = run_events(a.trace, a.plan_trace, robot)
+            except TraceError as e:
+                print(f"cheetah-viewer: error: {e}", file=sys.stderr)
+                return 2
+            if log.unreachable_feet:
+                print(f"cheetah-viewer: note: {log.unreachable_feet} of {4 * log.rows} feet out of {robot.name}'s "
+                      f"reach (drawn stretched towards them): is --robot the run's robot?", file=sys.stderr)
         control = None
         if a.control:
             from .control import OperatorControl
             control = OperatorControl(publish=None, limits=a.limits)
-    except (OSError, ValueError, KeyError) as e:
+    except (OSError, ValueError, KeyError, RuntimeError) as e:
         print(f"cheetah-viewer: error: {e}", file=sys.stderr)
         return 1
     if a.bind not in ("127.0.0.1", "localhost", "::1"):

@@ -10,7 +10,7 @@ const PLOT_WINDOW_S = 10;
 const state = window.viewerState = {
   connected: false, connects: 0, info: null, frames: 0, received: {}, planReceived: false,
   stateReceived: false, truthReceived: false, robotBuilt: false, footstepMarkers: 0, comPathPoints: 0,
-  terrainBuilt: false, replay: null, status: null, errors: [], renders: 0,
+  terrainBuilt: false, legsDrawn: false, replay: null, status: null, errors: [], renders: 0,
   truthSpeed: null, truthTime: null, controllerMode: null, controllerGait: null, lastCommand: null,
 };
 
@@ -146,6 +146,7 @@ function onTruth(m, legsB) {
       for (let s = 0; s < 3; s++) placeSegment(robot.links[leg][s], pts[s], pts[s + 1]);
       robot.feet[leg].position.copy(pts[3]);
     }
+    state.legsDrawn = true;
   }
   for (let leg = 0; leg < 4; leg++)
     robot.feet[leg].material.color.setHex(m.contact[leg] ? 0x76ff03 : 0x555555);
