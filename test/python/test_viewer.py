@@ -178,6 +178,31 @@ def test_drawn_feet_are_the_simulators_feet(replay_log):
     assert worst < 2e-3, worst   # the simulator's joint angles are those of the sample, within its noise-free truth
 
 
+def test_trace_joint_angles_are_the_simulators(replay_log):
+    """A --trace replay computes q from the feet (trace.JointAngles, the library's inverse kinematics): from the
+    simulator's own truth it gives the simulator's joint angles back."""
+    import cheetah_lcm
+    pytest.importorskip("cheetahrpc")
+    from cheetahviewer import trace
+    try:
+        joints = trace.JointAngles(robot_mod.Robot("mini_cheetah"))
+    except RuntimeError as e:  # the library not built here
+        pytest.skip(str(e))
+    worst, n = 0.0, 0
+    for channel, data, _ in cheetah_lcm.read_log(replay_log):
+        if channel != "SIM_TRUTH":
+            continue
+        n += 1
+        if n % 10:
+            continue
+        m = cheetah_lcm.decode(channel, data)
+        feet = [np.array(m.p_foot_W[3 * leg:3 * leg + 3]) for leg in range(4)]
+        q = joints.q(np.array(m.p_W), quat_to_matrix(m.quat_WB), feet)
+        worst = max(worst, float(np.max(np.abs(np.array(q) - np.array(m.q)))))
+    assert n > 100 and joints.unreachable == 0
+    assert worst < 1e-3, worst   # rad (5e-5 in a trot)
+
+
 def test_rough_terrain_uses_the_simulators_generator():
     rng = terrain.MT19937_64(5489)
     for _ in range(9999):
