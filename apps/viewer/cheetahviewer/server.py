@@ -212,14 +212,15 @@ class ViewerServer:
         site = web.TCPSite(runner, self.bind, self.port, reuse_address=True)
         await site.start()
         port = site._server.sockets[0].getsockname()[1]
-        if ready_line:
-            host = f"[{self.bind}]" if ":" in self.bind else self.bind
-            print(f"READY cheetah-viewer http://{host}:{port}/ ({'replay ' + self.log.source if self.log else 'live ' + str(self.lcm_url)}"
-                  f"{', operator controls on' if self.control else ''})", flush=True)
+        # Handlers before READY: a supervisor may stop the viewer as soon as it reads the line.
         stop = asyncio.Event()
         import signal
         for sig in (signal.SIGINT, signal.SIGTERM):
             loop.add_signal_handler(sig, stop.set)
+        if ready_line:
+            host = f"[{self.bind}]" if ":" in self.bind else self.bind
+            print(f"READY cheetah-viewer http://{host}:{port}/ ({'replay ' + self.log.source if self.log else 'live ' + str(self.lcm_url)}"
+                  f"{', operator controls on' if self.control else ''})", flush=True)
         try:
             await stop.wait()
         finally:
