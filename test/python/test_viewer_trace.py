@@ -5,6 +5,7 @@ import asyncio
 import csv
 import json
 import os
+import signal
 import subprocess
 
 import numpy as np
@@ -177,6 +178,15 @@ def test_trace_terrain_and_robot_options(run_trace):
             assert v.stop() == 0
     r = run_viewer("--trace", run_trace["trace"], "--robot", "no_such_robot")
     assert r.returncode == 1 and "no_such_robot" in r.stderr
+    # The Mini Cheetah's trace drawn as the Cheetah 3: served, with a note on the mismatch.
+    p = subprocess.Popen([VIEWER, "--port", "0", "--trace", run_trace["trace"], "--robot", "cheetah3"], cwd=ROOT,
+                         env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().startswith("READY cheetah-viewer")
+    finally:
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=10)
+    assert p.returncode == 0 and "not look like cheetah3's" in err and "Is --robot the run's robot?" in err, err
 
 
 def test_trace_page_in_headless_chromium(trace_viewer, run_trace, tmp_path):

@@ -70,15 +70,15 @@ def main(argv=None):
             from .replay import LogEvents
             log = LogEvents.from_lcm_log(a.log)
         elif a.trace:
-            from .trace import TraceError, run_events
+            from .trace import TraceError, robot_mismatch, run_events
             try:
                 log = run_events(a.trace, a.plan_trace, robot)
             except TraceError as e:
                 print(f"cheetah-viewer: error: {e}", file=sys.stderr)
                 return 2
-            if log.unreachable_feet:
-                print(f"cheetah-viewer: note: {log.unreachable_feet} of {4 * log.rows} feet out of {robot.name}'s "
-                      f"reach (drawn stretched towards them): is --robot the run's robot?", file=sys.stderr)
+            note = robot_mismatch(log, robot)
+            if note:
+                print(f"cheetah-viewer: note: {note}", file=sys.stderr)
         control = None
         if a.control:
             from .control import OperatorControl

@@ -247,4 +247,19 @@ def run_events(trace_path, plan_path, robot):
     log = LogEvents(events, skipped, trace_path + (f" + {plan_path}" if plan_path else ""))
     log.unreachable_feet = joints.unreachable
     log.rows = len(rows)
+    standing = [r["z"] for r in rows if int(r["mode"]) in (2, 3)]   # stand, locomotion
+    log.height_ratio = float(np.median(standing)) / robot.nominal_height if standing else None
     return log
+
+
+def robot_mismatch(log, robot):
+    """A note when the trace does not look like `robot`'s run (neither file names the robot), else None."""
+    why = []
+    if log.unreachable_feet:
+        why.append(f"{log.unreachable_feet} of {4 * log.rows} feet are out of its legs' reach (drawn stretched "
+                   f"towards them)")
+    if log.height_ratio is not None and not 0.7 <= log.height_ratio <= 1.3:
+        why.append(f"the trunk stands at {log.height_ratio:.2f} times its nominal height")
+    if not why:
+        return None
+    return f"the trace does not look like {robot.name}'s: {'; '.join(why)}. Is --robot the run's robot?"
