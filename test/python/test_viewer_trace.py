@@ -144,6 +144,10 @@ def test_bad_trace_files_are_refused(run_trace, tmp_path):
     header_only.write_text(lines[0] + "\n")
     not_number = tmp_path / "not_number.csv"
     not_number.write_text("\n".join(lines[:3] + ["x" + lines[3]]) + "\n")   # its t is "x0.016"
+    fields = lines[3].split(",")
+    fields[header.index("contact1")] = "nan"
+    nan_flag = tmp_path / "nan_flag.csv"
+    nan_flag.write_text("\n".join(lines[:3] + [",".join(fields)]) + "\n")
     plan_lines = open(good_plans).read().splitlines()
     bad_json = tmp_path / "bad.jsonl"
     bad_json.write_text("\n".join(plan_lines[:3] + ['{"t": 1.0, "segments": [', *plan_lines[3:6]]) + "\n")
@@ -153,6 +157,7 @@ def test_bad_trace_files_are_refused(run_trace, tmp_path):
         (["--trace", str(no_column)], "missing column foot_x2"),
         (["--trace", str(header_only)], "no rows"),
         (["--trace", str(not_number)], "line 4"),
+        (["--trace", str(nan_flag)], "line 4: contact1 not a whole number"),
         (["--trace", str(tmp_path / "absent.csv")], "absent.csv"),
         (["--trace", good_trace, "--plan-trace", str(bad_json)], "line 4 is not JSON"),
         (["--trace", good_trace, "--plan-trace", str(not_a_plan)], "line 1 is not a cheetah-run plan"),

@@ -29,6 +29,7 @@ COLUMNS = (["t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "vx_cm
            + [f"{c}{i}" for i in LEGS for c in ("contact", "foot_x", "foot_y", "foot_z", "fx_true", "fy_true",
                                                  "fz_true")])
 PLAN_FIELDS = ("t", "t_request", "solve_ms", "iterations", "gait", "com_W", "theta", "v_W", "thetadot", "segments")
+FLAGS = ["mode", "fallback"] + [f"contact{i}" for i in LEGS]   # whole numbers (the message's integers)
 STATUS_PERIOD_S = 0.1   # CONTROLLER_STATUS's 10 Hz
 
 
@@ -82,6 +83,10 @@ def read_trace(path):
                 raise TraceError(f"--trace {path}: line {line_no}: {bad!r} is not a number") from None
     if not rows:
         raise TraceError(f"--trace {path}: no rows (the run wrote only the header)")
+    for line_no, r in enumerate(rows, start=2):
+        bad = [c for c in FLAGS if not r[c].is_integer()]
+        if bad:
+            raise TraceError(f"--trace {path}: line {line_no}: {', '.join(bad)} not a whole number")
     if any(not math.isfinite(r["t"]) for r in rows) or any(b["t"] < a["t"] for a, b in zip(rows, rows[1:])):
         raise TraceError(f"--trace {path}: the times t are not finite and increasing")
     return rows
