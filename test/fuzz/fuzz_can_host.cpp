@@ -33,7 +33,11 @@ FUZZ_TARGET {
   // Input: one byte for the firmware generation (bit 0: v1), then frame records.
   if (size < 1) return 0;
   cheetah::hw::LegCanConfig cfg;
-  if (data[0] & 1) cfg.firmware = MC_FIRMWARE_V1;
+  if (data[0] & 1) {  // the v1 firmware's ranges (its velocity range differs)
+    mc_ranges r1;
+    mc_ranges_for_firmware(MC_FIRMWARE_V1, &r1);
+    cfg.ranges.fill(r1);
+  }
   ++data;
   --size;
   cheetah::hw::LegCanDriver driver(rig->host, cfg);

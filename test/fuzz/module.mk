@@ -26,6 +26,7 @@ $(BUILD)/fuzz/fuzz_%: $(BUILD)/obj/test/fuzz/fuzz_%.o $(FUZZ_OBJS) $(LEGBOARD_A)
 	$(CXX) -fsanitize=fuzzer $(FUZZ_SANITIZE) -o $@ $(filter %.o %.a,$^) $(call PKG_LIBS,yaml-cpp) $(LINK_LCM) -lm
 
 # The targets themselves (run inside the make of `fuzz-build`, with BUILD=$(FUZZ_BUILD)).
+## fuzz-targets: the fuzz targets' link step alone, inside fuzz-build's make (BUILD=build-fuzz); use fuzz-build
 fuzz-targets: $(FUZZ_BINS)
 
 FUZZ_MAKE = $(MAKE) --no-print-directory BUILD=$(FUZZ_BUILD) CC=clang CXX=clang++ OPT="-O1 -g" \
