@@ -7,6 +7,10 @@
  *   udp:<bus>                 loopback multicast bus named <bus>; acceptance lanes 239.255.67.16-32, port from the name
  *                             (a trailing number N gives port 17600 + N, e.g. udp:can2 -> 17602)
  *   udp:<bus>@<port>          the same with an explicit port
+ *   udp:<bus>@<host>:<port>[/<bind>[:<bport>]]
+ *                             point to point across hosts: each frame one unicast datagram to the peer
+ *                             <host>:<port> (IPv4 address or name); frames are heard on <bind>:<bport>
+ *                             (default 0.0.0.0 and the peer's port); see can_udp_parse
  *   mem:<bus>                 in-process bus <bus> of the hub given in the options */
 #ifndef LEGBOARD_CAN_TRANSPORT_H
 #define LEGBOARD_CAN_TRANSPORT_H
@@ -67,6 +71,20 @@ const char* can_transport_address(const can_transport* t);
  * All memory is taken here and at open; send and receive never allocate. */
 can_mem_hub* can_mem_hub_create(int max_buses, int max_endpoints, int queue_frames);
 void can_mem_hub_destroy(can_mem_hub* hub); /* close its transports first; NULL is a no-op */
+
+/* The part of a udp: address after "udp:", parsed.  peer_host is empty for the loopback multicast
+ * forms (udp:<bus>, udp:<bus>@<port>). */
+typedef struct can_udp_spec {
+  char bus[64];
+  int port;            /* the loopback bus's port, or the peer's port */
+  char peer_host[64];  /* "" for the loopback bus */
+  char bind_host[64];  /* listening address of the point-to-point form ("0.0.0.0" by default) */
+  int bind_port;       /* listening port of the point-to-point form (default: port) */
+} can_udp_spec;
+
+/* Parses "<bus>", "<bus>@<port>" or "<bus>@<host>:<port>[/<bind>[:<bport>]]" (no name lookup here).
+ * Returns 0, or -1 with one line in err naming the bad part. */
+int can_udp_parse(const char* spec, can_udp_spec* out, char* err, size_t err_len);
 
 /* Conversions between the protocol's frame and the wire struct. */
 void can_frame_from_mc(const mc_frame* in, struct can_frame* out);

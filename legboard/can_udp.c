@@ -7,13 +7,20 @@
  * frames the endpoint would drop from waking it (a leg board does not wake for the other boards' replies,
  * the host not for its own commands; at 1 kHz x 12 motors that halves the datagrams delivered).  Ids that
  * share a lane are filtered here and counted (rx_filtered).  An endpoint sends from its own socket and
- * drops datagrams from that socket's port, as a CAN node does not see its own frames. */
+ * drops datagrams from that socket's port, as a CAN node does not see its own frames.
+ *
+ * Across hosts (udp:<bus>@<host>:<port>[/<bind>[:<bport>]]) the bus is point to point: one socket bound to
+ * <bind>:<bport> (default 0.0.0.0 and the peer's port) hears frames and sends each frame as one unicast
+ * datagram of the same 16 bytes to <host>:<port>.  Frames from any sender are heard; the id filter, error
+ * frame counting and malformed-datagram counting are the same as on the loopback bus; a node does not hear
+ * its own frames because they go to the peer only (an address naming itself as its peer is refused). */
 #define _DEFAULT_SOURCE
 #include "legboard/can_transport_impl.h"
 
 #include <arpa/inet.h>
 #include <ctype.h>
 #include <errno.h>
+#include <netdb.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <stdio.h>
@@ -27,7 +34,9 @@ enum { CAN_UDP_PORT_BASE = 17600, CAN_UDP_PORT_HASHED = 18000, CAN_UDP_PORT_SPAN
 enum { CAN_UDP_LANES = 16, CAN_UDP_LANE_ALL = 16 }; /* lanes by id % 16, and the lane every endpoint hears */
 
 typedef struct can_udp {
-  int tx_fd;
+  int tx_fd;        /* -1 in the point-to-point form: t->fd sends too */
+  int unicast;
+  struct sockaddr_in peer; /* point to point: where frames go */
   uint16_t tx_port; /* host order: our own datagrams come from here */
   struct sockaddr_in group; /* lane 0; a frame's lane is added to the address */
 } can_udp;
@@ -39,23 +48,8 @@ static int frame_lane(canid_t id) {
 
 /* Port of a bus name: a trailing number N gives BASE + N (can0..3 -> 17600..17603), any other name an
  * FNV-1a hash into [HASHED, HASHED + SPAN). */
-static int bus_port(const char* bus, char* err, size_t err_len) {
-  const char* at = strchr(bus, '@');
-  size_t len = at ? (size_t)(at - bus) : strlen(bus);
-  size_t i = len;
-  if (at) {
-    char* end = NULL;
-    long p = strtol(at + 1, &end, 10);
-    if (end == at + 1 || *end != '\0' || p < 1024 || p > 65535) {
-      snprintf(err, err_len, "udp:%s: port after '@' must be 1024..65535", bus);
-      return -1;
-    }
-    return (int)p;
-  }
-  if (len == 0) {
-    snprintf(err, err_len, "udp: empty bus name");
-    return -1;
-  }
+static int bus_name_port(const char* bus) {
+  size_t len = strlen(bus), i = len;
   while (i > 0 && isdigit((unsigned char)bus[i - 1])) --i;
   if (i < len && len - i <= 3) return CAN_UDP_PORT_BASE + atoi(bus + i);
   {
@@ -65,12 +59,121 @@ static int bus_port(const char* bus, char* err, size_t err_len) {
   }
 }
 
+/* A port of len characters at s: 1024..65535, or -1. */
+static int parse_port(const char* s, size_t len) {
+  long p = 0;
+  size_t i;
+  if (len == 0 || len > 5) return -1;
+  for (i = 0; i < len; ++i) {
+    if (!isdigit((unsigned char)s[i])) return -1;
+    p = p * 10 + (s[i] - '0');
+  }
+  return p >= 1024 && p <= 65535 ? (int)p : -1;
+}
+
+/* A host of len characters at s (an IPv4 address or a name: letters, digits, '.', '-') copied to out. */
+static int copy_host(const char* s, size_t len, char* out, size_t out_len) {
+  size_t i;
+  if (len == 0 || len >= out_len) return -1;
+  for (i = 0; i < len; ++i)
+    if (!isalnum((unsigned char)s[i]) && s[i] != '.' && s[i] != '-') return -1;
+  memcpy(out, s, len);
+  out[len] = '\0';
+  return 0;
+}
+
+int can_udp_parse(const char* spec, can_udp_spec* out, char* err, size_t err_len) {
+  const char *at, *colon, *slash, *end;
+  size_t len;
+  memset(out, 0, sizeof *out);
+  if (spec == NULL) spec = "";
+  at = strchr(spec, '@');
+  len = at ? (size_t)(at - spec) : strlen(spec);
+  if (len == 0) {
+    snprintf(err, err_len, "udp:%s: empty bus name (udp:<bus>, udp:<bus>@<port> or udp:<bus>@<host>:<port>)", spec);
+    return -1;
+  }
+  if (len >= sizeof out->bus) {
+    snprintf(err, err_len, "udp:%s: bus name longer than %d characters", spec, (int)sizeof out->bus - 1);
+    return -1;
+  }
+  memcpy(out->bus, spec, len);
+  out->bus[len] = '\0';
+  if (!at) {
+    out->port = bus_name_port(out->bus);
+    return 0;
+  }
+  end = at + 1 + strlen(at + 1);
+  slash = strchr(at + 1, '/');
+  colon = memchr(at + 1, ':', (size_t)((slash ? slash : end) - (at + 1)));
+  if (!colon) { /* udp:<bus>@<port> */
+    if (slash) {
+      snprintf(err, err_len, "udp:%s: a listening address after '/' needs the peer as <host>:<port> before it", spec);
+      return -1;
+    }
+    out->port = parse_port(at + 1, strlen(at + 1));
+    if (out->port < 0) {
+      snprintf(err, err_len, "udp:%s: port after '@' must be 1024..65535 (or <host>:<port>), got '%s'", spec, at + 1);
+      return -1;
+    }
+    return 0;
+  }
+  if (copy_host(at + 1, (size_t)(colon - at - 1), out->peer_host, sizeof out->peer_host) != 0) {
+    snprintf(err, err_len, "udp:%s: bad peer host '%.*s' (an IPv4 address or a host name)", spec, (int)(colon - at - 1), at + 1);
+    return -1;
+  }
+  out->port = parse_port(colon + 1, (size_t)((slash ? slash : end) - colon - 1));
+  if (out->port < 0) {
+    snprintf(err, err_len, "udp:%s: peer port must be 1024..65535, got '%.*s'", spec, (int)((slash ? slash : end) - colon - 1), colon + 1);
+    return -1;
+  }
+  strcpy(out->bind_host, "0.0.0.0");
+  out->bind_port = out->port;
+  if (slash) {
+    const char* bcolon = strchr(slash + 1, ':');
+    const char* hend = bcolon ? bcolon : end;
+    if (copy_host(slash + 1, (size_t)(hend - slash - 1), out->bind_host, sizeof out->bind_host) != 0) {
+      snprintf(err, err_len, "udp:%s: bad listening address '%.*s' after '/' (an IPv4 address or a host name)", spec, (int)(hend - slash - 1), slash + 1);
+      return -1;
+    }
+    if (bcolon) {
+      out->bind_port = parse_port(bcolon + 1, strlen(bcolon + 1));
+      if (out->bind_port < 0) {
+        snprintf(err, err_len, "udp:%s: listening port must be 1024..65535, got '%s'", spec, bcolon + 1);
+        return -1;
+      }
+    }
+  }
+  return 0;
+}
+
+/* An IPv4 address for host (numeric or a name).  Returns 0, or -1 with err. */
+static int resolve_ipv4(const char* address, const char* what, const char* host, struct in_addr* out, char* err, size_t err_len) {
+  struct addrinfo hints, *res = NULL;
+  int rc;
+  if (inet_pton(AF_INET, host, out) == 1) return 0;
+  memset(&hints, 0, sizeof hints);
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  rc = getaddrinfo(host, NULL, &hints, &res);
+  if (rc != 0 || res == NULL) {
+    snprintf(err, err_len, "%s: cannot resolve the %s '%s': %s", address, what, host, rc ? gai_strerror(rc) : "no address");
+    if (res) freeaddrinfo(res);
+    return -1;
+  }
+  *out = ((const struct sockaddr_in*)res->ai_addr)->sin_addr;
+  freeaddrinfo(res);
+  return 0;
+}
+
 static int udp_send(can_transport* t, const struct can_frame* f) {
   can_udp* u = (can_udp*)t->impl;
   struct sockaddr_in to = u->group;
-  to.sin_addr.s_addr = htonl(ntohl(u->group.sin_addr.s_addr) + (uint32_t)frame_lane(f->can_id));
+  const int fd = u->unicast ? t->fd : u->tx_fd;
+  if (u->unicast) to = u->peer;
+  else to.sin_addr.s_addr = htonl(ntohl(u->group.sin_addr.s_addr) + (uint32_t)frame_lane(f->can_id));
   for (;;) {
-    ssize_t n = sendto(u->tx_fd, f, sizeof *f, 0, (const struct sockaddr*)&to, sizeof to);
+    ssize_t n = sendto(fd, f, sizeof *f, 0, (const struct sockaddr*)&to, sizeof to);
     if (n == (ssize_t)sizeof *f) return 0;
     if (n < 0 && errno == EINTR) continue;
     can_transport_set_error(t, "%s: sendto: %s", t->address, n < 0 ? strerror(errno) : "short write");
@@ -100,7 +203,7 @@ static int udp_recv(can_transport* t, struct can_frame* f, int timeout_ms) {
       can_transport_set_error(t, "%s: recvfrom: %s", t->address, strerror(errno));
       return -1;
     }
-    if (!t->opt.receive_own && ntohs(from.sin_port) == u->tx_port &&
+    if (!u->unicast && !t->opt.receive_own && ntohs(from.sin_port) == u->tx_port &&
         from.sin_addr.s_addr == htonl(INADDR_LOOPBACK))
       continue;
     if (n != (ssize_t)sizeof *f) {
@@ -134,8 +237,65 @@ static void udp_close(can_transport* t) {
 
 static const can_transport_ops k_udp_ops = {udp_send, udp_recv, udp_close};
 
-int can_udp_open(can_transport* t, const char* bus, char* err, size_t err_len) {
-  int port = bus_port(bus, err, err_len);
+/* The point-to-point form: one socket bound to the listening address, sending to the peer. */
+static int udp_open_unicast(can_transport* t, const can_udp_spec* sp, char* err, size_t err_len) {
+  can_udp* u;
+  struct sockaddr_in addr;
+  struct in_addr peer, bind_addr;
+  if (resolve_ipv4(t->address, "peer host", sp->peer_host, &peer, err, err_len) != 0 ||
+      resolve_ipv4(t->address, "listening address", sp->bind_host, &bind_addr, err, err_len) != 0)
+    return -1;
+  if (IN_MULTICAST(ntohl(peer.s_addr))) {
+    snprintf(err, err_len, "%s: peer host '%s' is a multicast group; give the peer's unicast address", t->address, sp->peer_host);
+    return -1;
+  }
+  if (sp->bind_port == sp->port &&
+      (peer.s_addr == bind_addr.s_addr ||
+       (bind_addr.s_addr == htonl(INADDR_ANY) && (ntohl(peer.s_addr) >> 24) == 127))) {
+    snprintf(err, err_len, "%s: the peer %s:%d is this endpoint's own listening address; on one host give "
+             "each side its own port, e.g. udp:%s@%s:%d/%s:%d", t->address, sp->peer_host, sp->port, sp->bus,
+             sp->peer_host, sp->port, sp->peer_host, sp->port + 1);
+    return -1;
+  }
+  u = (can_udp*)calloc(1, sizeof *u);
+  if (u == NULL) {
+    snprintf(err, err_len, "%s: out of memory", t->address);
+    return -1;
+  }
+  u->tx_fd = -1;
+  u->unicast = 1;
+  u->peer.sin_family = AF_INET;
+  u->peer.sin_addr = peer;
+  u->peer.sin_port = htons((uint16_t)sp->port);
+  t->impl = u;
+  t->ops = &k_udp_ops;
+  t->fd = socket(AF_INET, SOCK_DGRAM, 0);
+  if (t->fd < 0) {
+    snprintf(err, err_len, "%s: socket: %s", t->address, strerror(errno));
+    udp_close(t);
+    return -1;
+  }
+  memset(&addr, 0, sizeof addr);
+  addr.sin_family = AF_INET;
+  addr.sin_addr = bind_addr;
+  addr.sin_port = htons((uint16_t)sp->bind_port);
+  if (bind(t->fd, (struct sockaddr*)&addr, sizeof addr) < 0) {
+    snprintf(err, err_len, "%s: listening on %s:%d: %s", t->address, sp->bind_host, sp->bind_port, strerror(errno));
+    udp_close(t);
+    return -1;
+  }
+  if (t->opt.rcvbuf_bytes > 0) {
+    int size = t->opt.rcvbuf_bytes;
+    if (setsockopt(t->fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) < 0)
+      (void)setsockopt(t->fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  }
+  return 0;
+}
+
+int can_udp_open(can_transport* t, const char* spec, char* err, size_t err_len) {
+  can_udp_spec sp;
+  const char* bus = sp.bus;
+  int port;
   int one = 1, ttl = 0, zero = 0, lane, i;
   int joined[CAN_UDP_LANES + 1] = {0};
   unsigned char loop = 1;
@@ -144,7 +304,9 @@ int can_udp_open(can_transport* t, const char* bus, char* err, size_t err_len) {
   struct in_addr lo;
   socklen_t len = sizeof addr;
   can_udp* u;
-  if (port < 0) return -1;
+  if (can_udp_parse(spec, &sp, err, err_len) != 0) return -1;
+  if (sp.peer_host[0]) return udp_open_unicast(t, &sp, err, err_len);
+  port = sp.port;
   u = (can_udp*)calloc(1, sizeof *u);
   if (u == NULL) {
     snprintf(err, err_len, "udp:%s: out of memory", bus);

@@ -2,7 +2,9 @@
 // filters ids, hides a node's own frames; SocketCAN fails with one clear line where AF_CAN is missing.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
 #include <linux/can/error.h>
+#include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -195,3 +197,137 @@ TEST(CanMem, QueuesOverflowAndFilters) {
 }
 
 }  // namespace
+
+// The point-to-point form across hosts: udp:<bus>@<host>:<port>[/<bind>[:<bport>]].
+TEST(CanUdpSpec, ParsesTheOldAndTheHostForms) {
+  can_udp_spec s;
+  char err[256] = "";
+  ASSERT_EQ(can_udp_parse("can2", &s, err, sizeof err), 0) << err;
+  EXPECT_STREQ(s.bus, "can2");
+  EXPECT_EQ(s.port, 17602);
+  EXPECT_STREQ(s.peer_host, "");
+  ASSERT_EQ(can_udp_parse("bus4@17610", &s, err, sizeof err), 0) << err;
+  EXPECT_STREQ(s.bus, "bus4");
+  EXPECT_EQ(s.port, 17610);
+  EXPECT_STREQ(s.peer_host, "");
+  ASSERT_EQ(can_udp_parse("can0@10.0.0.2:17600", &s, err, sizeof err), 0) << err;
+  EXPECT_STREQ(s.bus, "can0");
+  EXPECT_STREQ(s.peer_host, "10.0.0.2");
+  EXPECT_EQ(s.port, 17600);
+  EXPECT_STREQ(s.bind_host, "0.0.0.0");
+  EXPECT_EQ(s.bind_port, 17600);
+  ASSERT_EQ(can_udp_parse("can1@robot-host.local:17601/10.0.0.1", &s, err, sizeof err), 0) << err;
+  EXPECT_STREQ(s.peer_host, "robot-host.local");
+  EXPECT_STREQ(s.bind_host, "10.0.0.1");
+  EXPECT_EQ(s.bind_port, 17601);
+  ASSERT_EQ(can_udp_parse("can1@127.0.0.1:20001/127.0.0.1:20002", &s, err, sizeof err), 0) << err;
+  EXPECT_STREQ(s.bind_host, "127.0.0.1");
+  EXPECT_EQ(s.port, 20001);
+  EXPECT_EQ(s.bind_port, 20002);
+}
+
+TEST(CanUdpSpec, BadSpecsNameTheBadPart) {
+  struct Case {
+    const char* spec;
+    const char* names;
+  } cases[] = {
+      {"", "empty bus name"},
+      {"@17600", "empty bus name"},
+      {"x@80", "port after '@'"},
+      {"x@abc", "got 'abc'"},
+      {"x@17600/127.0.0.1", "needs the peer"},
+      {"x@:17600", "bad peer host ''"},
+      {"x@bad_host:17600", "bad peer host 'bad_host'"},
+      {"x@10.0.0.2:", "peer port must be 1024..65535, got ''"},
+      {"x@10.0.0.2:99999", "peer port must be 1024..65535, got '99999'"},
+      {"x@10.0.0.2:17600x", "got '17600x'"},
+      {"x@10.0.0.2:17600/", "bad listening address ''"},
+      {"x@10.0.0.2:17600/a b", "bad listening address 'a b'"},
+      {"x@10.0.0.2:17600/10.0.0.1:80", "listening port must be 1024..65535, got '80'"},
+      {"x@10.0.0.2:17600/10.0.0.1:", "listening port"},
+  };
+  for (const Case& c : cases) {
+    can_udp_spec s;
+    char err[256] = "";
+    EXPECT_EQ(can_udp_parse(c.spec, &s, err, sizeof err), -1) << c.spec;
+    EXPECT_NE(std::string(err).find(c.names), std::string::npos) << c.spec << " -> " << err;
+    EXPECT_EQ(std::string(err).find('\n'), std::string::npos) << err;
+    // the same line through can_transport_open, with no transport left behind
+    const std::string addr = std::string("udp:") + c.spec;
+    can_transport* t = nullptr;
+    char err2[256] = "";
+    EXPECT_EQ(can_transport_open(addr.c_str(), nullptr, &t, err2, sizeof err2), -1) << addr;
+    EXPECT_EQ(t, nullptr);
+  }
+}
+
+TEST(CanUdpHost, RefusesItselfAsPeerAndMulticastPeers) {
+  can_transport* t = nullptr;
+  char err[256] = "";
+  EXPECT_EQ(can_transport_open("udp:x@127.0.0.1:20711/127.0.0.1", nullptr, &t, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("own listening address"), std::string::npos) << err;
+  EXPECT_EQ(can_transport_open("udp:x@239.255.67.16:20711/127.0.0.1:20712", nullptr, &t, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("multicast"), std::string::npos) << err;
+  EXPECT_EQ(t, nullptr);
+}
+
+TEST(CanUdpHost, FramesRoundTripBetweenTwoEndpointsWithExplicitHostAndPort) {
+  const int base = 21000 + getpid() % 4000 * 2;
+  const std::string pa = std::to_string(base), pb = std::to_string(base + 1);
+  // a listens on 127.0.0.1:pa and sends to b; b listens on 127.0.0.1:pb and sends to a
+  const std::string addr_a = "udp:can0@127.0.0.1:" + pb + "/127.0.0.1:" + pa;
+  const std::string addr_b = "udp:can0@127.0.0.1:" + pa + "/127.0.0.1:" + pb;
+  can_transport_options host, board;
+  can_transport_options_default(&host);
+  can_transport_options_default(&board);
+  host.filter_ids[0] = MC_ID_MASTER;  // replies only, as the controller
+  host.num_filter_ids = 1;
+  can_transport* a = open_or_die(addr_a.c_str(), &host);
+  can_transport* b = open_or_die(addr_b.c_str(), &board);
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(b, nullptr);
+  EXPECT_GE(can_transport_fd(a), 0);
+  struct can_frame f;
+  const int n = 200;
+  for (int k = 0; k < n; ++k) {
+    struct can_frame cmd = pattern_frame(k);
+    cmd.can_id = 1 + k % 3;
+    ASSERT_EQ(can_transport_send(a, &cmd), 0) << can_transport_last_error(a);
+    ASSERT_EQ(can_transport_recv(b, &f, 2000), 1) << "frame " << k;
+    EXPECT_EQ(std::memcmp(&f, &cmd, sizeof f), 0) << "frame " << k;
+    struct can_frame reply = cmd;
+    reply.can_id = MC_ID_MASTER;
+    ASSERT_EQ(can_transport_send(b, &reply), 0) << can_transport_last_error(b);
+    struct can_frame other = cmd;  // not a reply: the host's filter drops it
+    ASSERT_EQ(can_transport_send(b, &other), 0);
+    ASSERT_EQ(can_transport_recv(a, &f, 2000), 1) << "reply " << k;
+    EXPECT_EQ(std::memcmp(&f, &reply, sizeof f), 0) << "reply " << k;
+  }
+  // nobody hears its own frames; a wrong-sized datagram is counted, not delivered
+  EXPECT_EQ(can_transport_recv(a, &f, 50), 0);
+  EXPECT_EQ(can_transport_recv(b, &f, 50), 0);
+  const int raw = socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(raw, 0);
+  struct sockaddr_in to;
+  std::memset(&to, 0, sizeof to);
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<uint16_t>(base + 1));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const char junk[5] = "junk";
+  ASSERT_EQ(sendto(raw, junk, sizeof junk, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to), 5);
+  close(raw);
+  EXPECT_EQ(can_transport_recv(b, &f, 200), 0);
+  can_transport_stats sa, sb;
+  can_transport_get_stats(a, &sa);
+  can_transport_get_stats(b, &sb);
+  EXPECT_EQ(sa.rx_frames, static_cast<uint64_t>(n));
+  EXPECT_EQ(sa.rx_filtered, static_cast<uint64_t>(n));
+  EXPECT_EQ(sb.rx_frames, static_cast<uint64_t>(n));
+  EXPECT_EQ(sb.rx_malformed, 1u);
+  // the old form still opens a loopback bus next to it
+  can_transport* old = open_or_die(("udp:can0@" + std::to_string(base + 2)).c_str(), &board);
+  EXPECT_NE(old, nullptr);
+  can_transport_close(old);
+  can_transport_close(a);
+  can_transport_close(b);
+}
