@@ -86,6 +86,11 @@ typedef struct can_udp_spec {
  * Returns 0, or -1 with one line in err naming the bad part. */
 int can_udp_parse(const char* spec, can_udp_spec* out, char* err, size_t err_len);
 
+/* The k-th of consecutive point-to-point buses from "udp:<bus>@<host>:<port>[/<bind>[:<bport>]]": the
+ * bus name's trailing number, the peer's port and the listening port (when given) plus k, e.g. k = 1:
+ * udp:can0@10.0.0.2:17600 -> udp:can1@10.0.0.2:17601.  Returns 0, or -1 with one line in err. */
+int can_udp_address_plus(const char* address, int k, char* out, size_t out_len, char* err, size_t err_len);
+
 /* Conversions between the protocol's frame and the wire struct. */
 void can_frame_from_mc(const mc_frame* in, struct can_frame* out);
 void can_frame_to_mc(const struct can_frame* in, mc_frame* out);

@@ -147,6 +147,39 @@ int can_udp_parse(const char* spec, can_udp_spec* out, char* err, size_t err_len
   return 0;
 }
 
+int can_udp_address_plus(const char* address, int k, char* out, size_t out_len, char* err, size_t err_len) {
+  can_udp_spec s;
+  size_t d;
+  int n;
+  if (address == NULL || strncmp(address, "udp:", 4) != 0) {
+    snprintf(err, err_len, "%s: <host>:<port> after '@' is for udp: buses", address ? address : "(null)");
+    return -1;
+  }
+  if (can_udp_parse(address + 4, &s, err, err_len) != 0) return -1;
+  if (!s.peer_host[0]) {
+    snprintf(err, err_len, "%s: not the udp:<bus>@<host>:<port> form", address);
+    return -1;
+  }
+  d = strlen(s.bus);
+  while (d > 0 && isdigit((unsigned char)s.bus[d - 1])) --d;
+  if (d == strlen(s.bus) || d == 0) {
+    snprintf(err, err_len, "%s: give a first bus ending in a number (udp:can0@<host>:<port> -> can0, can1, ...)", address);
+    return -1;
+  }
+  if (s.port + k > 65535 || s.bind_port + k > 65535) {
+    snprintf(err, err_len, "%s: bus %d's port passes 65535", address, k);
+    return -1;
+  }
+  n = snprintf(out, out_len, "udp:%.*s%d@%s:%d", (int)d, s.bus, atoi(s.bus + d) + k, s.peer_host, s.port + k);
+  if (n > 0 && (size_t)n < out_len && strchr(strchr(address, '@'), '/'))
+    n += snprintf(out + n, out_len - (size_t)n, "/%s:%d", s.bind_host, s.bind_port + k);
+  if (n < 0 || (size_t)n >= out_len) {
+    snprintf(err, err_len, "%s: address too long", address);
+    return -1;
+  }
+  return 0;
+}
+
 /* An IPv4 address for host (numeric or a name).  Returns 0, or -1 with err. */
 static int resolve_ipv4(const char* address, const char* what, const char* host, struct in_addr* out, char* err, size_t err_len) {
   struct addrinfo hints, *res = NULL;

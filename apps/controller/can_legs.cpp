@@ -29,6 +29,17 @@ std::vector<std::string> leg_bus_addresses(const std::string& spec) {
   std::string base = spec;
   long port = -1;
   const size_t at = spec.find('@');
+  if (at != std::string::npos && spec.find(':', at) != std::string::npos) {
+    // udp:<bus>@<host>:<port>[/<bind>[:<bport>]]: the bus number, the peer's port and the listening port
+    // count up per leg
+    for (int k = 0; k < kLegs; ++k) {
+      char a[160], err[256];
+      if (can_udp_address_plus(spec.c_str(), k, a, sizeof a, err, sizeof err) != 0)
+        throw std::invalid_argument("--can " + std::string(err));
+      out.push_back(a);
+    }
+    return out;
+  }
   if (at != std::string::npos) {
     base = spec.substr(0, at);
     const std::string p = spec.substr(at + 1);

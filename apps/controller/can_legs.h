@@ -75,7 +75,8 @@ class CanLegs {
   CanLegsStats stats_;
 };
 
-// "udp:can0" -> udp:can0..can3 (the trailing number counts up per leg; an "@port" counts up too); four
+// "udp:can0" -> udp:can0..can3 (the trailing number counts up per leg; an "@port" counts up too, and so do
+// the peer's and the listening port of "udp:can0@<host>:<port>[/<bind>[:<bport>]]"); four
 // comma-separated addresses are taken as they are.  Throws std::invalid_argument.
 std::vector<std::string> leg_bus_addresses(const std::string& first_or_list);
 

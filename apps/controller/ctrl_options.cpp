@@ -14,8 +14,9 @@ namespace cheetah::ctrl_app {
 const char* const kCtrlUsage =
     "usage: cheetah-ctrl [--can ADDR] [options]\n"
     "  --can ADDR             first leg bus: udp:can0 (default; legs FR FL BR BL on can0..can3, the UDP\n"
-    "                         fallback bus), socketcan:can0 or socketcan:vcan0, udp:bus4@17610, or four\n"
-    "                         addresses separated by commas\n"
+    "                         fallback bus), socketcan:can0 or socketcan:vcan0, udp:bus4@17610, the boards\n"
+    "                         on another host: udp:can0@HOST:PORT[/BIND[:BPORT]] (ports count up per leg),\n"
+    "                         or four addresses separated by commas\n"
     "  --lcm-url URL          LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --lockstep             one tick per SIM_IMU sample on the simulator clock (with cheetah-sim --lockstep)\n"
     "  --rpc-latency-ms X     with --lockstep: plans apply X ms of simulator time after their request (a forced\n"

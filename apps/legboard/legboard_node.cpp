@@ -43,6 +43,16 @@ std::vector<std::string> expand_bus_addresses(const std::string& address, int co
     return out;
   }
   if (count == 1) return {address};
+  if (address.rfind("udp:", 0) == 0 && address.find('@') != std::string::npos &&
+      address.find(':', address.find('@')) != std::string::npos) {
+    for (int k = 0; k < count; ++k) {  // udp:can0@<host>:<port>[/<bind>[:<bport>]] -> can0.., ports count up
+      char a[160], err[256];
+      if (can_udp_address_plus(address.c_str(), k, a, sizeof a, err, sizeof err) != 0)
+        throw std::invalid_argument("--can " + std::string(err));
+      out.push_back(a);
+    }
+    return out;
+  }
   size_t i = address.size();
   while (i > 0 && std::isdigit(static_cast<unsigned char>(address[i - 1]))) --i;
   if (i == address.size() || address.find('@') != std::string::npos)

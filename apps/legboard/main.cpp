@@ -13,7 +13,8 @@ namespace {
 const char* const kUsage =
     "usage: cheetah-legboard --leg FR|FL|BR|BL|all --can ADDR [options]\n"
     "  --leg NAME             the leg this board drives: FR, FL, BR, BL, or all four (one bus each)\n"
-    "  --can ADDR             socketcan:<ifname> or udp:<bus>[@port]; with --leg all the first of four\n"
+    "  --can ADDR             socketcan:<ifname>, udp:<bus>[@port], or udp:<bus>@HOST:PORT[/BIND[:BPORT]]\n"
+    "                         (the host on another machine); with --leg all the first of four\n"
     "                         consecutive buses, or four addresses separated by commas\n"
     "  --robot FILE           robot parameter file (default config/robots/mini_cheetah.yaml)\n"
     "  --lcm-url URL|none     the simulator's LCM (default udpm://239.255.76.67:7667?ttl=0, optional;\n"

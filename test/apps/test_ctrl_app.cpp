@@ -37,6 +37,12 @@ TEST(LegBusAddresses, FirstBusCountsUp) {
   EXPECT_EQ(leg_bus_addresses("udp:bus8@17620"),
             (std::vector<std::string>{"udp:bus8@17620", "udp:bus9@17621", "udp:bus10@17622", "udp:bus11@17623"}));
   EXPECT_EQ(leg_bus_addresses("udp:a1,udp:b,mem:c,socketcan:d").size(), 4u);
+  EXPECT_EQ(leg_bus_addresses("udp:can0@10.0.0.2:17600"),
+            (std::vector<std::string>{"udp:can0@10.0.0.2:17600", "udp:can1@10.0.0.2:17601", "udp:can2@10.0.0.2:17602",
+                                      "udp:can3@10.0.0.2:17603"}));
+  EXPECT_EQ(leg_bus_addresses("udp:can0@10.0.0.2:17600/10.0.0.1:17700"),
+            (std::vector<std::string>{"udp:can0@10.0.0.2:17600/10.0.0.1:17700", "udp:can1@10.0.0.2:17601/10.0.0.1:17701",
+                                      "udp:can2@10.0.0.2:17602/10.0.0.1:17702", "udp:can3@10.0.0.2:17603/10.0.0.1:17703"}));
 }
 
 TEST(LegBusAddresses, BadSpecsAreRefused) {
@@ -44,6 +50,16 @@ TEST(LegBusAddresses, BadSpecsAreRefused) {
   EXPECT_THROW(leg_bus_addresses("udp:a,udp:b"), std::invalid_argument);
   EXPECT_THROW(leg_bus_addresses("udp:a,,udp:c,udp:d"), std::invalid_argument);
   EXPECT_THROW(leg_bus_addresses("udp:can0@x"), std::invalid_argument);
+  EXPECT_THROW(leg_bus_addresses("udp:can0@10.0.0.2:80"), std::invalid_argument);
+  EXPECT_THROW(leg_bus_addresses("udp:can@10.0.0.2:17600"), std::invalid_argument);
+  EXPECT_THROW(leg_bus_addresses("udp:can0@10.0.0.2:65534"), std::invalid_argument);
+  EXPECT_THROW(leg_bus_addresses("socketcan:can0@10.0.0.2:17600"), std::invalid_argument);
+  try {
+    leg_bus_addresses("udp:can0@10.0.0.2:17600/bad_host");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad listening address 'bad_host'"), std::string::npos) << e.what();
+  }
 }
 
 NodeOptions parse(std::vector<const char*> args) {

@@ -331,3 +331,19 @@ TEST(CanUdpHost, FramesRoundTripBetweenTwoEndpointsWithExplicitHostAndPort) {
   can_transport_close(a);
   can_transport_close(b);
 }
+
+TEST(CanUdpSpec, ConsecutiveHostBusesCountUp) {
+  char a[160], err[256] = "";
+  ASSERT_EQ(can_udp_address_plus("udp:can0@10.0.0.2:17600", 3, a, sizeof a, err, sizeof err), 0) << err;
+  EXPECT_STREQ(a, "udp:can3@10.0.0.2:17603");
+  ASSERT_EQ(can_udp_address_plus("udp:bus8@h1:20000/10.0.0.1", 1, a, sizeof a, err, sizeof err), 0) << err;
+  EXPECT_STREQ(a, "udp:bus9@h1:20001/10.0.0.1:20001");
+  ASSERT_EQ(can_udp_address_plus("udp:can0@127.0.0.1:20000/127.0.0.1:20100", 2, a, sizeof a, err, sizeof err), 0) << err;
+  EXPECT_STREQ(a, "udp:can2@127.0.0.1:20002/127.0.0.1:20102");
+  EXPECT_EQ(can_udp_address_plus("udp:can@10.0.0.2:17600", 1, a, sizeof a, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("ending in a number"), std::string::npos) << err;
+  EXPECT_EQ(can_udp_address_plus("udp:can0@10.0.0.2:65535", 1, a, sizeof a, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("65535"), std::string::npos) << err;
+  EXPECT_EQ(can_udp_address_plus("udp:can0@17600", 1, a, sizeof a, err, sizeof err), -1);
+  EXPECT_EQ(can_udp_address_plus("socketcan:can0", 1, a, sizeof a, err, sizeof err), -1);
+}
