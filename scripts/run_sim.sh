@@ -54,7 +54,9 @@
 #   --sim-args "..."     extra arguments for cheetah-sim (likewise --legboard-args, --ctrl-args,
 #                        --operator-args)
 # Exit status: 0 all processes exited cleanly and the robot did not fall; 1 start-up failure;
-# 2 bad usage; 3 a process failed or exited early; 4 the robot fell.
+# 2 bad usage; 3 a process failed or exited early, or the summary failed the run (the robot never stood up,
+# a leg never answered, the simulator stalled, no SIM_TRUTH or CONTROLLER_STATUS; "result: FAILED" and the
+# reasons in the summary); 4 the robot fell.
 set -u
 set -o pipefail
 
@@ -445,6 +447,8 @@ REPORT_ARGS+=(--host-steal-ms "$STEAL_MS")
 "$PYTHON" "$ROOT/scripts/run_summary.py" report "$METRICS" "${REPORT_ARGS[@]}" "${JSON_ARG[@]}" | tee "$RUN_DIR/summary.txt"
 report_rc=${PIPESTATUS[0]}
 say "logs in $RUN_DIR"
-if [[ $report_rc -ne 0 ]]; then exit 3; fi
 if grep -q '"fell": true' "$METRICS"; then exit 4; fi
+# The report fails a run with its reasons: a process not ok, never stood up, legs never answered, the
+# simulator stalled, no simulator or controller messages at all.
+if [[ $report_rc -ne 0 ]]; then exit 3; fi
 exit 0

@@ -15,7 +15,13 @@ Metrics (keys of the JSON):
                        truth sample paired with the last operator command received before it;
                        vx_rmse_steady: only where the commanded vx had not changed for --settle-s seconds
   yaw_rate_rmse        the same for the yaw rate
-  rpc_rate_hz_median   median of CONTROLLER_STATUS rpc_rate_hz while in locomotion (all reports if never)
+  rpc_rate_hz          applied plans per second: RPC_PLAN messages (one per plan the controller applied) while
+                       CONTROLLER_STATUS said locomotion (all plans if never), over the span of their request
+                       times on the controller's clock (simulator time in lockstep); rpc_plans_applied: all
+                       RPC_PLAN messages; null with fewer than two
+  rpc_rate_hz_median   median of CONTROLLER_STATUS rpc_rate_hz while in locomotion (all reports if never): the
+                       controller's own 10 Hz report per wall-clock interval, which reads 0 in a lockstep run
+                       slower than about 0.1x real time (most intervals hold no plan); rpc_rate_hz does not
   solve_ms_median      median RPC_PLAN solve_time_ms
   deadline_misses      the controller's total (from its CONTROLLER_STATUS; with --stats, from its STATS line)
   (report --stats cheetah-ctrl=LOG --stats cheetah-sim=LOG: the STATS line each process prints at exit)
@@ -37,7 +43,18 @@ Metrics (keys of the JSON):
                        receive: the log's count minus the robot's; without the controller's count, the gaps
                        inside drop windows), drop_windows (times where two or more channels from different
                        processes have a gap at once: the logger fell behind), lossy (any of these)
+  stood_up             the CoM was above --stand-height while the controller was balancing (null without
+                       SIM_TRUTH or CONTROLLER_STATUS)
+  legs_never_answered  legs (FR FL BR BL) that CONTROLLER_STATUS never reported answering (leg_ok), null
+                       without CONTROLLER_STATUS
+  sim_stall_s          the longest wall-clock time, from the controller's first CONTROLLER_STATUS on, in which
+                       SIM_TRUTH's step did not advance (up to the last message of any channel too, so a
+                       simulator stuck at step 0 counts); null without SIM_TRUTH
   processes_ok         (report) every process exited with status 0
+  failures             (report) why the run failed, one reason each: a process not ok, the robot fell, never
+                       stood up, legs never answered, the simulator stalled for --stall-s or more, no SIM_TRUTH
+                       with cheetah-sim in the run, no CONTROLLER_STATUS with cheetah-ctrl in the run
+  ok                   (report) no failures; the report exits 1 otherwise
 """
 import argparse
 import json
@@ -52,6 +69,8 @@ import cheetah_lcm  # noqa: E402
 SUMMARY_CHANNELS = ("SIM_TRUTH", "OPERATOR_CMD", "CONTROLLER_STATUS", "RPC_PLAN")
 MODE_LOCOMOTION = 3
 BALANCING_MODES = (1, 2, 3)  # operator_command_t MODE_STAND_UP, MODE_STAND, MODE_LOCOMOTION
+LEG_NAMES = ("FR", "FL", "BR", "BL")
+DEFAULT_STALL_S = 5.0
 
 
 def yaw_of(q):
@@ -88,6 +107,12 @@ class RunCollector:
         self.rpc_rate_loco, self.rpc_rate_all, self.solve_ms = [], [], []
         self.status = None
         self.deadline_misses = 0
+        self.legs_answered = [False] * 4
+        self.plan_utimes_loco, self.plan_utimes_all = [], []
+        self.last_t = None            # receive time of the last message of any channel
+        self.last_advance_t = None    # receive time of the last SIM_TRUTH whose step advanced
+        self.max_stall = 0.0
+        self.first_status_t = None    # stalls count from the controller's first report (start-up waits do not)
 
     def feed(self, channel, data, t_s):
         msg = cheetah_lcm.decode(channel, data)
@@ -96,6 +121,7 @@ class RunCollector:
                 self.bad += 1
             return
         self.counts[channel] = self.counts.get(channel, 0) + 1
+        self.last_t = t_s if self.last_t is None else max(self.last_t, t_s)
         if cheetah_lcm.non_finite(msg):
             self.nan += 1
             self.nan_channels.add(channel)
@@ -119,6 +145,10 @@ class RunCollector:
     def _on_sim_truth(self, m, t_s):
         if self.last_step is not None and m.step > self.last_step:
             self.step_diffs.append((self.last_step_t, t_s, m.step - self.last_step))
+        if self.last_step is None or m.step > self.last_step:
+            if self.last_advance_t is not None and self.first_status_t is not None:
+                self.max_stall = max(self.max_stall, t_s - max(self.last_advance_t, self.first_status_t))
+            self.last_advance_t = t_s
         self.last_step, self.last_step_t = m.step, t_s
         p, q = m.p_W, m.quat_WB
         if self.first_p is None:
@@ -148,8 +178,11 @@ class RunCollector:
 
     def _on_controller_status(self, m, t_s):
         if self.first_status is None:
-            self.first_status = m
+            self.first_status, self.first_status_t = m, t_s
         self.status = m
+        for leg in range(4):
+            if m.leg_ok[leg]:
+                self.legs_answered[leg] = True
         self.rpc_rate_all.append(m.rpc_rate_hz)
         if m.mode == MODE_LOCOMOTION:
             self.rpc_rate_loco.append(m.rpc_rate_hz)
@@ -157,6 +190,23 @@ class RunCollector:
 
     def _on_rpc_plan(self, m, t_s):
         self.solve_ms.append(m.solve_time_ms)
+        self.plan_utimes_all.append(m.utime)
+        if self.status is not None and self.status.mode == MODE_LOCOMOTION:
+            self.plan_utimes_loco.append(m.utime)
+
+    def applied_plan_rate(self):
+        """Applied plans per second of the controller's clock (see the module doc, rpc_rate_hz), or None."""
+        u = self.plan_utimes_loco if len(self.plan_utimes_loco) >= 2 else self.plan_utimes_all
+        if len(u) < 2 or max(u) <= min(u):
+            return None
+        return (len(u) - 1) / ((max(u) - min(u)) * 1e-6)
+
+    def sim_stall_s(self):
+        if self.last_advance_t is None:
+            return None
+        if self.first_status_t is None:
+            return self.max_stall
+        return max(self.max_stall, self.last_t - max(self.last_advance_t, self.first_status_t))
 
     def truth_gap_windows(self):
         """SIM_TRUTH gaps: step differences over the simulator's stride (the most common difference)."""
@@ -210,7 +260,13 @@ class RunCollector:
             "vx_rmse_steady": rms(self.ex_steady),
             "yaw_rate_rmse": rms(self.eyaw),
             "tracking_samples": len(self.ex),
+            "rpc_rate_hz": self.applied_plan_rate(),
+            "rpc_plans_applied": len(self.plan_utimes_all),
             "rpc_rate_hz_median": med(self.rpc_rate_loco or self.rpc_rate_all),
+            "stood_up": self.was_up if have_truth and self.first_status is not None else None,
+            "legs_never_answered": [LEG_NAMES[l] for l in range(4) if not self.legs_answered[l]]
+            if s is not None else None,
+            "sim_stall_s": self.sim_stall_s(),
             "solve_ms_median": med(self.solve_ms),
             "deadline_misses": self.deadline_misses if s is not None else None,
             "fallback_fraction_last": s.fallback_fraction if s is not None else None,
@@ -307,7 +363,38 @@ def operator_gaps_text(out):
         if log_gaps > robot else "operator seq gaps %d at the controller (%d in the log)" % (robot, log_gaps)
 
 
-def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_ms=None):
+def run_failures(out, processes, stall_s=DEFAULT_STALL_S):
+    """Why the run failed (one line each; empty: it did not).  Metrics of an older summary without a key
+    are not judged on it."""
+    why = []
+    bad = ["%s=%d" % kv for kv in processes.items() if kv[1] != 0]
+    if not processes:
+        why.append("no process exit statuses")
+    elif bad:
+        why.append("process(es) not ok: " + " ".join(bad))
+    counts = out.get("counts") or {}
+    sim_ran = any(n.startswith("cheetah-sim") for n in processes)
+    ctrl_ran = any(n.startswith("cheetah-ctrl") for n in processes)
+    if sim_ran and not counts.get("SIM_TRUTH"):
+        why.append("no SIM_TRUTH received: the simulator never stepped (or publishes on another LCM URL)")
+    if ctrl_ran and not counts.get("CONTROLLER_STATUS"):
+        why.append("no CONTROLLER_STATUS received: the controller never reported (or publishes on another LCM URL)")
+    if out.get("fell"):
+        why.append("the robot fell: " + out.get("fall_reason", ""))
+    legs = out.get("legs_never_answered")
+    if legs:
+        why.append("leg(s) %s never answered (CAN timeouts %s)" % (
+            " ".join(legs), fmt(out.get("can_timeouts"), "d")))
+    if out.get("stood_up") is False:
+        why.append("the robot never stood up (CoM never above the stand height while the controller balanced)")
+    stall = out.get("sim_stall_s")
+    if stall is not None and stall >= stall_s:
+        why.append("the simulator stalled: SIM_TRUTH did not advance for %.1f s of wall time while other "
+                   "messages arrived" % stall)
+    return why
+
+
+def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_ms=None, stall_s=DEFAULT_STALL_S):
     out = dict(metrics)
     stats = stats or {}
     out.update(timing_from_stats(stats.get("cheetah-ctrl"), stats.get("cheetah-sim")))
@@ -315,8 +402,12 @@ def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_m
         out["host_steal_ms"] = host_steal_ms
     out["processes"] = processes
     out["processes_ok"] = bool(processes) and all(rc == 0 for rc in processes.values())
+    out["failures"] = run_failures(out, processes, stall_s)
+    out["ok"] = not out["failures"]
     if as_json:
         print(json.dumps(out, sort_keys=True))
+        for reason in out["failures"]:
+            print("run_summary: run FAILED: %s" % reason, file=sys.stderr)
         return out
     fell = "n/a (no SIM_TRUTH)" if out["fell"] is None else ("YES: " + out["fall_reason"] if out["fell"] else "no")
     print("run summary")
@@ -326,8 +417,10 @@ def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_m
     print("  vx tracking RMSE:   %s m/s (steady %s m/s, %d samples), yaw rate RMSE %s rad/s" % (
         fmt(out["vx_rmse"], ".3f"), fmt(out["vx_rmse_steady"], ".3f"), out["tracking_samples"],
         fmt(out["yaw_rate_rmse"], ".3f")))
-    print("  RPC solve rate:     %s Hz median, solve %s ms median" % (
-        fmt(out["rpc_rate_hz_median"], ".1f"), fmt(out["solve_ms_median"], ".1f")))
+    print("  RPC solve rate:     %s Hz of applied plans (%s plans), solve %s ms median; the controller's "
+          "reports %s Hz median" % (
+              fmt(out.get("rpc_rate_hz"), ".1f"), fmt(out.get("rpc_plans_applied"), "d"),
+              fmt(out["solve_ms_median"], ".1f"), fmt(out["rpc_rate_hz_median"], ".1f")))
     of_ticks = ""
     if out.get("ticks"):
         of_ticks = " of %d ticks (%.3f%%), %s skipped" % (
@@ -357,6 +450,12 @@ def report(metrics, processes, as_json, lockstep=False, stats=None, host_steal_m
                   loss["sim_truth_missing"], loss["operator_seq_missing"], loss["drop_windows"]))
     print("  processes:          %s -> %s" % (
         " ".join("%s=%d" % kv for kv in processes.items()) or "none", "ok" if out["processes_ok"] else "NOT OK"))
+    if out["failures"]:
+        print("  result:             FAILED")
+        for reason in out["failures"]:
+            print("    - %s" % reason)
+    else:
+        print("  result:             ok")
     return out
 
 
@@ -378,6 +477,8 @@ def main():
     re_.add_argument("--host-steal-ms", type=int, help="hypervisor steal time during the run (run_sim.sh)")
     re_.add_argument("--stats", action="append", default=[], metavar="NAME=LOG",
                      help="a process log whose last STATS line to read (cheetah-ctrl, cheetah-sim)")
+    re_.add_argument("--stall-s", type=float, default=DEFAULT_STALL_S,
+                     help="wall-clock seconds without a simulator step that fail the run (default %(default)s)")
     a = ap.parse_args()
 
     if a.cmd == "report":
@@ -399,8 +500,10 @@ def main():
             if not path:
                 sys.exit("run_summary: --stats %s: expected NAME=LOG" % item)
             stats[name] = read_stats_line(path)
-        out = report(metrics, processes, a.json, a.lockstep, stats, a.host_steal_ms)
-        return 0 if out["processes_ok"] else 1
+        if not (a.stall_s > 0 and math.isfinite(a.stall_s)):
+            sys.exit("run_summary: --stall-s must be a positive number")
+        out = report(metrics, processes, a.json, a.lockstep, stats, a.host_steal_ms, a.stall_s)
+        return 0 if out["ok"] else 1
 
     cheetah_lcm.use_build(a.build)
     collector = make_collector(a)
