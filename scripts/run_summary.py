@@ -43,8 +43,10 @@ Metrics (keys of the JSON):
                        receive: the log's count minus the robot's; without the controller's count, the gaps
                        inside drop windows), drop_windows (times where two or more channels from different
                        processes have a gap at once: the logger fell behind), lossy (any of these)
-  stood_up             the CoM was above --stand-height while the controller was balancing (null without
-                       SIM_TRUTH or CONTROLLER_STATUS)
+  stood_up             the CoM was above --stand-height while the controller was balancing; false when the
+                       operator asked for stand-up (or stand, locomotion) 1.5 s of simulator time or more before
+                       the end and it never was; null when not judged (never asked, a shorter run, no SIM_TRUTH
+                       or CONTROLLER_STATUS)
   legs_never_answered  legs (FR FL BR BL) that CONTROLLER_STATUS never reported answering (leg_ok), null
                        without CONTROLLER_STATUS
   sim_stall_s          the longest wall-clock time, from the controller's first CONTROLLER_STATUS on, in which
@@ -71,6 +73,7 @@ MODE_LOCOMOTION = 3
 BALANCING_MODES = (1, 2, 3)  # operator_command_t MODE_STAND_UP, MODE_STAND, MODE_LOCOMOTION
 LEG_NAMES = ("FR", "FL", "BR", "BL")
 DEFAULT_STALL_S = 5.0
+STAND_GRACE_S = 1.5  # simulator seconds from the operator's stand-up to judge "never stood up" (stand-up: 1 s)
 
 
 def yaw_of(q):
@@ -113,6 +116,8 @@ class RunCollector:
         self.last_advance_t = None    # receive time of the last SIM_TRUTH whose step advanced
         self.max_stall = 0.0
         self.first_status_t = None    # stalls count from the controller's first report (start-up waits do not)
+        self.stand_asked = False      # the operator asked for stand-up, stand or locomotion
+        self.stand_asked_utime = None # the simulator time then (the next SIM_TRUTH's)
 
     def feed(self, channel, data, t_s):
         msg = cheetah_lcm.decode(channel, data)
@@ -138,6 +143,8 @@ class RunCollector:
             elif m.seq <= self.last_seq:
                 self.seq_restarts += 1
         self.last_seq, self.last_seq_t = m.seq, t_s
+        if m.mode in BALANCING_MODES and not m.estop:
+            self.stand_asked = True
         if self.cmd is None or abs(self.cmd.v_des_B[0] - m.v_des_B[0]) > 1e-9 or self.cmd.mode != m.mode:
             self.cmd_vx_since = t_s
         self.cmd = m
@@ -156,6 +163,8 @@ class RunCollector:
         if self.last_p is not None:
             self.path += math.hypot(p[0] - self.last_p[0], p[1] - self.last_p[1])
         self.last_p, self.truth_t1 = p, m.utime
+        if self.stand_asked and self.stand_asked_utime is None:
+            self.stand_asked_utime = m.utime
         self.rtf.append(m.real_time_factor)
         # "Up" counts once the controller stands the robot: a robot that sinks while nobody controls it yet
         # (the simulator starts before the controller) has not fallen.
@@ -200,6 +209,15 @@ class RunCollector:
         if len(u) < 2 or max(u) <= min(u):
             return None
         return (len(u) - 1) / ((max(u) - min(u)) * 1e-6)
+
+    def stood_up(self):
+        """True once up; False when the operator asked to stand STAND_GRACE_S of simulator time before the end
+        and the robot never got up; None when not to be judged (never asked, too short, no truth or status)."""
+        if self.was_up:
+            return True
+        if self.first_status is None or self.stand_asked_utime is None:
+            return None
+        return False if (self.truth_t1 - self.stand_asked_utime) * 1e-6 >= STAND_GRACE_S else None
 
     def sim_stall_s(self):
         if self.last_advance_t is None:
@@ -263,7 +281,7 @@ class RunCollector:
             "rpc_rate_hz": self.applied_plan_rate(),
             "rpc_plans_applied": len(self.plan_utimes_all),
             "rpc_rate_hz_median": med(self.rpc_rate_loco or self.rpc_rate_all),
-            "stood_up": self.was_up if have_truth and self.first_status is not None else None,
+            "stood_up": self.stood_up(),
             "legs_never_answered": [LEG_NAMES[l] for l in range(4) if not self.legs_answered[l]]
             if s is not None else None,
             "sim_stall_s": self.sim_stall_s(),

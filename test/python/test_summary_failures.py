@@ -154,3 +154,9 @@ def test_old_metrics_without_the_new_keys_are_judged_on_what_they_have(tmp_path)
                        text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "result:             ok" in r.stdout
+
+
+def test_a_run_too_short_to_stand_up_is_not_judged_on_it(tmp_path):
+    # stopped 1 s after the stand-up command (the stand-up takes 1 s): not yet a robot that never stood up
+    m, text, _ = summarize(tmp_path, "short", sim_s=1.0, height=0.06)
+    assert m["stood_up"] is None and text.returncode == 0, m["failures"]
