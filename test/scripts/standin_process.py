@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Stand-in for cheetah-sim, cheetah-legboard and cheetah-ctrl in the run_sim.sh tests: the same command
 line conventions (--lcm-url, READY on stdout, clean exit on SIGTERM), a toy behaviour, and faults chosen by
-the environment variable STANDIN_FAULT="<role>:<fault>" with fault one of noready, crash, ignoreterm, fall.
+the environment variable STANDIN_FAULT="<role>:<fault>" with fault one of noready, crash, ignoreterm, fall, nolegs (ctrl: no leg ever answers, a CAN timeout per
+motor and tick).
 
   sim:      SIM_TRUTH at 100 Hz; the trunk moves forward at the commanded vx while in locomotion; at exit
             a STATS line with its step count and lateness
@@ -86,6 +87,9 @@ while not stop:
         s.utime, s.mode, s.gait = int((now - t0) * 1e6), cmd["mode"], "trot"
         s.loop_period_us_mean, s.rpc_rate_hz, s.solve_ms_median = 1000.0, 40.0, 12.0
         s.deadline_misses, s.leg_ok, s.message = 2, [1, 1, 1, 1], "stand-in"
+        if fault == "nolegs":
+            s.leg_ok, s.can_timeouts = [0, 0, 0, 0], int((now - t0) * 12000)
+            s.message = "no reply from the leg boards: waiting for it"
         lc.publish("CONTROLLER_STATUS", s.encode())
     else:
         next_pub += 1.0

@@ -102,6 +102,12 @@ check ignoreterm_nothing_left nothing_left
 STANDIN_FAULT=sim:fall run fall --script "$TMP/short.yaml" --json
 check fall_detected '[[ $(cat $TMP/fall.rc) == 4 ]] && json $TMP/fall.out "[\"fell\"]" | grep -qx True' "$TMP/fall.err"
 
+# 7b. The legs never answer (the boards out of reach): every process exits 0, yet the run is a failure with
+#     the reason, never "ok".
+STANDIN_FAULT=ctrl:nolegs run nolegs --script "$TMP/short.yaml" --json
+check nolegs_fails_with_reason '[[ $(cat $TMP/nolegs.rc) == 3 ]] && json $TMP/nolegs.out "[\"processes_ok\"]" | grep -qx True && json $TMP/nolegs.out "[\"ok\"]" | grep -qx False && grep -q "run FAILED: leg(s) FR FL BR BL never answered" $TMP/nolegs.err' "$TMP/nolegs.err"
+check nolegs_nothing_left nothing_left
+
 # 8. Four leg-board processes, lockstep, lcm-logger recording: the summary comes from the log.
 : > "$TMP/args.log"
 run log --script "$TMP/short.yaml" --json --log --legboards 4 --lockstep --can udp:bus8@17620
