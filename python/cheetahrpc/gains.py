@@ -293,7 +293,7 @@ def rpc_yaml_weights(weights):
     """The weights: block of an RPC file, for pasting (the tuner never edits the shipped file itself)."""
     lines = ["weights:"]
     for b in BLOCKS:
-        lines.append(f"  {b}: [" + ", ".join(f"{v:.4g}" for v in weights[b]) + "]")
+        lines.append(f"  {b}: [" + ", ".join(fmt(v) for v in weights[b]) + "]")  # as the runs had them
     return "\n".join(lines) + "\n"
 
 
