@@ -418,11 +418,23 @@ def test_live_estop_button_stops_the_robot(tmp_path):
                 # Lockstep runs as fast as the host lets it: wait in simulated time for the stand-up.
                 t_up = await b.evaluate("viewerState.truthTime")
                 assert await wait("viewerState.truthTime > %f" % (t_up + 2.5), 120), brief(await b.viewer_state())
-                await b.evaluate("(() => { const g = document.getElementById('gait'); g.value = 'trot'; g.onchange({target: g});"
-                                 " document.querySelector('[data-mode=locomotion]').click();"
-                                 " const v = document.getElementById('vx'); v.value = 0.5; v.oninput(); })()")
-                assert await wait("viewerState.controllerMode === 3 && viewerState.truthSpeed > 0.25", 180), \
-                    brief(await b.viewer_state())
+                trot = ("(() => { const g = document.getElementById('gait'); g.value = 'trot'; g.onchange({target: g});"
+                        " document.querySelector('[data-mode=locomotion]').click();"
+                        " const v = document.getElementById('vx'); v.value = 0.5; v.oninput(); })()")
+                silence = "(viewerState.status && viewerState.status.control ? viewerState.status.control.silence_stops : 0)"
+                await b.evaluate(trot)
+                stops = await b.evaluate(silence)
+                t_end = time.monotonic() + 180
+                trotting = False
+                while not trotting and time.monotonic() < t_end:
+                    trotting = await wait("viewerState.controllerMode === 3 && viewerState.truthSpeed > 0.25", 10)
+                    now = await b.evaluate(silence)
+                    if not trotting and now > stops:
+                        # The page fell silent for over 0.5 s (headless Chromium renders on the CPU and can stall
+                        # on a loaded host): the viewer stopped the robot, as it must.  Ask again, as a user would.
+                        stops = now
+                        await b.evaluate(trot)
+                assert trotting, brief(await b.viewer_state())
                 await b.evaluate("document.getElementById('estop').click()")
                 assert await wait("viewerState.lastCommand && viewerState.lastCommand.estop"
                                   " && viewerState.controllerMode === 4", 30), brief(await b.viewer_state())

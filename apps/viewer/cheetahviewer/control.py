@@ -42,6 +42,7 @@ class OperatorControl:
         self.last_page_s = None
         self.final_left = 0
         self.published = 0
+        self.silence_stops = 0  # times the page fell silent with a command in force and the viewer stopped it
 
     # --- from the page -------------------------------------------------------------------------------------
     def update(self, request, now_s=None):
@@ -104,6 +105,8 @@ class OperatorControl:
             self._publish(self.cmd)
             return
         if self.final_left > 0:
+            if self.final_left == FINAL_STOPS:
+                self.silence_stops += 1
             self.cmd = self.stop_and_stand(self.cmd)
             self._publish(self.cmd)
             self.final_left -= 1
@@ -114,4 +117,5 @@ class OperatorControl:
 
     def status(self):
         return {"command": dict(self.cmd), "seq": self.seq, "published": self.published,
+                "silence_stops": self.silence_stops,
                 "page_heard": self.last_page_s is not None and time.monotonic() - self.last_page_s <= PAGE_SILENCE_S}
