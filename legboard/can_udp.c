@@ -270,6 +270,15 @@ static void udp_close(can_transport* t) {
 
 static const can_transport_ops k_udp_ops = {udp_send, udp_recv, udp_close};
 
+/* The receive buffer the options ask for: SO_RCVBUFFORCE (root) past the system's limit, else SO_RCVBUF. */
+static void set_rcvbuf(can_transport* t) {
+  if (t->opt.rcvbuf_bytes > 0) {
+    int size = t->opt.rcvbuf_bytes;
+    if (setsockopt(t->fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) < 0)
+      (void)setsockopt(t->fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  }
+}
+
 /* The point-to-point form: one socket bound to the listening address, sending to the peer. */
 static int udp_open_unicast(can_transport* t, const can_udp_spec* sp, char* err, size_t err_len) {
   can_udp* u;
@@ -317,11 +326,7 @@ static int udp_open_unicast(can_transport* t, const can_udp_spec* sp, char* err,
     udp_close(t);
     return -1;
   }
-  if (t->opt.rcvbuf_bytes > 0) {
-    int size = t->opt.rcvbuf_bytes;
-    if (setsockopt(t->fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) < 0)
-      (void)setsockopt(t->fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
-  }
+  set_rcvbuf(t);
   return 0;
 }
 
@@ -385,11 +390,7 @@ int can_udp_open(can_transport* t, const char* spec, char* err, size_t err_len) 
       return -1;
     }
   }
-  if (t->opt.rcvbuf_bytes > 0) {
-    int size = t->opt.rcvbuf_bytes;
-    if (setsockopt(t->fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size) < 0)
-      (void)setsockopt(t->fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
-  }
+  set_rcvbuf(t);
   memset(&addr, 0, sizeof addr);
   addr.sin_family = AF_INET;
   addr.sin_addr = lo;
